@@ -1,0 +1,177 @@
+//! A model's declared description, checked once and compiled into lookups, with its GUID.
+
+use crate::units;
+use crate::variables::{Causality, Initial, Start, ValueRef, VarType, Variable};
+
+/// Log categories every FMU built on this layer declares (and fmi2SetDebugLogging accepts).
+pub const LOG_CATEGORIES: &[(&str, &str)] = &[
+    (
+        "logEvents",
+        "Model events: clamped inputs, mode changes, learned-parameter reports",
+    ),
+    ("logStatusWarning", "Calls that returned fmi2Warning"),
+    ("logStatusDiscard", "Calls that returned fmi2Discard"),
+    ("logStatusError", "Calls that returned fmi2Error"),
+    ("logStatusFatal", "Calls that returned fmi2Fatal"),
+    ("logCalls", "Every FMI function call with its arguments"),
+];
+
+/// What a model declares about itself. Everything in modelDescription.xml comes from here.
+#[derive(Clone, Debug)]
+pub struct ModelInfo {
+    pub model_identifier: &'static str,
+    pub model_name: String,
+    pub description: String,
+    pub author: String,
+    pub version: String,
+    pub variables: Vec<Variable>,
+    /// Instantiation is refused when fmuResourceLocation does not resolve to a directory.
+    pub needs_resources: bool,
+    pub default_stop_time: f64,
+    pub default_step_size: f64,
+}
+
+/// A checked [`ModelInfo`] with its GUID and value-reference lookups.
+#[derive(Debug)]
+pub struct Description {
+    pub info: ModelInfo,
+    pub guid: String,
+    /// Per [`VarType`] (in enum order), index into `info.variables` by value reference.
+    by_vr: [Vec<Option<usize>>; 4],
+}
+
+fn type_slot(t: VarType) -> usize {
+    match t {
+        VarType::Real => 0,
+        VarType::Integer => 1,
+        VarType::Boolean => 2,
+        VarType::String => 3,
+    }
+}
+
+/// Value references index dense tables, so they must stay small.
+pub const MAX_VALUE_REFERENCE: ValueRef = 100_000;
+
+impl Description {
+    pub fn new(info: ModelInfo) -> Result<Self, String> {
+        check(&info)?;
+        let mut by_vr: [Vec<Option<usize>>; 4] = Default::default();
+        for (i, v) in info.variables.iter().enumerate() {
+            let table = &mut by_vr[type_slot(v.var_type)];
+            let vr = v.vr as usize;
+            if table.len() <= vr {
+                table.resize(vr + 1, None);
+            }
+            table[vr] = Some(i);
+        }
+        let unsigned = crate::xml::model_description(&info, "");
+        let guid = format!(
+            "{{{}}}",
+            uuid::Uuid::new_v5(&uuid::Uuid::NAMESPACE_OID, unsigned.as_bytes())
+        );
+        Ok(Description { info, guid, by_vr })
+    }
+
+    pub fn model_identifier(&self) -> &'static str {
+        self.info.model_identifier
+    }
+
+    pub fn variable(&self, t: VarType, vr: ValueRef) -> Option<&Variable> {
+        let index = (*self.by_vr[type_slot(t)].get(vr as usize)?)?;
+        Some(&self.info.variables[index])
+    }
+
+    /// Size of the dense value table of a type (largest value reference + 1).
+    pub fn table_len(&self, t: VarType) -> usize {
+        self.by_vr[type_slot(t)].len()
+    }
+
+    pub fn variable_by_name(&self, name: &str) -> Option<&Variable> {
+        self.info.variables.iter().find(|v| v.name == name)
+    }
+
+    /// modelDescription.xml, as packaged.
+    pub fn xml(&self) -> String {
+        crate::xml::model_description(&self.info, &self.guid)
+    }
+
+    /// A C header with the GUID and one `#define` per value reference.
+    pub fn c_header(&self) -> String {
+        crate::header::value_references(self)
+    }
+}
+
+fn check(info: &ModelInfo) -> Result<(), String> {
+    let id = info.model_identifier;
+    if id.is_empty() || !id.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') {
+        return Err(format!(
+            "modelIdentifier {id:?} must be a non-empty C identifier"
+        ));
+    }
+    if !(info.default_step_size > 0.0 && info.default_stop_time > 0.0) {
+        return Err("DefaultExperiment needs a positive stepSize and stopTime".into());
+    }
+    for (i, v) in info.variables.iter().enumerate() {
+        let name = &v.name;
+        if info.variables[..i].iter().any(|w| w.name == *name) {
+            return Err(format!("variable name {name:?} is declared twice"));
+        }
+        if let Some(w) = info.variables[..i].iter().find(|w| w.vr == v.vr) {
+            return Err(format!(
+                "value reference {} is used by both {:?} and {name:?}",
+                v.vr, w.name
+            ));
+        }
+        if v.vr > MAX_VALUE_REFERENCE {
+            return Err(format!("{name}: value reference {} is too large", v.vr));
+        }
+        if let Some(start) = &v.start {
+            if start.var_type() != v.var_type {
+                return Err(format!(
+                    "{name}: start value type does not match the variable"
+                ));
+            }
+            if let Start::Real(x) = start {
+                if !x.is_finite() {
+                    return Err(format!("{name}: start value must be finite"));
+                }
+            }
+        }
+        let needs_start = matches!(v.causality, Causality::Input | Causality::Parameter);
+        if needs_start && v.start.is_none() {
+            return Err(format!("{name}: inputs and parameters need a start value"));
+        }
+        if v.causality == Causality::Output
+            && v.initial == Some(Initial::Exact)
+            && v.start.is_none()
+        {
+            return Err(format!(
+                "{name}: an output with initial=exact needs a start value"
+            ));
+        }
+        if let Some(unit) = &v.unit {
+            if units::lookup(unit).is_none() {
+                return Err(format!(
+                    "{name}: unit {unit:?} is not in the layer's unit table"
+                ));
+            }
+        }
+        if let (Some(lo), Some(hi)) = (v.min, v.max) {
+            if lo > hi {
+                return Err(format!("{name}: min {lo} is above max {hi}"));
+            }
+        }
+        if let crate::Dependencies::On(list) = &v.dependencies {
+            for dep in list {
+                let is_input = info
+                    .variables
+                    .iter()
+                    .any(|w| w.vr == *dep && w.causality == Causality::Input);
+                if !is_input {
+                    return Err(format!("{name}: dependency {dep} is not an input"));
+                }
+            }
+        }
+    }
+    Ok(())
+}

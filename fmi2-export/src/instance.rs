@@ -1,0 +1,552 @@
+//! One FMU instance in safe Rust: the FMI 2.0 co-simulation state machine, every argument check,
+//! and the calls into the model. The C ABI in `abi` only converts pointers and catches panics.
+
+use crate::description::Description;
+use crate::logger::Logger;
+use crate::model::{Context, Model, StepError};
+use crate::state_blob;
+use crate::values::Values;
+use crate::variables::{Causality, ValueRef, VarType, Variable};
+use crate::Status;
+use serde::{Deserialize, Serialize};
+use std::path::PathBuf;
+
+/// The FMI 2.0 co-simulation states (the spec's state machine, without the asynchronous ones).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum FsmState {
+    Instantiated,
+    InitializationMode,
+    StepComplete,
+    StepFailed,
+    Terminated,
+    Error,
+}
+
+impl FsmState {
+    const fn bit(self) -> u32 {
+        1 << self as u32
+    }
+}
+
+const INSTANTIATED: u32 = FsmState::Instantiated.bit();
+const INIT: u32 = FsmState::InitializationMode.bit();
+const STEP_COMPLETE: u32 = FsmState::StepComplete.bit();
+const STEP_FAILED: u32 = FsmState::StepFailed.bit();
+const TERMINATED: u32 = FsmState::Terminated.bit();
+const ERROR: u32 = FsmState::Error.bit();
+const ANY: u32 = INSTANTIATED | INIT | STEP_COMPLETE | STEP_FAILED | TERMINATED | ERROR;
+const GET: u32 = INIT | STEP_COMPLETE | STEP_FAILED | TERMINATED | ERROR;
+const SET: u32 = INSTANTIATED | INIT | STEP_COMPLETE;
+const STATUS: u32 = STEP_COMPLETE | STEP_FAILED | TERMINATED;
+
+/// Everything that defines where a simulation is: what an FMU state copies.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(bound = "M: Model")]
+pub struct Snapshot<M> {
+    model: M,
+    values: Values,
+    state: FsmState,
+    time: f64,
+    stop_time: Option<f64>,
+    last_successful_time: f64,
+    /// Parameters changed since the outputs were computed.
+    stale: bool,
+}
+
+/// A failed call: the status it returns and the message it logs.
+pub struct Failure {
+    status: Status,
+    message: String,
+}
+
+impl From<String> for Failure {
+    fn from(message: String) -> Self {
+        Failure {
+            status: Status::Error,
+            message,
+        }
+    }
+}
+
+impl From<&str> for Failure {
+    fn from(message: &str) -> Self {
+        message.to_owned().into()
+    }
+}
+
+type Outcome = Result<Status, Failure>;
+
+pub struct Instance<M: Model> {
+    desc: &'static Description,
+    name: String,
+    resources: Option<PathBuf>,
+    logger: Logger,
+    now: Snapshot<M>,
+}
+
+impl<M: Model> Instance<M> {
+    /// fmi2Instantiate after the C arguments were checked.
+    pub fn new(
+        desc: &'static Description,
+        name: &str,
+        resources: Option<PathBuf>,
+        logger: Logger,
+    ) -> Result<Self, String> {
+        let model = M::instantiate(&Context::new(name, resources.as_deref(), &logger))?;
+        Ok(Instance {
+            desc,
+            name: name.to_owned(),
+            resources,
+            now: Self::fresh(desc, model),
+            logger,
+        })
+    }
+
+    fn fresh(desc: &Description, model: M) -> Snapshot<M> {
+        Snapshot {
+            model,
+            values: Values::from_starts(desc),
+            state: FsmState::Instantiated,
+            time: 0.0,
+            stop_time: None,
+            last_successful_time: 0.0,
+            stale: true,
+        }
+    }
+
+    pub fn state(&self) -> FsmState {
+        self.now.state
+    }
+
+    pub fn description(&self) -> &'static Description {
+        self.desc
+    }
+
+    pub fn logger(&self) -> &Logger {
+        &self.logger
+    }
+
+    /// Log a failure with the function's name; pass successes through.
+    pub fn report(&self, function: &str, outcome: Outcome) -> Status {
+        match outcome {
+            Ok(status) => status,
+            Err(f) => {
+                let category = Logger::status_category(f.status);
+                self.logger
+                    .log(f.status, category, &format!("{function}: {}", f.message));
+                f.status
+            }
+        }
+    }
+
+    /// A panic inside a call: the instance can no longer be trusted.
+    pub fn panicked(&mut self, function: &str, message: &str) -> Status {
+        self.now.state = FsmState::Error;
+        self.report(
+            function,
+            Err(format!("internal error (panic: {message}); the instance is now in the Error state, call fmi2Reset or fmi2FreeInstance").into()),
+        )
+    }
+
+    fn require(&self, function: &str, allowed: u32) -> Result<(), Failure> {
+        if self.now.state.bit() & allowed != 0 {
+            Ok(())
+        } else {
+            Err(format!("{function} is not allowed in state {:?}", self.now.state).into())
+        }
+    }
+
+    fn trace(&self, call: impl FnOnce() -> String) {
+        if self.logger.debug_on() && self.logger.enabled("logCalls") {
+            self.logger.log(Status::Ok, "logCalls", &call());
+        }
+    }
+
+    fn with_ctx<R>(&mut self, f: impl FnOnce(&mut Snapshot<M>, &Context) -> R) -> (R, bool) {
+        let ctx = Context::new(&self.name, self.resources.as_deref(), &self.logger);
+        let r = f(&mut self.now, &ctx);
+        (r, ctx.warned())
+    }
+
+    pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Status {
+        let r = self
+            .logger
+            .set_debug_logging(on, categories)
+            .map(|_| Status::Ok)
+            .map_err(Failure::from);
+        self.report("fmi2SetDebugLogging", r)
+    }
+
+    pub fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> Status {
+        self.trace(|| format!("fmi2SetupExperiment(start={start}, stop={stop:?})"));
+        let r = self
+            .require("fmi2SetupExperiment", INSTANTIATED)
+            .and_then(|_| {
+                if !start.is_finite() {
+                    return Err(format!("startTime {start} is not finite").into());
+                }
+                if let Some(stop) = stop {
+                    if !(stop.is_finite() && stop >= start) {
+                        return Err(format!(
+                            "stopTime {stop} must be finite and not before startTime {start}"
+                        )
+                        .into());
+                    }
+                }
+                self.now.time = start;
+                self.now.last_successful_time = start;
+                self.now.stop_time = stop;
+                Ok(Status::Ok)
+            });
+        self.report("fmi2SetupExperiment", r)
+    }
+
+    pub fn enter_initialization_mode(&mut self) -> Status {
+        self.trace(|| "fmi2EnterInitializationMode".into());
+        let r = self
+            .require("fmi2EnterInitializationMode", INSTANTIATED)
+            .map(|_| {
+                self.now.state = FsmState::InitializationMode;
+                Status::Ok
+            });
+        self.report("fmi2EnterInitializationMode", r)
+    }
+
+    /// Compute outputs from the parameters if they changed since the last time.
+    fn refresh(&mut self) -> Outcome {
+        if !self.now.stale {
+            return Ok(Status::Ok);
+        }
+        let (r, warned) = self.with_ctx(|now, ctx| now.model.initialize(&mut now.values, ctx));
+        r?;
+        self.now.stale = false;
+        Ok(if warned { Status::Warning } else { Status::Ok })
+    }
+
+    pub fn exit_initialization_mode(&mut self) -> Status {
+        self.trace(|| "fmi2ExitInitializationMode".into());
+        let r = self
+            .require("fmi2ExitInitializationMode", INIT)
+            .and_then(|_| {
+                // A refused parameter set leaves the instance in initialization mode to be corrected.
+                let status = self.refresh()?;
+                self.now.state = FsmState::StepComplete;
+                Ok(status)
+            });
+        self.report("fmi2ExitInitializationMode", r)
+    }
+
+    pub fn terminate(&mut self) -> Status {
+        self.trace(|| "fmi2Terminate".into());
+        let r = self
+            .require("fmi2Terminate", STEP_COMPLETE | STEP_FAILED)
+            .map(|_| {
+                self.now.state = FsmState::Terminated;
+                Status::Ok
+            });
+        self.report("fmi2Terminate", r)
+    }
+
+    pub fn reset(&mut self) -> Status {
+        self.trace(|| "fmi2Reset".into());
+        let ctx = Context::new(&self.name, self.resources.as_deref(), &self.logger);
+        let r = M::instantiate(&ctx).map_err(Failure::from).map(|model| {
+            self.now = Self::fresh(self.desc, model);
+            Status::Ok
+        });
+        self.report("fmi2Reset", r)
+    }
+
+    fn variable(&self, t: VarType, vr: ValueRef) -> Result<&'static Variable, Failure> {
+        self.desc.variable(t, vr).ok_or_else(|| {
+            format!(
+                "unknown {} value reference {vr} in {}",
+                t.xml_name(),
+                self.desc.model_identifier()
+            )
+            .into()
+        })
+    }
+
+    /// Checks of a set call that do not depend on the values.
+    fn settable(&self, t: VarType, vr: ValueRef) -> Result<&'static Variable, Failure> {
+        let v = self.variable(t, vr)?;
+        let ok = match self.now.state {
+            FsmState::StepComplete => v.settable_during_simulation(),
+            _ => v.settable_before_initialization(),
+        };
+        if ok {
+            return Ok(v);
+        }
+        let why = match v.causality {
+            Causality::Parameter if v.settable_before_initialization() => {
+                "is a fixed parameter: set it before fmi2ExitInitializationMode (or fmi2Reset first)"
+            }
+            Causality::Output => "is an output: outputs cannot be set",
+            _ => "cannot be set",
+        };
+        Err(format!("{} {why}", v.name).into())
+    }
+
+    fn check_set<T: Copy>(
+        &self,
+        function: &str,
+        t: VarType,
+        vrs: &[ValueRef],
+        values: &[T],
+        check: impl Fn(&Variable, T) -> Result<(), String>,
+    ) -> Result<(), Failure> {
+        self.require(function, SET)?;
+        for (&vr, &x) in vrs.iter().zip(values) {
+            let v = self.settable(t, vr)?;
+            check(v, x).map_err(|m| format!("{}: {m}", v.name))?;
+        }
+        Ok(())
+    }
+
+    fn after_set(&mut self) -> Status {
+        if self.now.state != FsmState::StepComplete {
+            self.now.stale = true;
+        }
+        Status::Ok
+    }
+
+    /// All values are checked before any is written, so a refused call changes nothing.
+    pub fn set_real(&mut self, vrs: &[ValueRef], values: &[f64]) -> Status {
+        self.trace(|| format!("fmi2SetReal({vrs:?}, {values:?})"));
+        let r = self
+            .check_set("fmi2SetReal", VarType::Real, vrs, values, |v, x| {
+                if !x.is_finite() {
+                    return Err(format!("value {x} is not finite"));
+                }
+                in_range(v, x)
+            })
+            .map(|_| {
+                for (&vr, &x) in vrs.iter().zip(values) {
+                    self.now.values.set_real(vr, x);
+                }
+                self.after_set()
+            });
+        self.report("fmi2SetReal", r)
+    }
+
+    pub fn set_integer(&mut self, vrs: &[ValueRef], values: &[i32]) -> Status {
+        self.trace(|| format!("fmi2SetInteger({vrs:?}, {values:?})"));
+        let r = self
+            .check_set("fmi2SetInteger", VarType::Integer, vrs, values, |v, x| {
+                in_range(v, f64::from(x))
+            })
+            .map(|_| {
+                for (&vr, &x) in vrs.iter().zip(values) {
+                    self.now.values.set_integer(vr, x);
+                }
+                self.after_set()
+            });
+        self.report("fmi2SetInteger", r)
+    }
+
+    pub fn set_boolean(&mut self, vrs: &[ValueRef], values: &[bool]) -> Status {
+        self.trace(|| format!("fmi2SetBoolean({vrs:?}, {values:?})"));
+        let r = self
+            .check_set("fmi2SetBoolean", VarType::Boolean, vrs, values, |_, _| {
+                Ok(())
+            })
+            .map(|_| {
+                for (&vr, &x) in vrs.iter().zip(values) {
+                    self.now.values.set_boolean(vr, x);
+                }
+                self.after_set()
+            });
+        self.report("fmi2SetBoolean", r)
+    }
+
+    pub fn set_string(&mut self, vrs: &[ValueRef], values: &[&str]) -> Status {
+        self.trace(|| format!("fmi2SetString({vrs:?}, {values:?})"));
+        let r = self
+            .check_set("fmi2SetString", VarType::String, vrs, values, |_, _| Ok(()))
+            .map(|_| {
+                for (&vr, &x) in vrs.iter().zip(values) {
+                    self.now.values.set_string(vr, x);
+                }
+                self.after_set()
+            });
+        self.report("fmi2SetString", r)
+    }
+
+    fn check_get(&mut self, function: &str, t: VarType, vrs: &[ValueRef]) -> Outcome {
+        self.require(function, GET)?;
+        for &vr in vrs {
+            self.variable(t, vr)?;
+        }
+        if self.now.state == FsmState::InitializationMode {
+            return self.refresh();
+        }
+        Ok(Status::Ok)
+    }
+
+    pub fn get_real(&mut self, vrs: &[ValueRef], out: &mut [f64]) -> Status {
+        let r = self
+            .check_get("fmi2GetReal", VarType::Real, vrs)
+            .inspect(|_| {
+                for (&vr, o) in vrs.iter().zip(out.iter_mut()) {
+                    *o = self.now.values.real(vr);
+                }
+            });
+        self.report("fmi2GetReal", r)
+    }
+
+    pub fn get_integer(&mut self, vrs: &[ValueRef], out: &mut [i32]) -> Status {
+        let r = self
+            .check_get("fmi2GetInteger", VarType::Integer, vrs)
+            .inspect(|_| {
+                for (&vr, o) in vrs.iter().zip(out.iter_mut()) {
+                    *o = self.now.values.integer(vr);
+                }
+            });
+        self.report("fmi2GetInteger", r)
+    }
+
+    pub fn get_boolean(&mut self, vrs: &[ValueRef], out: &mut [bool]) -> Status {
+        let r = self
+            .check_get("fmi2GetBoolean", VarType::Boolean, vrs)
+            .inspect(|_| {
+                for (&vr, o) in vrs.iter().zip(out.iter_mut()) {
+                    *o = self.now.values.boolean(vr);
+                }
+            });
+        self.report("fmi2GetBoolean", r)
+    }
+
+    /// The strings are borrowed from the instance until its next call.
+    pub fn get_string(&mut self, vrs: &[ValueRef]) -> Result<Vec<&str>, Status> {
+        let r = self.check_get("fmi2GetString", VarType::String, vrs);
+        match r {
+            Ok(_) => Ok(vrs.iter().map(|&vr| self.now.values.string(vr)).collect()),
+            Err(f) => Err(self.report("fmi2GetString", Err(f))),
+        }
+    }
+
+    pub fn do_step(&mut self, t: f64, h: f64) -> Status {
+        self.trace(|| format!("fmi2DoStep(t={t}, h={h})"));
+        let r = self.try_step(t, h);
+        self.report("fmi2DoStep", r)
+    }
+
+    fn try_step(&mut self, t: f64, h: f64) -> Outcome {
+        self.require("fmi2DoStep", STEP_COMPLETE)?;
+        if !(h.is_finite() && h > 0.0) {
+            return Err(format!("communicationStepSize {h} must be finite and > 0").into());
+        }
+        let tol = 1e-9 * t.abs().max(1.0);
+        if !t.is_finite() || (t - self.now.time).abs() > tol {
+            return Err(format!(
+                "currentCommunicationPoint {t} is not where the last step ended ({})",
+                self.now.time
+            )
+            .into());
+        }
+        if let Some(stop) = self.now.stop_time {
+            if t + h > stop + 1e-9 * stop.abs().max(1.0) {
+                return Err(format!("a step from {t} by {h} passes the stop time {stop}").into());
+            }
+        }
+        let (r, warned) = self.with_ctx(|now, ctx| now.model.do_step(t, h, &mut now.values, ctx));
+        match r {
+            Ok(()) => {
+                self.now.time = t + h;
+                self.now.last_successful_time = self.now.time;
+                Ok(if warned { Status::Warning } else { Status::Ok })
+            }
+            Err(StepError::Discard(message)) => {
+                self.now.state = FsmState::StepFailed;
+                Err(Failure {
+                    status: Status::Discard,
+                    message,
+                })
+            }
+            Err(StepError::Error(message)) => {
+                self.now.state = FsmState::Error;
+                Err(message.into())
+            }
+        }
+    }
+
+    pub fn get_fmu_state(&mut self) -> Result<Snapshot<M>, Status> {
+        self.trace(|| "fmi2GetFMUstate".into());
+        match self.require("fmi2GetFMUstate", ANY & !ERROR) {
+            Ok(()) => Ok(self.now.clone()),
+            Err(f) => Err(self.report("fmi2GetFMUstate", Err(f))),
+        }
+    }
+
+    pub fn set_fmu_state(&mut self, snapshot: &Snapshot<M>) -> Status {
+        self.trace(|| "fmi2SetFMUstate".into());
+        let r = self.require("fmi2SetFMUstate", ANY).map(|_| {
+            self.now.clone_from(snapshot);
+            Status::Ok
+        });
+        self.report("fmi2SetFMUstate", r)
+    }
+
+    pub fn serialize(&mut self, snapshot: &Snapshot<M>) -> Result<Vec<u8>, Status> {
+        let r = serde_json::to_vec(snapshot)
+            .map_err(|e| Failure::from(format!("cannot serialize the state: {e}")));
+        match r {
+            Ok(payload) => Ok(state_blob::encode(
+                self.desc.model_identifier(),
+                &self.desc.guid,
+                &payload,
+            )),
+            Err(f) => Err(self.report("fmi2SerializeFMUstate", Err(f))),
+        }
+    }
+
+    pub fn deserialize(&mut self, bytes: &[u8]) -> Result<Snapshot<M>, Status> {
+        let r = state_blob::decode(bytes, self.desc.model_identifier(), &self.desc.guid)
+            .and_then(|payload| {
+                serde_json::from_slice::<Snapshot<M>>(payload)
+                    .map_err(|e| format!("serialized state does not parse: {e}"))
+            })
+            .and_then(|s| {
+                if s.values.fits(self.desc) {
+                    Ok(s)
+                } else {
+                    Err("serialized state does not fit this FMU's variables".into())
+                }
+            });
+        r.map_err(|m| self.report("fmi2DeSerializeFMUstate", Err(m.into())))
+    }
+
+    /// A function this FMU does not provide (declared so in modelDescription.xml).
+    pub fn unsupported(&self, function: &str, why: &str) -> Status {
+        self.report(function, Err(format!("not supported: {why}").into()))
+    }
+
+    pub fn status_check(&self, function: &str) -> Status {
+        let r = self.require(function, STATUS).map(|_| Status::Ok);
+        self.report(function, r)
+    }
+
+    pub fn last_successful_time(&self) -> f64 {
+        self.now.last_successful_time
+    }
+
+    pub fn time(&self) -> f64 {
+        self.now.time
+    }
+}
+
+fn in_range(v: &Variable, x: f64) -> Result<(), String> {
+    // Inputs are the model's to clamp or refuse; parameters outside their range are refused here.
+    if v.causality != Causality::Parameter {
+        return Ok(());
+    }
+    if v.min.is_some_and(|lo| x < lo) || v.max.is_some_and(|hi| x > hi) {
+        return Err(format!(
+            "value {x} is outside [{}, {}]",
+            v.min.unwrap_or(f64::NEG_INFINITY),
+            v.max.unwrap_or(f64::INFINITY)
+        ));
+    }
+    Ok(())
+}

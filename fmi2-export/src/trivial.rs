@@ -1,0 +1,99 @@
+//! The smallest model on the layer: `y = k u + offset` and `x` integrates `u`. It is not
+//! shipped; the layer's tests and the overhead benchmark use it, and its `fault` parameter lets
+//! tests drive every failure path (a panic, a discarded step, a refused initialization).
+
+use crate::{Context, Dependencies, Model, ModelInfo, Start, StepError, Values, VarType, Variable};
+use serde::{Deserialize, Serialize};
+
+pub const U: u32 = 0;
+pub const Y: u32 = 1;
+pub const X: u32 = 2;
+pub const K: u32 = 3;
+pub const OFFSET: u32 = 4;
+pub const FAULT: u32 = 5;
+pub const ENABLED: u32 = 6;
+pub const LABEL: u32 = 7;
+
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+pub struct Trivial {
+    x: f64,
+}
+
+impl Model for Trivial {
+    fn info() -> ModelInfo {
+        ModelInfo {
+            model_identifier: "FWMAVTrivial",
+            model_name: "FWMAVTrivial".into(),
+            description: "Test FMU of the fmi2-export layer: y = k*u + offset, x integrates u"
+                .into(),
+            author: "fwmav".into(),
+            version: env!("CARGO_PKG_VERSION").into(),
+            variables: vec![
+                Variable::input("u", U, Start::Real(0.0))
+                    .unit("m")
+                    .describe("Input"),
+                Variable::output("y", Y, VarType::Real)
+                    .unit("m")
+                    .describe("k*u + offset, from the input at the start of the step"),
+                Variable::output("x", X, VarType::Real)
+                    .describe("Integral of u over time")
+                    .depends_on(Dependencies::None),
+                Variable::parameter("k", K, Start::Real(1.0))
+                    .tunable()
+                    .range(-1e6, 1e6)
+                    .describe("Gain"),
+                Variable::parameter("offset", OFFSET, Start::Real(0.0))
+                    .unit("m")
+                    .describe("Offset"),
+                Variable::parameter("fault", FAULT, Start::Integer(0))
+                    .range(0.0, 3.0)
+                    .describe(
+                        "Test hook: 1 do_step panics, 2 do_step discards, 3 initialization fails",
+                    ),
+                Variable::parameter("enabled", ENABLED, Start::Boolean(true))
+                    .tunable()
+                    .describe("When false, y holds"),
+                Variable::parameter("label", LABEL, Start::String("trivial".into()))
+                    .describe("A String parameter, for tests"),
+            ],
+            needs_resources: false,
+            default_stop_time: 10.0,
+            default_step_size: 0.01,
+        }
+    }
+
+    fn instantiate(_ctx: &Context) -> Result<Self, String> {
+        Ok(Trivial::default())
+    }
+
+    fn initialize(&mut self, io: &mut Values, _ctx: &Context) -> Result<(), String> {
+        if io.integer(FAULT) == 3 {
+            return Err("fault = 3 refuses initialization".into());
+        }
+        self.x = 0.0;
+        io.set_real(Y, io.real(OFFSET));
+        io.set_real(X, 0.0);
+        Ok(())
+    }
+
+    fn do_step(
+        &mut self,
+        _t: f64,
+        h: f64,
+        io: &mut Values,
+        _ctx: &Context,
+    ) -> Result<(), StepError> {
+        match io.integer(FAULT) {
+            1 => panic!("fault = 1 panics in do_step"),
+            2 => return Err(StepError::Discard("fault = 2 discards every step".into())),
+            _ => {}
+        }
+        let u = io.real(U);
+        self.x += u * h;
+        if io.boolean(ENABLED) {
+            io.set_real(Y, io.real(K) * u + io.real(OFFSET));
+        }
+        io.set_real(X, self.x);
+        Ok(())
+    }
+}

@@ -1,0 +1,77 @@
+//! The current value of every variable, owned by the layer and indexed by value reference, so
+//! models read inputs and write outputs without their own get/set code.
+
+use crate::description::Description;
+use crate::variables::{Start, ValueRef, VarType};
+use serde::{Deserialize, Serialize};
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Values {
+    reals: Vec<f64>,
+    integers: Vec<i32>,
+    booleans: Vec<bool>,
+    strings: Vec<String>,
+}
+
+impl Values {
+    /// Every variable at its start value (zero, false or empty where it has none).
+    pub fn from_starts(d: &Description) -> Self {
+        let mut v = Values {
+            reals: vec![0.0; d.table_len(VarType::Real)],
+            integers: vec![0; d.table_len(VarType::Integer)],
+            booleans: vec![false; d.table_len(VarType::Boolean)],
+            strings: vec![String::new(); d.table_len(VarType::String)],
+        };
+        for var in &d.info.variables {
+            let i = var.vr as usize;
+            match &var.start {
+                Some(Start::Real(x)) => v.reals[i] = *x,
+                Some(Start::Integer(x)) => v.integers[i] = *x,
+                Some(Start::Boolean(x)) => v.booleans[i] = *x,
+                Some(Start::String(x)) => v.strings[i].clone_from(x),
+                None => {}
+            }
+        }
+        v
+    }
+
+    /// Do the table sizes fit this description (a deserialized state from elsewhere may not)?
+    pub fn fits(&self, d: &Description) -> bool {
+        self.reals.len() == d.table_len(VarType::Real)
+            && self.integers.len() == d.table_len(VarType::Integer)
+            && self.booleans.len() == d.table_len(VarType::Boolean)
+            && self.strings.len() == d.table_len(VarType::String)
+    }
+
+    #[inline]
+    pub fn real(&self, vr: ValueRef) -> f64 {
+        self.reals[vr as usize]
+    }
+    #[inline]
+    pub fn set_real(&mut self, vr: ValueRef, x: f64) {
+        self.reals[vr as usize] = x;
+    }
+    #[inline]
+    pub fn integer(&self, vr: ValueRef) -> i32 {
+        self.integers[vr as usize]
+    }
+    #[inline]
+    pub fn set_integer(&mut self, vr: ValueRef, x: i32) {
+        self.integers[vr as usize] = x;
+    }
+    #[inline]
+    pub fn boolean(&self, vr: ValueRef) -> bool {
+        self.booleans[vr as usize]
+    }
+    #[inline]
+    pub fn set_boolean(&mut self, vr: ValueRef, x: bool) {
+        self.booleans[vr as usize] = x;
+    }
+    #[inline]
+    pub fn string(&self, vr: ValueRef) -> &str {
+        &self.strings[vr as usize]
+    }
+    pub fn set_string(&mut self, vr: ValueRef, x: &str) {
+        x.clone_into(&mut self.strings[vr as usize]);
+    }
+}

@@ -1,0 +1,216 @@
+//! The variable table a model declares: one entry per FMI variable, the single source from which
+//! modelDescription.xml, the value-reference header and the layer's run-time checks are derived.
+
+/// Value reference, as in the C ABI.
+pub type ValueRef = u32;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum VarType {
+    Real,
+    Integer,
+    Boolean,
+    String,
+}
+
+impl VarType {
+    pub fn xml_name(self) -> &'static str {
+        match self {
+            VarType::Real => "Real",
+            VarType::Integer => "Integer",
+            VarType::Boolean => "Boolean",
+            VarType::String => "String",
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Causality {
+    Parameter,
+    CalculatedParameter,
+    Input,
+    Output,
+    Local,
+}
+
+impl Causality {
+    pub fn xml_name(self) -> &'static str {
+        match self {
+            Causality::Parameter => "parameter",
+            Causality::CalculatedParameter => "calculatedParameter",
+            Causality::Input => "input",
+            Causality::Output => "output",
+            Causality::Local => "local",
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Variability {
+    Constant,
+    Fixed,
+    Tunable,
+    Discrete,
+    Continuous,
+}
+
+impl Variability {
+    pub fn xml_name(self) -> &'static str {
+        match self {
+            Variability::Constant => "constant",
+            Variability::Fixed => "fixed",
+            Variability::Tunable => "tunable",
+            Variability::Discrete => "discrete",
+            Variability::Continuous => "continuous",
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Initial {
+    Exact,
+    Approx,
+    Calculated,
+}
+
+impl Initial {
+    pub fn xml_name(self) -> &'static str {
+        match self {
+            Initial::Exact => "exact",
+            Initial::Approx => "approx",
+            Initial::Calculated => "calculated",
+        }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum Start {
+    Real(f64),
+    Integer(i32),
+    Boolean(bool),
+    String(String),
+}
+
+impl Start {
+    pub fn var_type(&self) -> VarType {
+        match self {
+            Start::Real(_) => VarType::Real,
+            Start::Integer(_) => VarType::Integer,
+            Start::Boolean(_) => VarType::Boolean,
+            Start::String(_) => VarType::String,
+        }
+    }
+}
+
+/// Which inputs an output depends on within one step (`ModelStructure/Outputs`).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Dependencies {
+    /// `dependencies=""`: computed from the state at the end of a step, no direct feedthrough.
+    None,
+    /// The listed input value references (same type or not) feed through directly.
+    On(Vec<ValueRef>),
+    /// Attribute omitted: the output may depend on every input.
+    All,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Variable {
+    pub name: String,
+    pub vr: ValueRef,
+    pub var_type: VarType,
+    pub causality: Causality,
+    pub variability: Variability,
+    pub initial: Option<Initial>,
+    pub start: Option<Start>,
+    pub unit: Option<String>,
+    pub min: Option<f64>,
+    pub max: Option<f64>,
+    pub description: String,
+    /// Only meaningful for outputs.
+    pub dependencies: Dependencies,
+}
+
+impl Variable {
+    fn new(name: &str, vr: ValueRef, var_type: VarType, causality: Causality) -> Self {
+        let variability = match (causality, var_type) {
+            (Causality::Parameter | Causality::CalculatedParameter, _) => Variability::Fixed,
+            (_, VarType::Real) => Variability::Continuous,
+            _ => Variability::Discrete,
+        };
+        Variable {
+            name: name.to_owned(),
+            vr,
+            var_type,
+            causality,
+            variability,
+            initial: None,
+            start: None,
+            unit: None,
+            min: None,
+            max: None,
+            description: String::new(),
+            dependencies: Dependencies::None,
+        }
+    }
+
+    /// A fixed parameter with its start value.
+    pub fn parameter(name: &str, vr: ValueRef, start: Start) -> Self {
+        let mut v = Variable::new(name, vr, start.var_type(), Causality::Parameter);
+        v.initial = Some(Initial::Exact);
+        v.start = Some(start);
+        v
+    }
+
+    /// An input with its start value (FMI 2.0 requires one).
+    pub fn input(name: &str, vr: ValueRef, start: Start) -> Self {
+        let mut v = Variable::new(name, vr, start.var_type(), Causality::Input);
+        v.start = Some(start);
+        v
+    }
+
+    /// An output computed by the model (initial = calculated, no start value).
+    pub fn output(name: &str, vr: ValueRef, var_type: VarType) -> Self {
+        let mut v = Variable::new(name, vr, var_type, Causality::Output);
+        v.initial = Some(Initial::Calculated);
+        v
+    }
+
+    pub fn tunable(mut self) -> Self {
+        self.variability = Variability::Tunable;
+        self
+    }
+
+    pub fn unit(mut self, unit: &str) -> Self {
+        if !unit.is_empty() {
+            self.unit = Some(unit.to_owned());
+        }
+        self
+    }
+
+    pub fn range(mut self, min: f64, max: f64) -> Self {
+        self.min = Some(min);
+        self.max = Some(max);
+        self
+    }
+
+    pub fn describe(mut self, description: &str) -> Self {
+        self.description = description.to_owned();
+        self
+    }
+
+    pub fn depends_on(mut self, dependencies: Dependencies) -> Self {
+        self.dependencies = dependencies;
+        self
+    }
+
+    /// May a master set this variable while the instance is initialized (in StepComplete)?
+    pub fn settable_during_simulation(&self) -> bool {
+        self.causality == Causality::Input
+            || (self.causality == Causality::Parameter && self.variability == Variability::Tunable)
+    }
+
+    /// May a master set this variable before initialization ends (start values)?
+    pub fn settable_before_initialization(&self) -> bool {
+        self.variability != Variability::Constant
+            && matches!(self.causality, Causality::Input | Causality::Parameter)
+    }
+}
