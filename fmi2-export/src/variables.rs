@@ -186,9 +186,15 @@ impl Variable {
         self
     }
 
+    /// Bounds; an infinite bound is left out.
     pub fn range(mut self, min: f64, max: f64) -> Self {
-        self.min = Some(min);
-        self.max = Some(max);
+        self.min = min.is_finite().then_some(min);
+        self.max = max.is_finite().then_some(max);
+        self
+    }
+
+    pub fn min(mut self, min: f64) -> Self {
+        self.min = min.is_finite().then_some(min);
         self
     }
 

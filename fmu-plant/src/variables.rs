@@ -1,0 +1,121 @@
+//! The variable table of FWMAVPlant: names, value references, units and starts, declared once.
+
+use fmi2_export::{ModelInfo, Start, VarType, Variable};
+use mav_physics::{PlantParams, PARAMS};
+
+pub mod vr {
+    pub const AMPS: [u32; 4] = [1, 2, 3, 4];
+    pub const WIND: [u32; 3] = [5, 6, 7];
+    pub const PAYLOAD: u32 = 8;
+    /// v_bx v_by v_bz w_bx w_by w_bz altitude x y roll pitch yaw, in this order.
+    pub const OUTPUTS: [u32; 12] = [100, 101, 102, 103, 104, 105, 106, 107, 108, 109, 110, 111];
+    pub const MODEL: u32 = 200;
+    pub const AERO: u32 = 201;
+    const PARAM_BASE: u32 = 300;
+
+    /// The value reference of `mav_physics::PARAMS[i]`.
+    pub const fn param(i: usize) -> u32 {
+        PARAM_BASE + i as u32
+    }
+}
+
+const OUTPUTS: [(&str, &str, &str); 12] = [
+    (
+        "v_bx",
+        "m/s",
+        "Body-frame velocity, x forward (FRD body axes)",
+    ),
+    ("v_by", "m/s", "Body-frame velocity, y right"),
+    ("v_bz", "m/s", "Body-frame velocity, z down"),
+    ("w_bx", "rad/s", "Body roll rate (about x forward)"),
+    ("w_by", "rad/s", "Body pitch rate (about y right)"),
+    ("w_bz", "rad/s", "Body yaw rate (about z down)"),
+    (
+        "altitude",
+        "m",
+        "Altitude above the world origin, positive up",
+    ),
+    ("x", "m", "World position north"),
+    ("y", "m", "World position east"),
+    (
+        "roll",
+        "rad",
+        "Roll angle (ZYX Euler), positive = right wing down",
+    ),
+    (
+        "pitch",
+        "rad",
+        "Pitch angle (ZYX Euler), positive = nose up",
+    ),
+    ("yaw", "rad", "Yaw angle (ZYX Euler), positive = nose right"),
+];
+
+pub fn info() -> ModelInfo {
+    let mut v = Vec::new();
+    let wings = ["front-left", "rear-left", "front-right", "rear-right"];
+    for (i, (&vr, wing)) in vr::AMPS.iter().zip(wings).enumerate() {
+        v.push(
+            Variable::input(&format!("amp_{}", i + 1), vr, Start::Real(0.0))
+                .unit("deg")
+                .range(-90.0, 90.0)
+                .describe(&format!(
+                    "Flapping amplitude (peak-to-peak) of wing {} ({wing}); negative reverses the stroke phase and the lift; clamped to [-90, 90]",
+                    i + 1
+                )),
+        );
+    }
+    for (&vr, axis) in vr::WIND.iter().zip(["x", "y", "z"]) {
+        v.push(
+            Variable::input(&format!("wind_{axis}"), vr, Start::Real(0.0))
+                .unit("m/s")
+                .describe(&format!(
+                    "Wind velocity, world frame (NED) {axis} component"
+                )),
+        );
+    }
+    v.push(
+        Variable::input("payload", vr::PAYLOAD, Start::Real(0.0))
+            .unit("kg")
+            .min(0.0)
+            .describe("Extra payload mass at the centre of gravity; may change during a run"),
+    );
+    for (&vr, (name, unit, description)) in vr::OUTPUTS.iter().zip(OUTPUTS) {
+        v.push(
+            Variable::output(name, vr, VarType::Real)
+                .unit(unit)
+                .describe(description),
+        );
+    }
+    v.push(
+        Variable::parameter("model", vr::MODEL, Start::Integer(0))
+            .range(0.0, 1.0)
+            .describe("0 = physics simulator; 1 = identified Takagi-Sugeno fuzzy model"),
+    );
+    v.push(
+        Variable::parameter("aero", vr::AERO, Start::Integer(1))
+            .range(0.0, 1.0)
+            .describe(
+                "0 = instantaneous (wingbeat resolved by internal sub-steps); 1 = cycle-averaged",
+            ),
+    );
+    let defaults = PlantParams::default();
+    for (i, spec) in PARAMS.iter().enumerate() {
+        v.push(
+            Variable::parameter(spec.name, vr::param(i), Start::Real((spec.get)(&defaults)))
+                .unit(spec.unit)
+                .range(spec.min, spec.max)
+                .describe(spec.description),
+        );
+    }
+    ModelInfo {
+        model_identifier: crate::MODEL_IDENTIFIER,
+        model_name: "FWMAVPlant".into(),
+        description: "Four-wing flapping-wing micro air vehicle: quasi-steady blade-element aerodynamics on a 6-DOF rigid body".into(),
+        author: "fwmav".into(),
+        version: env!("CARGO_PKG_VERSION").into(),
+        variables: v,
+        needs_resources: false,
+        default_stop_time: 60.0,
+        default_step_size: 0.01,
+    }
+}

@@ -1,0 +1,129 @@
+//! The packaged .fmu files loaded as an outside Rust master loads them: through the `fmi`
+//! crate (rust-fmi), which unpacks the archive, parses the XML and calls the C ABI.
+//! Needs `cargo run --release -- dist` first (the test command does it).
+
+use fmi::fmi2::import::Fmi2Import;
+use fmi::fmi2::instance::{CoSimulation, Common};
+use fmi::traits::FmiImport;
+use std::path::PathBuf;
+
+fn packaged(id: &str) -> PathBuf {
+    let path = fwmav::dist::workspace_root()
+        .join("dist")
+        .join(format!("{id}.fmu"));
+    assert!(
+        path.exists(),
+        "{} is missing: run `cargo run --release -- dist` first",
+        path.display()
+    );
+    path
+}
+
+fn ids() -> Vec<&'static str> {
+    fwmav::fmus::shipped()
+        .iter()
+        .map(|s| s.description.model_identifier())
+        .collect()
+}
+
+#[test]
+fn each_fmu_loads_initializes_and_reads_back_its_start_values() {
+    for id in ids() {
+        let import: Fmi2Import = fmi::import::from_path(packaged(id)).unwrap();
+        let spec = fwmav::fmus::shipped()
+            .into_iter()
+            .find(|s| s.description.model_identifier() == id)
+            .unwrap();
+        assert_eq!(
+            import.model_description().guid,
+            spec.description.guid,
+            "{id}: packaged GUID"
+        );
+        let mut inst = import.instantiate_cs("check", false, false).unwrap();
+        inst.setup_experiment(None, 0.0, Some(10.0)).unwrap();
+        inst.enter_initialization_mode().unwrap();
+        for v in &spec.description.info.variables {
+            match &v.start {
+                Some(fmi2_export::Start::Real(x)) => {
+                    let mut got = [f64::NAN];
+                    inst.get_real(&[v.vr], &mut got).unwrap();
+                    assert_eq!(got[0], *x, "{id}.{}", v.name);
+                }
+                Some(fmi2_export::Start::Integer(x)) => {
+                    let mut got = [i32::MIN];
+                    inst.get_integer(&[v.vr], &mut got).unwrap();
+                    assert_eq!(got[0], *x, "{id}.{}", v.name);
+                }
+                _ => {}
+            }
+        }
+        inst.exit_initialization_mode().unwrap();
+        let outputs: Vec<u32> = spec
+            .description
+            .info
+            .variables
+            .iter()
+            .filter(|v| {
+                v.causality == fmi2_export::Causality::Output
+                    && v.var_type == fmi2_export::VarType::Real
+            })
+            .map(|v| v.vr)
+            .collect();
+        let mut values = vec![0.0; outputs.len()];
+        for k in 0..200 {
+            inst.do_step(k as f64 * 0.01, 0.01, true).unwrap();
+        }
+        inst.get_real(&outputs, &mut values).unwrap();
+        assert!(values.iter().all(|x| x.is_finite()), "{id}: {values:?}");
+    }
+}
+
+#[test]
+fn fmu_state_round_trips_through_serialization() {
+    for id in ids() {
+        let import: Fmi2Import = fmi::import::from_path(packaged(id)).unwrap();
+        let outputs: Vec<u32> = import
+            .model_description()
+            .model_variables
+            .variables
+            .iter()
+            .filter(|v| v.causality == fmi::fmi2::schema::Causality::Output)
+            .map(|v| v.value_reference)
+            .collect();
+        let mut inst = import.instantiate_cs("state", false, false).unwrap();
+        inst.setup_experiment(None, 0.0, None).unwrap();
+        inst.enter_initialization_mode().unwrap();
+        inst.exit_initialization_mode().unwrap();
+        for k in 0..50 {
+            inst.do_step(k as f64 * 0.01, 0.01, true).unwrap();
+        }
+        let state = inst.get_fmu_state().unwrap();
+        let blob = inst.serialize_fmu_state(&state).unwrap();
+        let run = |inst: &mut fmi::fmi2::instance::InstanceCS| {
+            for k in 50..100 {
+                inst.do_step(k as f64 * 0.01, 0.01, true).unwrap();
+            }
+            let mut v = vec![0.0; outputs.len()];
+            inst.get_real(&outputs, &mut v).unwrap();
+            v
+        };
+        let first = run(&mut inst);
+        let restored = inst.deserialize_fmu_state(&blob).unwrap();
+        let restored_status: Result<fmi::fmi2::Fmi2Res, fmi::fmi2::Fmi2Error> =
+            inst.set_fmu_state(&restored).into();
+        restored_status.unwrap();
+        let again = run(&mut inst);
+        assert_eq!(first, again, "{id}: replay from a deserialized state");
+        let mut damaged = blob.clone();
+        let mid = damaged.len() / 2;
+        damaged[mid] ^= 0x5a;
+        assert!(
+            inst.deserialize_fmu_state(&damaged).is_err(),
+            "{id}: damaged blob refused"
+        );
+        assert!(
+            inst.do_step(1.0, -0.01, true).is_err(),
+            "{id}: negative step refused"
+        );
+    }
+}
