@@ -57,6 +57,21 @@ pub fn run(out: &Path, trivial: bool) -> Result<(), String> {
     Ok(())
 }
 
+/// Build every shipped FMU and repackage those whose shared object is newer than the .fmu.
+pub fn ensure(out: &Path) -> Result<(), String> {
+    std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+    for spec in fmus::shipped() {
+        build(&spec)?;
+        let fmu = out.join(format!("{}.fmu", spec.description.model_identifier()));
+        let modified = |p: &Path| std::fs::metadata(p).and_then(|m| m.modified()).ok();
+        let so = release_dir().join(&spec.artifact);
+        if modified(&fmu) < modified(&so) || modified(&fmu).is_none() {
+            println!("wrote {}", package(&spec, out)?.display());
+        }
+    }
+    Ok(())
+}
+
 /// Zip one FMU. The archive is written beside its final name and renamed, so an interrupted
 /// run never leaves a truncated .fmu.
 pub fn package(spec: &FmuSpec, out: &Path) -> Result<PathBuf, String> {

@@ -27,10 +27,10 @@ fn spec<M: Model>(cargo_args: &'static [&'static str], example: bool) -> FmuSpec
 
 /// The shipped FMUs.
 pub fn shipped() -> Vec<FmuSpec> {
-    vec![spec::<fmu_plant::PlantFmu>(
-        &["-p", "fmu-plant-binary"],
-        false,
-    )]
+    vec![
+        spec::<fmu_plant::PlantFmu>(&["-p", "fmu-plant-binary"], false),
+        spec::<fmu_controller::ControllerFmu>(&["-p", "fmu-controller-binary"], false),
+    ]
 }
 
 /// The layer's test FMU (not shipped).

@@ -4,3 +4,6 @@
 pub mod describe;
 pub mod dist;
 pub mod fmus;
+pub mod master;
+pub mod paper;
+pub mod plot;

@@ -1,7 +1,8 @@
 //! `fwmav`: builds and packages the FMUs, and runs the project's experiments on them.
 
 use clap::{Parser, Subcommand};
-use fwmav::{describe, dist};
+use fwmav::paper::{self, Algorithm, PlantKind, ReferenceSource};
+use fwmav::{describe, dist, master::Fmu};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -27,6 +28,33 @@ enum Command {
         #[arg(long)]
         trivial: bool,
     },
+    /// Run the paper's closed-loop experiment on the packaged FMUs (building them if needed).
+    Paper {
+        /// Directory for rmse.csv, runs/*.csv and the plots.
+        #[arg(long, default_value = "results/paper")]
+        out: PathBuf,
+        /// Only this paper reference (1 constant, 2 sine, 3 square, 4-6 steps).
+        #[arg(long, value_parser = clap::value_parser!(u8).range(1..=6))]
+        reference: Option<u8>,
+        /// An external reference instead: a CSV file of `t,z` rows (s, m), interpolated linearly.
+        #[arg(long, conflicts_with = "reference")]
+        reference_csv: Option<PathBuf>,
+        /// Only this controller.
+        #[arg(long, value_enum)]
+        controller: Option<Algorithm>,
+        /// Only this plant.
+        #[arg(long, value_enum)]
+        plant: Option<PlantKind>,
+        /// Length of every run, s.
+        #[arg(long, default_value_t = 40.0)]
+        duration: f64,
+        /// Skip the PNG plots.
+        #[arg(long)]
+        no_plots: bool,
+        /// Directory of the packaged FMUs.
+        #[arg(long, default_value = "dist")]
+        dist: PathBuf,
+    },
     /// Write modelDescription/<id>.xml and <id>.h from the variable tables (or --check them).
     Describe {
         #[arg(long, default_value = "modelDescription")]
@@ -42,6 +70,43 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Dist { out, trivial } => dist::run(&out, trivial),
         Command::Describe { out, check } => describe::run(&out, check),
+        Command::Paper {
+            out,
+            reference,
+            reference_csv,
+            controller,
+            plant,
+            duration,
+            no_plots,
+            dist: dist_dir,
+        } => (|| {
+            if !(duration.is_finite() && duration >= paper::STEP) {
+                return Err(format!(
+                    "--duration {duration} must be at least one step ({} s)",
+                    paper::STEP
+                ));
+            }
+            let references = match (reference, reference_csv) {
+                (_, Some(csv)) => vec![ReferenceSource::from_csv(&csv)?],
+                (Some(k), None) => vec![ReferenceSource::Paper(k as usize)],
+                (None, None) => (1..=6).map(ReferenceSource::Paper).collect(),
+            };
+            dist::ensure(&dist_dir)?;
+            let setup = paper::Setup {
+                plant: Fmu::load(&dist_dir.join("FWMAVPlant.fmu"))?,
+                controller: Fmu::load(&dist_dir.join("FWMAVController.fmu"))?,
+                duration,
+            };
+            let opts = paper::Options {
+                out,
+                references,
+                algorithms: controller.map_or(Algorithm::ALL.to_vec(), |a| vec![a]),
+                plants: plant.map_or(PlantKind::ALL.to_vec(), |p| vec![p]),
+                duration,
+                plots: !no_plots,
+            };
+            paper::run(&setup, &opts)
+        })(),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

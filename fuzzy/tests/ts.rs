@@ -1,0 +1,222 @@
+mod common;
+
+use fuzzy::{
+    estimate_consequents, fit_affine, fit_ts, mfs_from_fcm_1d, weighted_affine_ls, Antecedent,
+    FcmOptions, GaussianMf, LsMethod, LsOptions, TsFitOptions, TsModel, WidthMethod, WidthOptions,
+};
+use nalgebra::DMatrix;
+
+#[test]
+fn ts_inference_matches_hand_computation() {
+    // Rule 1: x near 0 -> y = 1 + 2x; rule 2: x near 2 -> y = 3 - x; both sigma 1.
+    let ant = Antecedent::new(vec![vec![0.0], vec![2.0]], vec![vec![1.0], vec![1.0]]).unwrap();
+    let ts = TsModel::new(ant, vec![vec![vec![2.0, 1.0], vec![-1.0, 3.0]]]).unwrap();
+    // x = 1: equal strengths exp(-1/2): y = (3 + 2) / 2.
+    assert!((ts.eval(&[1.0]).unwrap()[0] - 2.5).abs() < 1e-15);
+    // x = 0.5: w1 = exp(-0.125), w2 = exp(-1.125), local outputs 2 and 2.5.
+    let (w1, w2) = ((-0.125f64).exp(), (-1.125f64).exp());
+    let want = (w1 * 2.0 + w2 * 2.5) / (w1 + w2);
+    assert!((ts.eval(&[0.5]).unwrap()[0] - want).abs() < 1e-15);
+
+    // Two inputs, product AND, two outputs.
+    let ant = Antecedent::new(
+        vec![vec![0.0, 0.0], vec![1.0, 2.0]],
+        vec![vec![1.0, 2.0], vec![0.5, 1.0]],
+    )
+    .unwrap();
+    let cons = vec![
+        vec![vec![1.0, 0.0, 0.0], vec![0.0, 1.0, 1.0]],
+        vec![vec![0.0, 0.0, 5.0], vec![0.0, 0.0, -5.0]],
+    ];
+    let ts = TsModel::new(ant, cons).unwrap();
+    let x = [0.5, 1.0];
+    let w1 = (-0.5 * (0.5f64 / 1.0).powi(2)).exp() * (-0.5 * (1.0f64 / 2.0).powi(2)).exp();
+    let w2 = (-0.5 * (0.5f64 / 0.5).powi(2)).exp() * (-0.5 * (1.0f64 / 1.0).powi(2)).exp();
+    let (b1, b2) = (w1 / (w1 + w2), w2 / (w1 + w2));
+    let y = ts.eval(&x).unwrap();
+    assert!((y[0] - (b1 * 0.5 + b2 * (1.0 + 1.0))).abs() < 1e-15);
+    assert!((y[1] - (b1 * 5.0 - b2 * 5.0)).abs() < 1e-15);
+    let mut raw = [0.0; 2];
+    ts.antecedent.strengths(&x, &mut raw);
+    assert!((raw[0] - w1).abs() < 1e-15 && (raw[1] - w2).abs() < 1e-15);
+    // Far from every rule the normalised strengths stay defined (nearest rule wins).
+    let far = ts.eval(&[1e3, 1e3]).unwrap();
+    assert!(far.iter().all(|v| v.is_finite()));
+    assert!(ts.eval(&[1.0]).is_err());
+}
+
+/// y = 2x + 1 on [-3, -1], y = -x + 4 on [1, 3].
+fn piecewise() -> (DMatrix<f64>, DMatrix<f64>) {
+    let xs: Vec<f64> = (0..200)
+        .map(|k| {
+            let t = k as f64 / 99.0;
+            if k < 100 {
+                -3.0 + 2.0 * t
+            } else {
+                1.0 + 2.0 * (t - 100.0 / 99.0)
+            }
+        })
+        .collect();
+    let ys: Vec<f64> = xs
+        .iter()
+        .map(|&x| if x < 0.0 { 2.0 * x + 1.0 } else { -x + 4.0 })
+        .collect();
+    (
+        DMatrix::from_column_slice(200, 1, &xs),
+        DMatrix::from_column_slice(200, 1, &ys),
+    )
+}
+
+#[test]
+fn local_weighted_ls_recovers_local_linear_models() {
+    let (x, y) = piecewise();
+    let ant = Antecedent::new(vec![vec![-2.0], vec![2.0]], vec![vec![0.4], vec![0.4]]).unwrap();
+    let ts = estimate_consequents(&ant, &x, &y, &LsOptions::default()).unwrap();
+    let (a, b) = (ts.consequent(0, 0), ts.consequent(0, 1));
+    assert!(
+        (a[0] - 2.0).abs() < 1e-6 && (a[1] - 1.0).abs() < 1e-6,
+        "{a:?}"
+    );
+    assert!(
+        (b[0] + 1.0).abs() < 1e-6 && (b[1] - 4.0).abs() < 1e-6,
+        "{b:?}"
+    );
+
+    // Crisp weights: exact.
+    let w: Vec<f64> = (0..200).map(|k| if k < 100 { 1.0 } else { 0.0 }).collect();
+    let th = weighted_affine_ls(&x, &w, &y, 0.0).unwrap();
+    assert!((th[(0, 0)] - 2.0).abs() < 1e-12 && (th[(1, 0)] - 1.0).abs() < 1e-12);
+}
+
+#[test]
+fn global_ls_reproduces_a_ts_model_exactly() {
+    let ant = Antecedent::new(
+        vec![vec![-1.0, 0.0], vec![1.0, 0.5], vec![0.0, -1.0]],
+        vec![vec![0.8, 1.0], vec![0.6, 0.9], vec![1.0, 0.7]],
+    )
+    .unwrap();
+    let truth = TsModel::new(
+        ant.clone(),
+        vec![vec![
+            vec![1.0, -2.0, 0.5],
+            vec![-0.5, 0.3, 2.0],
+            vec![0.0, 1.5, -1.0],
+        ]],
+    )
+    .unwrap();
+    let mut rng = fuzzy::SplitMix64::new(3);
+    let x = DMatrix::from_fn(400, 2, |_, _| 4.0 * rng.open01() - 2.0);
+    let y = truth.predict(&x).unwrap();
+    let opts = LsOptions {
+        method: LsMethod::Global,
+        ridge: 0.0,
+    };
+    let fit = estimate_consequents(&ant, &x, &y, &opts).unwrap();
+    for i in 0..3 {
+        for (a, b) in fit.consequent(0, i).iter().zip(truth.consequent(0, i)) {
+            assert!((a - b).abs() < 1e-9, "rule {i}: {a} vs {b}");
+        }
+    }
+    // Ridge shrinks the slopes.
+    let ridged = estimate_consequents(
+        &ant,
+        &x,
+        &y,
+        &LsOptions {
+            method: LsMethod::Global,
+            ridge: 1e3,
+        },
+    )
+    .unwrap();
+    let norm = |m: &TsModel| -> f64 {
+        (0..3)
+            .map(|i| m.consequent(0, i)[..2].iter().map(|v| v * v).sum::<f64>())
+            .sum()
+    };
+    assert!(norm(&ridged) < norm(&fit));
+}
+
+#[test]
+fn affine_fit_is_exact_on_linear_data() {
+    let mut rng = fuzzy::SplitMix64::new(4);
+    let x = DMatrix::from_fn(50, 3, |_, _| rng.open01());
+    let y = DMatrix::from_fn(50, 2, |k, o| {
+        let l = 1.0 * x[(k, 0)] - 2.0 * x[(k, 1)] + 0.5 * x[(k, 2)];
+        if o == 0 {
+            l + 3.0
+        } else {
+            -l
+        }
+    });
+    let m = fit_affine(&x, &y, 0.0).unwrap();
+    let c0 = m.coefficients(0);
+    assert!((c0[0] - 1.0).abs() < 1e-10 && (c0[1] + 2.0).abs() < 1e-10);
+    assert!((c0[3] - 3.0).abs() < 1e-10);
+    assert!((m.predict(&x).unwrap() - &y).abs().max() < 1e-10);
+}
+
+#[test]
+fn fcm_ts_fits_a_smooth_map_and_widths_follow_the_method() {
+    let n = 600;
+    let x = DMatrix::from_fn(n, 1, |k, _| -3.0 + 6.0 * k as f64 / (n - 1) as f64);
+    let y = DMatrix::from_fn(n, 1, |k, _| x[(k, 0)].tanh());
+    for method in [WidthMethod::Genfis3, WidthMethod::FuzzyStd] {
+        let mut o = TsFitOptions::new(3);
+        o.width = WidthOptions {
+            method,
+            floor: 1e-3,
+        };
+        o.fcm.restarts = 3;
+        let fit = fit_ts(&x, &y, &o).unwrap();
+        let p = fit.model.predict(&x).unwrap();
+        let rmse = ((p - &y).norm_squared() / n as f64).sqrt();
+        let sig: Vec<f64> = (0..3).map(|i| fit.model.antecedent.sigma(i, 0)).collect();
+        let cen: Vec<f64> = (0..3).map(|i| fit.model.antecedent.centre(i, 0)).collect();
+        o.ls.method = LsMethod::Global;
+        let g = fit_ts(&x, &y, &o).unwrap();
+        let pg = g.model.predict(&x).unwrap();
+        let rg = ((pg - &y).norm_squared() / n as f64).sqrt();
+        // Local LS keeps each rule a local linearisation at the price of fit; global LS is
+        // the best fit of the same antecedents.
+        assert!(rmse < 0.15, "{method:?}: local rmse {rmse}");
+        assert!(rg < 0.03 && rg < rmse, "{method:?}: global rmse {rg}");
+        assert!(cen.iter().any(|c| c.abs() < 0.3), "{cen:?}");
+        assert!(
+            sig.iter().all(|&s| s > 0.1 && s < 3.0),
+            "{method:?}: {sig:?}"
+        );
+    }
+}
+
+#[test]
+fn grid_and_one_dimensional_mfs() {
+    let mfs = |cs: &[f64]| -> Vec<GaussianMf> {
+        cs.iter()
+            .map(|&c| GaussianMf {
+                centre: c,
+                sigma: 0.5,
+            })
+            .collect()
+    };
+    let g = Antecedent::grid(&[mfs(&[-1.0, 0.0, 1.0]), mfs(&[-2.0, 2.0])]).unwrap();
+    assert_eq!(g.n_rules(), 6);
+    assert_eq!(g.centre(0, 0), -1.0);
+    assert_eq!(g.centre(1, 1), 2.0);
+    assert_eq!(g.centre(5, 0), 1.0);
+
+    // 1-D FCM on three well separated groups gives sorted MFs on them.
+    let mut v: Vec<f64> = Vec::new();
+    let mut rng = fuzzy::SplitMix64::new(5);
+    for c in [-1.0, 0.2, 1.5] {
+        for _ in 0..100 {
+            v.push(c + 0.05 * common::normal(&mut rng));
+        }
+    }
+    let (mfs, res) = mfs_from_fcm_1d(&v, &FcmOptions::new(3), &WidthOptions::default()).unwrap();
+    assert_eq!(res.collapse.status, fuzzy::Collapse::None);
+    for (mf, c) in mfs.iter().zip([-1.0, 0.2, 1.5]) {
+        assert!((mf.centre - c).abs() < 0.05, "{mfs:?}");
+        assert!(mf.sigma > 0.0);
+    }
+    assert!(Antecedent::new(vec![vec![0.0]], vec![vec![0.0]]).is_err());
+}

@@ -1,0 +1,155 @@
+//! Placement of the membership functions by FCM clustering of (e, de/dt) data.
+//!
+//! Where the data comes from: it is produced deterministically at construction, not
+//! recorded. It is the error trajectory the altitude loop is meant to follow, the critically
+//! damped response e(t) = e0 (1 + lambda t) exp(-lambda t), de/dt = -e0 lambda^2 t
+//! exp(-lambda t), from the initial errors in [`DATA_INITIAL_ERRORS`] (both signs), sampled
+//! over 6 / lambda seconds and scaled and clipped exactly like the controller's inputs. So
+//! the sets sit where the closed loop spends its time (dense near the origin, sparse at
+//! large errors), which is what the paper's FCM over the controller's own (e, de/dt) data
+//! achieves, without needing a recorded run or a plant at construction.
+//!
+//! FCM (the workspace's `fuzzy` crate, m = `fcm_exponent`, fixed seed and restarts) finds
+//! five clusters in the 2-D scaled space; each cluster gives one set per input, as MATLAB's
+//! genfis3 does: the centre is the cluster centre's coordinate, and sigma is the
+//! membership-weighted spread sqrt(sum u^m (x - v)^2 / sum u^m) (the fuzzy covariance
+//! projected on the axis, better conditioned than genfis3's inversion of the Gaussian).
+//! Sigmas are multiplied by `width_scale` (FCM measures how tight the clusters are; a
+//! smooth control surface wants more overlap). The five sets of each input are then sorted, kept at least [`MIN_SEPARATION`] apart and
+//! their widths clamped to the configured range; the 25 rules are the full grid.
+
+use nalgebra::DMatrix;
+
+use crate::rule_base::SETS;
+
+/// Initial altitude errors (m) of the synthetic trajectories; each is used with both signs.
+pub const DATA_INITIAL_ERRORS: [f64; 6] = [0.25, 0.5, 1.0, 2.0, 4.0, 8.0];
+/// Samples per trajectory.
+pub const DATA_SAMPLES_PER_TRAJECTORY: usize = 120;
+/// Smallest gap between neighbouring centres of one input, scaled units.
+pub const MIN_SEPARATION: f64 = 0.05;
+
+/// Inputs of the placement (a subset of the fuzzy configuration).
+#[derive(Clone, Copy, Debug)]
+pub struct PartitionSpec {
+    pub error_scale: f64,
+    pub rate_scale: f64,
+    pub lambda: f64,
+    pub fcm_exponent: f64,
+    pub fcm_seed: u64,
+    pub width_scale: f64,
+    pub width_min: f64,
+    pub width_max: f64,
+}
+
+/// Result of the placement: centres and widths per input, and how they were obtained.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Partition {
+    pub centres: [[f64; SETS]; 2],
+    pub widths: [[f64; SETS]; 2],
+    /// False when FCM failed or collapsed and the uniform grid was used instead.
+    pub from_fcm: bool,
+}
+
+/// The scaled (x_e, x_r) samples FCM clusters.
+pub fn synthetic_data(spec: &PartitionSpec) -> Vec<[f64; 2]> {
+    let n = DATA_SAMPLES_PER_TRAJECTORY;
+    let horizon = 6.0 / spec.lambda;
+    let mut out = Vec::with_capacity(2 * DATA_INITIAL_ERRORS.len() * n);
+    for &e0 in &DATA_INITIAL_ERRORS {
+        for sign in [1.0, -1.0] {
+            for k in 0..n {
+                let t = horizon * k as f64 / n as f64;
+                let decay = (-spec.lambda * t).exp();
+                let e = sign * e0 * (1.0 + spec.lambda * t) * decay;
+                let de = -sign * e0 * spec.lambda * spec.lambda * t * decay;
+                out.push([
+                    (spec.error_scale * e).clamp(-1.0, 1.0),
+                    (spec.rate_scale * de).clamp(-1.0, 1.0),
+                ]);
+            }
+        }
+    }
+    out
+}
+
+/// Five evenly spread sets per input: the fallback when FCM gives no usable partition.
+pub fn uniform_partition(spec: &PartitionSpec) -> Partition {
+    let c = [-1.0, -0.5, 0.0, 0.5, 1.0];
+    let w = 0.25f64.clamp(spec.width_min, spec.width_max);
+    Partition {
+        centres: [c, c],
+        widths: [[w; SETS]; 2],
+        from_fcm: false,
+    }
+}
+
+pub fn place(spec: &PartitionSpec) -> Partition {
+    let data = synthetic_data(spec);
+    let n = data.len();
+    let mat = DMatrix::from_fn(n, 2, |r, c| data[r][c]);
+    let mut opts = fuzzy::FcmOptions::new(SETS);
+    opts.m = spec.fcm_exponent;
+    opts.seed = spec.fcm_seed;
+    opts.restarts = 3;
+    opts.tol = 1e-7;
+    opts.max_iter = 500;
+    let res = match fuzzy::fcm(&mat, &opts) {
+        Ok(r) if r.collapse.status == fuzzy::Collapse::None => r,
+        _ => return uniform_partition(spec),
+    };
+    let mut centres = [[0.0; SETS]; 2];
+    let mut widths = [[0.0; SETS]; 2];
+    for k in 0..2 {
+        let mut sets = [(0.0, 0.0); SETS];
+        for (i, set) in sets.iter_mut().enumerate() {
+            let v = res.centres[(i, k)];
+            let (mut num, mut den) = (0.0, 0.0);
+            for (r, sample) in data.iter().enumerate() {
+                let um = res.memberships[(r, i)].powf(spec.fcm_exponent);
+                num += um * (sample[k] - v).powi(2);
+                den += um;
+            }
+            let sigma = if den > 0.0 { (num / den).sqrt() } else { 0.0 };
+            *set = (
+                v,
+                (spec.width_scale * sigma).clamp(spec.width_min, spec.width_max),
+            );
+        }
+        sets.sort_by(|a, b| a.0.total_cmp(&b.0));
+        spread(&mut sets);
+        for (i, (c, s)) in sets.into_iter().enumerate() {
+            centres[k][i] = c;
+            widths[k][i] = s;
+        }
+    }
+    Partition {
+        centres,
+        widths,
+        from_fcm: true,
+    }
+}
+
+/// Pushes sorted centres apart to at least MIN_SEPARATION, symmetrically about the middle
+/// of each crowded pair, and keeps them inside [-1, 1]: two sets projected onto the same
+/// coordinate would make their rules indistinguishable on that input.
+fn spread(sets: &mut [(f64, f64); SETS]) {
+    for _ in 0..SETS * 4 {
+        let mut moved = false;
+        for i in 0..SETS - 1 {
+            let gap = sets[i + 1].0 - sets[i].0;
+            if gap < MIN_SEPARATION - 1e-12 {
+                let mid = 0.5 * (sets[i].0 + sets[i + 1].0);
+                sets[i].0 = mid - 0.5 * MIN_SEPARATION;
+                sets[i + 1].0 = mid + 0.5 * MIN_SEPARATION;
+                moved = true;
+            }
+        }
+        for s in sets.iter_mut() {
+            s.0 = s.0.clamp(-1.0, 1.0);
+        }
+        if !moved {
+            break;
+        }
+    }
+}

@@ -1,0 +1,399 @@
+//! Hyper-parameter tuning by closed-loop simulation.
+//!
+//! Procedure (the same for every algorithm, with the same budget): a seeded random search
+//! over a box (log-uniform for the positive gains) for the first third of the budget, the
+//! starting configuration being the first sample, then a compass search (each coordinate
+//! +/- step, step halved after a sweep without improvement) from the best point for the
+//! rest. Every evaluation flies the whole training set from rest. Cost = the mean over the
+//! training cases of each case's RMSE, with a penalty only for candidates whose actuator
+//! activity exceeds [`SLEW_LIMIT_DEG_PER_S`]; a non-finite run costs infinity.
+//!
+//! The training set must not contain the paper's six test references; [`training_set`]
+//! builds the one used for the shipped defaults: steps of other sizes and directions, a
+//! ramp, a chirp, and a step flown with an unmodelled payload, all with seeded sensor noise
+//! ([`TRAINING_NOISE`]).
+
+use serde::{Deserialize, Serialize};
+
+use crate::controller::{Algorithm, AltitudeController, ControllerConfig};
+use crate::reference::Reference;
+use crate::rng::SplitMix64;
+use crate::sim::{run, ControlledPlant, RunStats, SensorNoise};
+
+/// One training run: a plant in its initial state, a reference and a duration.
+#[derive(Clone, Debug)]
+pub struct TrainingCase<P> {
+    pub name: String,
+    pub plant: P,
+    pub reference: Reference,
+    pub duration: f64,
+    pub noise: Option<SensorNoise>,
+}
+
+/// A tuned parameter: where it lives in the configuration and its search interval.
+#[derive(Clone, Copy, Debug)]
+pub struct TunedParam {
+    pub name: &'static str,
+    pub get: fn(&ControllerConfig) -> f64,
+    pub set: fn(&mut ControllerConfig, f64),
+    pub lo: f64,
+    pub hi: f64,
+    /// Search in log space (lo > 0).
+    pub log: bool,
+}
+
+impl TunedParam {
+    fn unit_of(&self, v: f64) -> f64 {
+        let u = if self.log {
+            (v.ln() - self.lo.ln()) / (self.hi.ln() - self.lo.ln())
+        } else {
+            (v - self.lo) / (self.hi - self.lo)
+        };
+        u.clamp(0.0, 1.0)
+    }
+
+    fn value_at(&self, u: f64) -> f64 {
+        let u = u.clamp(0.0, 1.0);
+        if self.log {
+            (self.lo.ln() + u * (self.hi.ln() - self.lo.ln())).exp()
+        } else {
+            self.lo + u * (self.hi - self.lo)
+        }
+    }
+}
+
+macro_rules! param {
+    ($name:literal, $($field:ident).+, $lo:expr, $hi:expr, $log:expr) => {
+        TunedParam {
+            name: $name,
+            get: |c| c.$($field).+,
+            set: |c, v| c.$($field).+ = v,
+            lo: $lo,
+            hi: $hi,
+            log: $log,
+        }
+    };
+}
+
+/// PID gains and derivative filter (5 parameters).
+pub fn pid_space() -> Vec<TunedParam> {
+    vec![
+        param!("pid.kp", pid.kp, 1.0, 300.0, true),
+        param!("pid.ki", pid.ki, 0.1, 300.0, true),
+        param!("pid.kd", pid.kd, 1.0, 150.0, true),
+        param!(
+            "pid.integral_limit_deg",
+            pid.integral_limit_deg,
+            2.0,
+            60.0,
+            true
+        ),
+        param!(
+            "pid.derivative_time_constant",
+            pid.derivative_time_constant,
+            0.01,
+            0.3,
+            true
+        ),
+    ]
+}
+
+/// Fuzzy scaling gains, derivative filter, set overlap, lambda and learning rates
+/// (10 parameters). The fixed fuzzy controller is the same controller with the learning
+/// off; tuning it alone would search the first five.
+pub fn fuzzy_space() -> Vec<TunedParam> {
+    vec![
+        param!("fuzzy.error_scale", fuzzy.error_scale, 0.02, 5.0, true),
+        param!("fuzzy.rate_scale", fuzzy.rate_scale, 0.01, 3.0, true),
+        param!("fuzzy.output_scale", fuzzy.output_scale, 5.0, 90.0, true),
+        param!(
+            "fuzzy.derivative_time_constant",
+            fuzzy.derivative_time_constant,
+            0.01,
+            0.3,
+            true
+        ),
+        param!("fuzzy.width_scale", fuzzy.width_scale, 0.5, 4.0, true),
+        param!("fuzzy.lambda", fuzzy.lambda, 0.2, 5.0, true),
+        param!(
+            "fuzzy.rate_consequent",
+            fuzzy.rate_consequent,
+            0.5,
+            200.0,
+            true
+        ),
+        param!("fuzzy.rate_centre", fuzzy.rate_centre, 0.005, 2.0, true),
+        param!("fuzzy.rate_width", fuzzy.rate_width, 0.005, 2.0, true),
+        param!("fuzzy.leakage", fuzzy.leakage, 1e-4, 0.5, true),
+    ]
+}
+
+/// The search space for an algorithm.
+pub fn space_for(algorithm: Algorithm) -> Vec<TunedParam> {
+    match algorithm {
+        Algorithm::Pid => pid_space(),
+        Algorithm::AdaptiveFuzzy | Algorithm::FixedFuzzy => {
+            let mut s = fuzzy_space();
+            if algorithm == Algorithm::FixedFuzzy {
+                s.truncate(5);
+            }
+            s
+        }
+    }
+}
+
+/// The training references (none of them one of the paper's six), each with its duration;
+/// `payload` marks the case flown with an unmodelled extra mass.
+pub fn training_references() -> Vec<(&'static str, Reference, f64, bool)> {
+    vec![
+        (
+            "step 0->3 m at 1 s",
+            Reference::Step {
+                time: 1.0,
+                before: 0.0,
+                after: 3.0,
+            },
+            20.0,
+            false,
+        ),
+        (
+            "step 2->-2 m at 10 s",
+            Reference::Step {
+                time: 10.0,
+                before: 2.0,
+                after: -2.0,
+            },
+            25.0,
+            false,
+        ),
+        (
+            "ramp 0->6 m over 2-10 s",
+            Reference::Ramp {
+                t0: 2.0,
+                t1: 10.0,
+                start: 0.0,
+                end: 6.0,
+            },
+            20.0,
+            false,
+        ),
+        (
+            "chirp 0.5 m, 0.05->0.5 Hz, 1 m offset",
+            Reference::Chirp {
+                amplitude: 0.5,
+                f0: 0.05,
+                f1: 0.5,
+                duration: 30.0,
+                offset: 1.0,
+            },
+            30.0,
+            false,
+        ),
+        (
+            "step 0->7 m at 0 s",
+            Reference::Step {
+                time: 0.0,
+                before: 0.0,
+                after: 7.0,
+            },
+            20.0,
+            false,
+        ),
+        (
+            "step 0->2 m at 1 s, with payload",
+            Reference::Step {
+                time: 1.0,
+                before: 0.0,
+                after: 2.0,
+            },
+            30.0,
+            true,
+        ),
+    ]
+}
+
+/// Sensor noise of the training runs: without it the search rewards ever higher derivative
+/// gains that a real altimeter would turn into actuator chatter.
+pub const TRAINING_NOISE: SensorNoise = SensorNoise {
+    seed: 0,
+    altitude: 0.01,
+    angle: 0.002,
+    rate: 0.01,
+};
+const TRAINING_NOISE_SEED: u64 = 0x5EED;
+
+/// Builds training cases from [`training_references`]; `make_plant(payload)` returns the
+/// plant at rest, with the unmodelled payload when the flag is set.
+pub fn training_set<P, F>(mut make_plant: F) -> Vec<TrainingCase<P>>
+where
+    F: FnMut(bool) -> P,
+{
+    training_references()
+        .into_iter()
+        .enumerate()
+        .map(|(i, (name, reference, duration, payload))| TrainingCase {
+            name: name.to_string(),
+            plant: make_plant(payload),
+            reference,
+            duration,
+            noise: Some(SensorNoise {
+                seed: TRAINING_NOISE_SEED + i as u64,
+                ..TRAINING_NOISE
+            }),
+        })
+        .collect()
+}
+
+/// Actuator-activity bound of the search, deg/s of mean |d collective / dt| over the
+/// training set. RMSE alone rewards ever higher gains that turn sensor noise into
+/// full-range chatter of the wings; candidates above this bound are penalised.
+pub const SLEW_LIMIT_DEG_PER_S: f64 = 150.0;
+
+/// The tuning cost of one configuration: the mean over the cases of each case's RMSE
+/// (m), plus (mean slew / [`SLEW_LIMIT_DEG_PER_S`] - 1) when that is positive (zero for every
+/// admissible candidate), infinity if a run fails.
+pub fn cost<P: ControlledPlant + Clone>(
+    config: &ControllerConfig,
+    cases: &[TrainingCase<P>],
+    dt: f64,
+) -> f64 {
+    match case_stats(config, cases, dt) {
+        Some(v) if !v.is_empty() => {
+            let n = v.len() as f64;
+            let rmse = v.iter().map(|s| s.rmse).sum::<f64>() / n;
+            let slew = v.iter().map(|s| s.mean_abs_slew).sum::<f64>() / n;
+            rmse + (slew / SLEW_LIMIT_DEG_PER_S - 1.0).max(0.0)
+        }
+        _ => f64::INFINITY,
+    }
+}
+
+/// RMSE of each case, or None if the config is invalid or a run is not finite.
+pub fn case_costs<P: ControlledPlant + Clone>(
+    config: &ControllerConfig,
+    cases: &[TrainingCase<P>],
+    dt: f64,
+) -> Option<Vec<f64>> {
+    case_stats(config, cases, dt).map(|v| v.iter().map(|s| s.rmse).collect())
+}
+
+/// Statistics of each case's run, or None if the config is invalid or a run is not finite.
+pub fn case_stats<P: ControlledPlant + Clone>(
+    config: &ControllerConfig,
+    cases: &[TrainingCase<P>],
+    dt: f64,
+) -> Option<Vec<RunStats>> {
+    // The fuzzy sets are placed once per configuration; each case starts from a copy.
+    let proto = AltitudeController::new(config.clone()).ok()?;
+    let mut out = Vec::with_capacity(cases.len());
+    for case in cases {
+        let mut c = proto.clone();
+        let mut plant = case.plant.clone();
+        let s = run(
+            &mut c,
+            &mut plant,
+            &case.reference,
+            case.duration,
+            dt,
+            case.noise,
+            |_, _, _, _| {},
+        );
+        if !s.finite || !s.rmse.is_finite() {
+            return None;
+        }
+        out.push(s);
+    }
+    Some(out)
+}
+
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct TuneResult {
+    pub config: ControllerConfig,
+    pub cost: f64,
+    pub initial_cost: f64,
+    pub evaluations: usize,
+    /// (evaluation index, best cost so far) each time the best improved.
+    pub history: Vec<(usize, f64)>,
+    /// (name, tuned value).
+    pub values: Vec<(String, f64)>,
+}
+
+/// Tunes the parameters of `space` in `base` (its `algorithm` selects the controller) with
+/// exactly `budget` closed-loop evaluations of the training set.
+pub fn tune<P: ControlledPlant + Clone>(
+    base: &ControllerConfig,
+    space: &[TunedParam],
+    cases: &[TrainingCase<P>],
+    budget: usize,
+    seed: u64,
+    dt: f64,
+) -> TuneResult {
+    let mut rng = SplitMix64::new(seed);
+    let make = |x: &[f64]| {
+        let mut c = base.clone();
+        for (p, &u) in space.iter().zip(x) {
+            (p.set)(&mut c, p.value_at(u));
+        }
+        c
+    };
+    let mut evals = 0usize;
+    let mut history = Vec::new();
+    let mut best_x: Vec<f64> = space.iter().map(|p| p.unit_of((p.get)(base))).collect();
+    let initial_cost = cost(base, cases, dt);
+    evals += 1;
+    let mut best = initial_cost;
+    history.push((0, best));
+    let mut consider = |x: Vec<f64>, evals: &mut usize, best: &mut f64, best_x: &mut Vec<f64>| {
+        let c = cost(&make(&x), cases, dt);
+        *evals += 1;
+        if c < *best {
+            *best = c;
+            *best_x = x;
+            history.push((*evals - 1, c));
+            true
+        } else {
+            false
+        }
+    };
+    let random_budget = budget / 3;
+    while evals < random_budget.max(1) && evals < budget {
+        let x: Vec<f64> = space.iter().map(|_| rng.uniform()).collect();
+        consider(x, &mut evals, &mut best, &mut best_x);
+    }
+    let mut step = 0.125;
+    'outer: while evals < budget && step > 1e-4 {
+        let mut improved = false;
+        for i in 0..space.len() {
+            for dir in [1.0, -1.0] {
+                if evals >= budget {
+                    break 'outer;
+                }
+                let mut x = best_x.clone();
+                x[i] = (x[i] + dir * step).clamp(0.0, 1.0);
+                if x[i] == best_x[i] {
+                    continue;
+                }
+                if consider(x, &mut evals, &mut best, &mut best_x) {
+                    improved = true;
+                    break;
+                }
+            }
+        }
+        if !improved {
+            step *= 0.5;
+        }
+    }
+    let config = make(&best_x);
+    let values = space
+        .iter()
+        .map(|p| (p.name.to_string(), (p.get)(&config)))
+        .collect();
+    TuneResult {
+        config,
+        cost: best,
+        initial_cost,
+        evaluations: evals,
+        history,
+        values,
+    }
+}

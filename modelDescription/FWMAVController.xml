@@ -1,0 +1,209 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="FWMAVController" guid="{c3410cae-0cfd-5c75-8f40-b960b71b808f}" description="Altitude controller of the four-wing flapping MAV: FCM-based adaptive fuzzy, PID or fixed fuzzy, with attitude hold and mixer" author="fwmav" version="0.1.0" generationTool="fwmav fmi2-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="FWMAVController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
+  <UnitDefinitions>
+    <Unit name="1/s">
+      <BaseUnit s="-1"/>
+    </Unit>
+    <Unit name="Hz">
+      <BaseUnit s="-1"/>
+    </Unit>
+    <Unit name="deg">
+      <BaseUnit rad="1" factor="0.017453292519943295"/>
+    </Unit>
+    <Unit name="m">
+      <BaseUnit m="1"/>
+    </Unit>
+    <Unit name="m/s">
+      <BaseUnit m="1" s="-1"/>
+    </Unit>
+    <Unit name="rad">
+      <BaseUnit rad="1"/>
+    </Unit>
+    <Unit name="rad/s">
+      <BaseUnit s="-1" rad="1"/>
+    </Unit>
+    <Unit name="s">
+      <BaseUnit s="1"/>
+    </Unit>
+  </UnitDefinitions>
+  <LogCategories>
+    <Category name="logEvents" description="Model events: clamped inputs, mode changes, learned-parameter reports"/>
+    <Category name="logStatusWarning" description="Calls that returned fmi2Warning"/>
+    <Category name="logStatusDiscard" description="Calls that returned fmi2Discard"/>
+    <Category name="logStatusError" description="Calls that returned fmi2Error"/>
+    <Category name="logStatusFatal" description="Calls that returned fmi2Fatal"/>
+    <Category name="logCalls" description="Every FMI function call with its arguments"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0" stopTime="40.0" stepSize="0.01"/>
+  <ModelVariables>
+    <!-- Index 1 -->
+    <ScalarVariable name="altitude_ref" valueReference="1" description="Altitude reference, used when reference = 0" causality="input" variability="continuous">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- Index 2 -->
+    <ScalarVariable name="altitude" valueReference="2" description="Measured altitude, positive up (connect the plant&apos;s altitude)" causality="input" variability="continuous">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- Index 3 -->
+    <ScalarVariable name="roll" valueReference="3" description="Measured roll, positive = right wing down" causality="input" variability="continuous">
+      <Real unit="rad" start="0.0"/>
+    </ScalarVariable>
+    <!-- Index 4 -->
+    <ScalarVariable name="pitch" valueReference="4" description="Measured pitch, positive = nose up" causality="input" variability="continuous">
+      <Real unit="rad" start="0.0"/>
+    </ScalarVariable>
+    <!-- Index 5 -->
+    <ScalarVariable name="w_bx" valueReference="5" description="Measured body rate about x (roll), FRD body frame" causality="input" variability="continuous">
+      <Real unit="rad/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- Index 6 -->
+    <ScalarVariable name="w_by" valueReference="6" description="Measured body rate about y (pitch), FRD body frame" causality="input" variability="continuous">
+      <Real unit="rad/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- Index 7 -->
+    <ScalarVariable name="w_bz" valueReference="7" description="Measured body rate about z (yaw), FRD body frame" causality="input" variability="continuous">
+      <Real unit="rad/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- Index 8 -->
+    <ScalarVariable name="amp_1" valueReference="100" description="Flapping amplitude command of wing 1 (front-left)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="deg"/>
+    </ScalarVariable>
+    <!-- Index 9 -->
+    <ScalarVariable name="amp_2" valueReference="101" description="Flapping amplitude command of wing 2 (rear-left)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="deg"/>
+    </ScalarVariable>
+    <!-- Index 10 -->
+    <ScalarVariable name="amp_3" valueReference="102" description="Flapping amplitude command of wing 3 (front-right)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="deg"/>
+    </ScalarVariable>
+    <!-- Index 11 -->
+    <ScalarVariable name="amp_4" valueReference="103" description="Flapping amplitude command of wing 4 (rear-right)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="deg"/>
+    </ScalarVariable>
+    <!-- Index 12 -->
+    <ScalarVariable name="error" valueReference="104" description="e = z_ref - z" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- Index 13 -->
+    <ScalarVariable name="error_rate" valueReference="105" description="Filtered de/dt" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <!-- Index 14 -->
+    <ScalarVariable name="reference_value" valueReference="106" description="The altitude reference in use" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- Index 15 -->
+    <ScalarVariable name="algorithm" valueReference="200" description="0 = FCM-based adaptive fuzzy, 1 = PID, 2 = fixed fuzzy (adaptation off)" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="0" max="2" start="0"/>
+    </ScalarVariable>
+    <!-- Index 16 -->
+    <ScalarVariable name="reference" valueReference="201" description="0 = the altitude_ref input; 1 constant; 2 sine; 3 square; 4 10u(t-T); 5 5u(t)+5u(t-T); 6 -5u(t)+10u(t-T)" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="0" max="6" start="0"/>
+    </ScalarVariable>
+    <!-- Index 17 -->
+    <ScalarVariable name="ref_level" valueReference="300" description="Level of reference 1 (constant)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="10.0"/>
+    </ScalarVariable>
+    <!-- Index 18 -->
+    <ScalarVariable name="ref_amplitude" valueReference="301" description="Amplitude of references 2 (sine) and 3 (square)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="1.0"/>
+    </ScalarVariable>
+    <!-- Index 19 -->
+    <ScalarVariable name="ref_sine_frequency" valueReference="302" description="Frequency of reference 2 (sine)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Hz" start="1.0"/>
+    </ScalarVariable>
+    <!-- Index 20 -->
+    <ScalarVariable name="ref_square_frequency" valueReference="303" description="Frequency of reference 3 (square)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Hz" start="0.1"/>
+    </ScalarVariable>
+    <!-- Index 21 -->
+    <ScalarVariable name="ref_offset" valueReference="304" description="Offset of references 2 (sine) and 3 (square)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- Index 22 -->
+    <ScalarVariable name="ref_step_time" valueReference="305" description="Step time T of references 4-6" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" start="20.0"/>
+    </ScalarVariable>
+    <!-- Index 23 -->
+    <ScalarVariable name="hover_amplitude" valueReference="400" description="Hover-trim feedforward: the collective amplitude that holds the default vehicle at rest" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="deg" start="59.93729853309441"/>
+    </ScalarVariable>
+    <!-- Index 24 -->
+    <ScalarVariable name="amplitude_limit" valueReference="401" description="Actuator range [-limit, limit] of every output amplitude (at most 90)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="deg" start="90.0"/>
+    </ScalarVariable>
+    <!-- Index 25 -->
+    <ScalarVariable name="pid_kp" valueReference="402" description="PID proportional gain, deg per m of error" causality="parameter" variability="fixed" initial="exact">
+      <Real start="50.32485813524813"/>
+    </ScalarVariable>
+    <!-- Index 26 -->
+    <ScalarVariable name="pid_ki" valueReference="403" description="PID integral gain, deg per m.s of error" causality="parameter" variability="fixed" initial="exact">
+      <Real start="174.55232466037228"/>
+    </ScalarVariable>
+    <!-- Index 27 -->
+    <ScalarVariable name="pid_kd" valueReference="404" description="PID derivative gain, deg per m/s of error rate" causality="parameter" variability="fixed" initial="exact">
+      <Real start="12.83288889526798"/>
+    </ScalarVariable>
+    <!-- Index 28 -->
+    <ScalarVariable name="pid_derivative_time_constant" valueReference="405" description="PID error-rate filter time constant" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" start="0.15754482774983053"/>
+    </ScalarVariable>
+    <!-- Index 29 -->
+    <ScalarVariable name="fuzzy_error_scale" valueReference="406" description="Fuzzy input scaling of e, 1/m" causality="parameter" variability="fixed" initial="exact">
+      <Real start="2.6833350460908667"/>
+    </ScalarVariable>
+    <!-- Index 30 -->
+    <ScalarVariable name="fuzzy_rate_scale" valueReference="407" description="Fuzzy input scaling of de/dt, s/m" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.020400469235504905"/>
+    </ScalarVariable>
+    <!-- Index 31 -->
+    <ScalarVariable name="fuzzy_output_scale" valueReference="408" description="Largest initial fuzzy consequent" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="deg" start="59.04028375040472"/>
+    </ScalarVariable>
+    <!-- Index 32 -->
+    <ScalarVariable name="fuzzy_derivative_time_constant" valueReference="409" description="Fuzzy error-rate filter time constant" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" start="0.03894220473388856"/>
+    </ScalarVariable>
+    <!-- Index 33 -->
+    <ScalarVariable name="fuzzy_lambda" valueReference="410" description="Slope of the sliding error s = de/dt + lambda e that teaches the adaptive law" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s" start="1.3319290216371296"/>
+    </ScalarVariable>
+    <!-- Index 34 -->
+    <ScalarVariable name="fuzzy_rate_consequent" valueReference="411" description="Consequent learning rate, deg per (m/s) per s" causality="parameter" variability="fixed" initial="exact">
+      <Real start="55.32807092606218"/>
+    </ScalarVariable>
+    <!-- Index 35 -->
+    <ScalarVariable name="fuzzy_rate_centre" valueReference="412" description="MF centre learning rate" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.09419658349584209"/>
+    </ScalarVariable>
+    <!-- Index 36 -->
+    <ScalarVariable name="fuzzy_rate_width" valueReference="413" description="MF width learning rate" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.10372226630054357"/>
+    </ScalarVariable>
+    <!-- Index 37 -->
+    <ScalarVariable name="fuzzy_leakage" valueReference="414" description="Leakage of the learned parameters toward the initial rule base" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s" start="0.0001"/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="8" dependencies=""/>
+      <Unknown index="9" dependencies=""/>
+      <Unknown index="10" dependencies=""/>
+      <Unknown index="11" dependencies=""/>
+      <Unknown index="12" dependencies=""/>
+      <Unknown index="13" dependencies=""/>
+      <Unknown index="14" dependencies=""/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="8"/>
+      <Unknown index="9"/>
+      <Unknown index="10"/>
+      <Unknown index="11"/>
+      <Unknown index="12"/>
+      <Unknown index="13"/>
+      <Unknown index="14"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>

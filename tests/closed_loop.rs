@@ -1,0 +1,49 @@
+//! The packaged controller closes the loop on the packaged plant in the built-in master.
+
+use fwmav::master::{Fmu, Loop, StartValues};
+
+fn dist(id: &str) -> Fmu {
+    let path = fwmav::dist::workspace_root()
+        .join("dist")
+        .join(format!("{id}.fmu"));
+    assert!(
+        path.exists(),
+        "{} is missing: run `cargo run --release -- dist`",
+        path.display()
+    );
+    Fmu::load(&path).unwrap()
+}
+
+#[test]
+fn each_algorithm_holds_3_m_on_the_physics_plant() {
+    let plant = dist("FWMAVPlant");
+    let controller = dist("FWMAVController");
+    for algorithm in [0, 1, 2] {
+        let ctrl = StartValues {
+            integers: vec![("algorithm".into(), algorithm), ("reference".into(), 1)],
+            reals: vec![("ref_level".into(), 3.0)],
+            ..Default::default()
+        };
+        let mut lp = Loop::new(&plant, &StartValues::default(), &controller, &ctrl, 30.0).unwrap();
+        assert_eq!(
+            lp.connections(),
+            4 + 6,
+            "amp_1..4 one way; altitude, roll, pitch, w_b* back"
+        );
+        let probes = [
+            lp.probe(0, "altitude").unwrap(),
+            lp.probe(0, "roll").unwrap(),
+        ];
+        let rows = lp.run(0.01, 3000, &probes).unwrap();
+        let tail = &rows[2000..];
+        let worst = tail.iter().map(|r| (r[0] - 3.0).abs()).fold(0.0, f64::max);
+        assert!(
+            worst < 0.2,
+            "algorithm {algorithm}: |altitude - 3| up to {worst} m over the last 10 s"
+        );
+        assert!(
+            tail.iter().all(|r| r[1].abs() < 0.05),
+            "algorithm {algorithm}: level flight"
+        );
+    }
+}
