@@ -2,7 +2,7 @@
 #ifndef FWMAVPLANT_VALUE_REFERENCES_H
 #define FWMAVPLANT_VALUE_REFERENCES_H
 
-#define FWMAVPLANT_GUID "{09ee6b93-8710-5de4-bd78-442ead3be784}"
+#define FWMAVPLANT_GUID "{60d8ca18-e3ea-5d53-bf5b-47936fba8507}"
 
 /* Real input [deg]: Flapping amplitude (peak-to-peak) of wing 1 (front-left); negative reverses the stroke phase and the lift; clamped to [-90, 90] */
 #define FWMAVPLANT_VR_AMP_1 1u
@@ -44,8 +44,10 @@
 #define FWMAVPLANT_VR_PITCH 110u
 /* Real output [rad]: Yaw angle (ZYX Euler), positive = nose right */
 #define FWMAVPLANT_VR_YAW 111u
-/* Integer parameter: 0 = physics simulator; 1 = identified Takagi-Sugeno fuzzy model */
+/* Integer parameter: 0 = physics simulator; 1 = identified Takagi-Sugeno fuzzy model (inputs amp_1..4 only; wind and payload do not act) */
 #define FWMAVPLANT_VR_MODEL 200u
+/* String parameter: model = 1: path of an identified-plant JSON file (from `fwmav identify`); empty = the model shipped in resources/identified_model.json */
+#define FWMAVPLANT_VR_MODEL_FILE 250u
 /* Integer parameter: 0 = instantaneous (wingbeat resolved by internal sub-steps); 1 = cycle-averaged */
 #define FWMAVPLANT_VR_AERO 201u
 /* Real parameter [kg]: Vehicle mass without payload */

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="FWMAVPlant" guid="{09ee6b93-8710-5de4-bd78-442ead3be784}" description="Four-wing flapping-wing micro air vehicle: quasi-steady blade-element aerodynamics on a 6-DOF rigid body" author="fwmav" version="0.1.0" generationTool="fwmav fmi2-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="FWMAVPlant" guid="{60d8ca18-e3ea-5d53-bf5b-47936fba8507}" description="Four-wing flapping-wing micro air vehicle: quasi-steady blade-element aerodynamics on a 6-DOF rigid body" author="fwmav" version="0.1.0" generationTool="fwmav fmi2-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="FWMAVPlant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Hz">
@@ -133,158 +133,162 @@
       <Real unit="rad"/>
     </ScalarVariable>
     <!-- Index 21 -->
-    <ScalarVariable name="model" valueReference="200" description="0 = physics simulator; 1 = identified Takagi-Sugeno fuzzy model" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="model" valueReference="200" description="0 = physics simulator; 1 = identified Takagi-Sugeno fuzzy model (inputs amp_1..4 only; wind and payload do not act)" causality="parameter" variability="fixed" initial="exact">
       <Integer min="0" max="1" start="0"/>
     </ScalarVariable>
     <!-- Index 22 -->
+    <ScalarVariable name="model_file" valueReference="250" description="model = 1: path of an identified-plant JSON file (from `fwmav identify`); empty = the model shipped in resources/identified_model.json" causality="parameter" variability="fixed" initial="exact">
+      <String start=""/>
+    </ScalarVariable>
+    <!-- Index 23 -->
     <ScalarVariable name="aero" valueReference="201" description="0 = instantaneous (wingbeat resolved by internal sub-steps); 1 = cycle-averaged" causality="parameter" variability="fixed" initial="exact">
       <Integer min="0" max="1" start="1"/>
     </ScalarVariable>
-    <!-- Index 23 -->
+    <!-- Index 24 -->
     <ScalarVariable name="mass" valueReference="300" description="Vehicle mass without payload" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg" min="0.0001" max="10.0" start="0.04"/>
     </ScalarVariable>
-    <!-- Index 24 -->
+    <!-- Index 25 -->
     <ScalarVariable name="inertia_xx" valueReference="301" description="Roll moment of inertia (body x)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg.m2" min="1e-9" max="1.0" start="3.82e-5"/>
     </ScalarVariable>
-    <!-- Index 25 -->
+    <!-- Index 26 -->
     <ScalarVariable name="inertia_yy" valueReference="302" description="Pitch moment of inertia (body y)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg.m2" min="1e-9" max="1.0" start="5.05e-5"/>
     </ScalarVariable>
-    <!-- Index 26 -->
+    <!-- Index 27 -->
     <ScalarVariable name="inertia_zz" valueReference="303" description="Yaw moment of inertia (body z)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg.m2" min="1e-9" max="1.0" start="8.69e-5"/>
     </ScalarVariable>
-    <!-- Index 27 -->
+    <!-- Index 28 -->
     <ScalarVariable name="gravity" valueReference="304" description="Gravitational acceleration" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m/s2" min="0.0" max="30.0" start="9.80665"/>
     </ScalarVariable>
-    <!-- Index 28 -->
+    <!-- Index 29 -->
     <ScalarVariable name="air_density" valueReference="305" description="Air density" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg/m3" min="0.0" max="5.0" start="1.225"/>
     </ScalarVariable>
-    <!-- Index 29 -->
+    <!-- Index 30 -->
     <ScalarVariable name="wing_length" valueReference="306" description="Wing length R (root to tip)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0.001" max="2.0" start="0.15"/>
     </ScalarVariable>
-    <!-- Index 30 -->
+    <!-- Index 31 -->
     <ScalarVariable name="wing_chord" valueReference="307" description="Mean wing chord (area S = R c)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0.0001" max="1.0" start="0.05"/>
     </ScalarVariable>
-    <!-- Index 31 -->
+    <!-- Index 32 -->
     <ScalarVariable name="r1_hat" valueReference="308" description="Non-dimensional first moment of wing area r1" causality="parameter" variability="fixed" initial="exact">
       <Real min="0.05" max="1.0" start="0.49"/>
     </ScalarVariable>
-    <!-- Index 32 -->
+    <!-- Index 33 -->
     <ScalarVariable name="r2_hat" valueReference="309" description="Non-dimensional second moment radius of wing area r2" causality="parameter" variability="fixed" initial="exact">
       <Real min="0.05" max="1.0" start="0.55"/>
     </ScalarVariable>
-    <!-- Index 33 -->
+    <!-- Index 34 -->
     <ScalarVariable name="flap_frequency" valueReference="310" description="Wingbeat frequency f" causality="parameter" variability="fixed" initial="exact">
       <Real unit="Hz" min="0.1" max="500.0" start="22.0"/>
     </ScalarVariable>
-    <!-- Index 34 -->
+    <!-- Index 35 -->
     <ScalarVariable name="flap_omega_factor" valueReference="311" description="k in phi = (Phi/2) cos(k pi f t); 2 gives omega = 2 pi f" causality="parameter" variability="fixed" initial="exact">
       <Real min="0.1" max="10.0" start="2.0"/>
     </ScalarVariable>
-    <!-- Index 35 -->
+    <!-- Index 36 -->
     <ScalarVariable name="alpha_mean" valueReference="312" description="Mean angle of attack alpha_ma" causality="parameter" variability="fixed" initial="exact">
       <Real unit="deg" min="0.0" max="90.0" start="45.0"/>
     </ScalarVariable>
-    <!-- Index 36 -->
+    <!-- Index 37 -->
     <ScalarVariable name="alpha_amplitude" valueReference="313" description="Pitching oscillation amplitude alpha_0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="deg" min="0.0" max="90.0" start="0.0"/>
     </ScalarVariable>
-    <!-- Index 37 -->
+    <!-- Index 38 -->
     <ScalarVariable name="alpha_phase" valueReference="314" description="Pitching phase psi relative to flapping" causality="parameter" variability="fixed" initial="exact">
       <Real unit="deg" min="-360.0" max="360.0" start="0.0"/>
     </ScalarVariable>
-    <!-- Index 38 -->
+    <!-- Index 39 -->
     <ScalarVariable name="stroke_plane_inclination" valueReference="315" description="Stroke-plane inclination (nose-down tilt), 0 = horizontal" causality="parameter" variability="fixed" initial="exact">
       <Real unit="deg" min="-90.0" max="90.0" start="0.0"/>
     </ScalarVariable>
-    <!-- Index 39 -->
+    <!-- Index 40 -->
     <ScalarVariable name="aero_coefficients" valueReference="316" description="Coefficient set: 0 Wang 2004, 1 Dickinson 1999, 2 RoboBee" causality="parameter" variability="fixed" initial="exact">
       <Real min="0.0" max="2.0" start="0.0"/>
     </ScalarVariable>
-    <!-- Index 40 -->
+    <!-- Index 41 -->
     <ScalarVariable name="cop_x_front" valueReference="317" description="Body-x position of front wings&apos; centre of pressure" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="-1.0" max="1.0" start="0.04"/>
     </ScalarVariable>
-    <!-- Index 41 -->
+    <!-- Index 42 -->
     <ScalarVariable name="cop_x_rear" valueReference="318" description="Body-x position of rear wings&apos; centre of pressure" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="-1.0" max="1.0" start="-0.04"/>
     </ScalarVariable>
-    <!-- Index 42 -->
+    <!-- Index 43 -->
     <ScalarVariable name="cop_y" valueReference="319" description="Lateral distance of each wing&apos;s centre of pressure" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0.0" max="2.0" start="0.11"/>
     </ScalarVariable>
-    <!-- Index 43 -->
+    <!-- Index 44 -->
     <ScalarVariable name="cop_z" valueReference="320" description="Body-z position of the wings&apos; centre of pressure (negative = above CG)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="-1.0" max="1.0" start="0.0"/>
     </ScalarVariable>
-    <!-- Index 44 -->
+    <!-- Index 45 -->
     <ScalarVariable name="body_drag_x" valueReference="321" description="Linear body drag coefficient along body x" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.s/m" min="0.0" max="10.0" start="0.0006"/>
     </ScalarVariable>
-    <!-- Index 45 -->
+    <!-- Index 46 -->
     <ScalarVariable name="body_drag_y" valueReference="322" description="Linear body drag coefficient along body y" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.s/m" min="0.0" max="10.0" start="0.007"/>
     </ScalarVariable>
-    <!-- Index 46 -->
+    <!-- Index 47 -->
     <ScalarVariable name="body_drag_z" valueReference="323" description="Linear body drag coefficient along body z" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.s/m" min="0.0" max="10.0" start="0.007"/>
     </ScalarVariable>
-    <!-- Index 47 -->
+    <!-- Index 48 -->
     <ScalarVariable name="rot_drag_x" valueReference="324" description="Linear rotational drag about body x" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.m.s/rad" min="0.0" max="1.0" start="2e-7"/>
     </ScalarVariable>
-    <!-- Index 48 -->
+    <!-- Index 49 -->
     <ScalarVariable name="rot_drag_y" valueReference="325" description="Linear rotational drag about body y" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.m.s/rad" min="0.0" max="1.0" start="2e-6"/>
     </ScalarVariable>
-    <!-- Index 49 -->
+    <!-- Index 50 -->
     <ScalarVariable name="rot_drag_z" valueReference="326" description="Linear rotational drag about body z" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.m.s/rad" min="0.0" max="1.0" start="2e-6"/>
     </ScalarVariable>
-    <!-- Index 50 -->
+    <!-- Index 51 -->
     <ScalarVariable name="actuator_time_constant" valueReference="327" description="First-order actuator lag on each amplitude (0 = none)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0.0" max="10.0" start="0.05"/>
     </ScalarVariable>
-    <!-- Index 51 -->
+    <!-- Index 52 -->
     <ScalarVariable name="altitude_0" valueReference="328" description="Initial altitude (positive up)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="-10000.0" max="10000.0" start="0.0"/>
     </ScalarVariable>
-    <!-- Index 52 -->
+    <!-- Index 53 -->
     <ScalarVariable name="x_0" valueReference="329" description="Initial north position" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="-1000000.0" max="1000000.0" start="0.0"/>
     </ScalarVariable>
-    <!-- Index 53 -->
+    <!-- Index 54 -->
     <ScalarVariable name="y_0" valueReference="330" description="Initial east position" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="-1000000.0" max="1000000.0" start="0.0"/>
     </ScalarVariable>
-    <!-- Index 54 -->
+    <!-- Index 55 -->
     <ScalarVariable name="yaw_0" valueReference="331" description="Initial heading" causality="parameter" variability="fixed" initial="exact">
       <Real unit="deg" min="-360.0" max="360.0" start="0.0"/>
     </ScalarVariable>
-    <!-- Index 55 -->
+    <!-- Index 56 -->
     <ScalarVariable name="amplitude_0" valueReference="332" description="Initial amplitude state of all four actuators" causality="parameter" variability="fixed" initial="exact">
       <Real unit="deg" min="-90.0" max="90.0" start="0.0"/>
     </ScalarVariable>
-    <!-- Index 56 -->
+    <!-- Index 57 -->
     <ScalarVariable name="ground_contact" valueReference="333" description="Ground contact switch: 0 off, 1 on" causality="parameter" variability="fixed" initial="exact">
       <Real min="0.0" max="1.0" start="0.0"/>
     </ScalarVariable>
-    <!-- Index 57 -->
+    <!-- Index 58 -->
     <ScalarVariable name="ground_altitude" valueReference="334" description="Ground altitude when ground contact is on" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="-10000.0" max="10000.0" start="0.0"/>
     </ScalarVariable>
-    <!-- Index 58 -->
+    <!-- Index 59 -->
     <ScalarVariable name="h_max_instantaneous" valueReference="335" description="Largest internal step, instantaneous mode" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="1e-6" max="0.01" start="0.0005"/>
     </ScalarVariable>
-    <!-- Index 59 -->
+    <!-- Index 60 -->
     <ScalarVariable name="h_max_cycle_averaged" valueReference="336" description="Largest internal step, cycle-averaged mode" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="1e-6" max="0.1" start="0.0025"/>
     </ScalarVariable>

@@ -79,6 +79,16 @@ pub fn package(spec: &FmuSpec, out: &Path) -> Result<PathBuf, String> {
     let id = d.model_identifier();
     let so = release_dir().join(&spec.artifact);
     let binary = std::fs::read(&so).map_err(|e| format!("cannot read {}: {e}", so.display()))?;
+    let mut resources = Vec::new();
+    for (name, source) in &spec.resources {
+        let bytes = std::fs::read(source).map_err(|e| {
+            format!(
+                "cannot read the resource {}: {e} (run `cargo run --release -- identify --install` to produce it)",
+                source.display()
+            )
+        })?;
+        resources.push((name, bytes));
+    }
     let path = out.join(format!("{id}.fmu"));
     let partial = out.join(format!(".{id}.fmu.partial"));
     let write = || -> zip::result::ZipResult<()> {
@@ -94,6 +104,9 @@ pub fn package(spec: &FmuSpec, out: &Path) -> Result<PathBuf, String> {
         add("modelDescription.xml", d.xml().as_bytes())?;
         add(&format!("binaries/linux64/{id}.so"), &binary)?;
         add("documentation/index.html", documentation(d).as_bytes())?;
+        for (name, bytes) in &resources {
+            add(&format!("resources/{name}"), bytes)?;
+        }
         add(&format!("documentation/{id}.h"), d.c_header().as_bytes())?;
         zip.finish()?;
         Ok(())

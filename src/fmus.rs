@@ -8,6 +8,8 @@ pub struct FmuSpec {
     pub cargo_args: &'static [&'static str],
     /// The shared object, relative to the release target directory.
     pub artifact: String,
+    /// Files packaged under resources/: (name in the archive, path in the workspace).
+    pub resources: Vec<(&'static str, std::path::PathBuf)>,
 }
 
 fn spec<M: Model>(cargo_args: &'static [&'static str], example: bool) -> FmuSpec {
@@ -22,13 +24,20 @@ fn spec<M: Model>(cargo_args: &'static [&'static str], example: bool) -> FmuSpec
         },
         description,
         cargo_args,
+        resources: Vec::new(),
     }
 }
 
 /// The shipped FMUs.
 pub fn shipped() -> Vec<FmuSpec> {
     vec![
-        spec::<fmu_plant::PlantFmu>(&["-p", "fmu-plant-binary"], false),
+        FmuSpec {
+            resources: vec![(
+                fmu_plant::DEFAULT_MODEL_FILE,
+                crate::identify::installed_model_path(),
+            )],
+            ..spec::<fmu_plant::PlantFmu>(&["-p", "fmu-plant-binary"], false)
+        },
         spec::<fmu_controller::ControllerFmu>(&["-p", "fmu-controller-binary"], false),
     ]
 }

@@ -4,6 +4,7 @@
 pub mod describe;
 pub mod dist;
 pub mod fmus;
+pub mod identify;
 pub mod master;
 pub mod paper;
 pub mod plot;

@@ -2,7 +2,7 @@
 
 use clap::{Parser, Subcommand};
 use fwmav::paper::{self, Algorithm, PlantKind, ReferenceSource};
-use fwmav::{describe, dist, master::Fmu};
+use fwmav::{describe, dist, identify, master::Fmu};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -55,6 +55,23 @@ enum Command {
         #[arg(long, default_value = "dist")]
         dist: PathBuf,
     },
+    /// Identify the Takagi-Sugeno fuzzy model of the plant from simulated data (the paper's
+    /// first half) and write results/identification/.
+    Identify {
+        /// A TOML file of settings (see `fwmav identify --print-config`); defaults otherwise.
+        #[arg(long)]
+        config: Option<PathBuf>,
+        /// Print the default settings as TOML and exit.
+        #[arg(long)]
+        print_config: bool,
+        #[arg(long, default_value = "results/identification")]
+        out: PathBuf,
+        /// Also write the TS model as the plant FMU's default (fmu-plant/resources/).
+        #[arg(long)]
+        install: bool,
+        #[arg(long)]
+        no_plots: bool,
+    },
     /// Write modelDescription/<id>.xml and <id>.h from the variable tables (or --check them).
     Describe {
         #[arg(long, default_value = "modelDescription")]
@@ -70,6 +87,25 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Dist { out, trivial } => dist::run(&out, trivial),
         Command::Describe { out, check } => describe::run(&out, check),
+        Command::Identify {
+            config,
+            print_config,
+            out,
+            install,
+            no_plots,
+        } => (|| {
+            if print_config {
+                let text = toml::to_string(&identify::config::Config::default())
+                    .map_err(|e| e.to_string())?;
+                print!("{text}");
+                return Ok(());
+            }
+            let config = match config {
+                Some(path) => identify::config::Config::load(&path)?,
+                None => identify::config::Config::default(),
+            };
+            identify::run(&config, &out, install, !no_plots)
+        })(),
         Command::Paper {
             out,
             reference,

@@ -141,11 +141,13 @@ impl ReferenceSource {
                     samples.push((t, z));
                 }
                 None if samples.is_empty() && i == 0 => {} // header
-                _ => return Err(format!(
+                _ => {
+                    return Err(format!(
                     "{}:{}: expected two numbers `t,z` (time in s, altitude in m), got {line:?}",
                     path.display(),
                     i + 1
-                )),
+                ))
+                }
             }
         }
         if samples.is_empty() {

@@ -4,21 +4,45 @@
 //! [`mav_physics::Plant`]; `fmu-plant/binary` exports it as `FWMAVPlant.so`. Every physical
 //! parameter of [`mav_physics::PARAMS`] becomes a fixed Real parameter of the FMU.
 
+pub mod identified;
 mod variables;
 
 use fmi2_export::{Context, Model, ModelInfo, StepError, Values};
-use mav_physics::{AeroMode, Plant, PlantInputs, PlantParams, PARAMS};
+use identified::{IdentifiedPlant, PlantModel};
+use mav_physics::{AeroMode, Plant, PlantInputs, PlantParams, Pose, PARAMS};
 use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
 use variables::vr;
 
 pub const MODEL_IDENTIFIER: &str = "FWMAVPlant";
 
+/// The identified model shipped in the FMU's resources/.
+pub const DEFAULT_MODEL_FILE: &str = "identified_model.json";
+
 /// The FMU's model: the plant, built from the parameters at initialization.
 #[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub struct PlantFmu {
-    plant: Option<Plant>,
+    running: Option<Running>,
+    /// The shipped model file, checked at instantiation.
+    default_model: Option<PathBuf>,
     /// Clamping is reported once per instance, not at every step.
     clamp_reported: bool,
+    /// Wind or payload given to the identified model, which has no such inputs: said once.
+    ignored_reported: bool,
+}
+
+// One instance holds one variant for its whole life, so the size difference costs nothing.
+#[allow(clippy::large_enum_variant)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
+enum Running {
+    Physics(Plant),
+    Identified(IdentifiedPlant),
+}
+
+fn load_model(path: &Path) -> Result<PlantModel, String> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| format!("cannot read the identified model {}: {e}", path.display()))?;
+    PlantModel::from_json(&text).map_err(|e| format!("identified model {}: {e}", path.display()))
 }
 
 fn params_from(io: &Values) -> PlantParams {
@@ -29,14 +53,50 @@ fn params_from(io: &Values) -> PlantParams {
     p
 }
 
-fn write_outputs(plant: &Plant, io: &mut Values) {
-    let o = plant.outputs();
-    let values = [
-        o.v_b[0], o.v_b[1], o.v_b[2], o.w_b[0], o.w_b[1], o.w_b[2], o.altitude, o.x, o.y, o.roll,
-        o.pitch, o.yaw,
-    ];
+impl Running {
+    /// v_bx v_by v_bz w_bx w_by w_bz altitude x y roll pitch yaw.
+    fn outputs(&self) -> [f64; 12] {
+        match self {
+            Running::Physics(p) => {
+                let o = p.outputs();
+                [
+                    o.v_b[0], o.v_b[1], o.v_b[2], o.w_b[0], o.w_b[1], o.w_b[2], o.altitude, o.x,
+                    o.y, o.roll, o.pitch, o.yaw,
+                ]
+            }
+            Running::Identified(p) => {
+                let (v, w, pose) = (p.v_b(), p.w_b(), p.pose());
+                let (roll, pitch, yaw) = pose.euler();
+                [
+                    v[0],
+                    v[1],
+                    v[2],
+                    w[0],
+                    w[1],
+                    w[2],
+                    pose.altitude(),
+                    pose.x(),
+                    pose.y(),
+                    roll,
+                    pitch,
+                    yaw,
+                ]
+            }
+        }
+    }
+}
+
+fn write_outputs(running: &Running, io: &mut Values) -> Result<(), StepError> {
+    let values = running.outputs();
     for (vr, x) in vr::OUTPUTS.iter().zip(values) {
         io.set_real(*vr, x);
+    }
+    if values.iter().all(|x| x.is_finite()) {
+        Ok(())
+    } else {
+        Err(StepError::Discard(
+            "the plant state diverged (non-finite)".into(),
+        ))
     }
 }
 
@@ -45,8 +105,16 @@ impl Model for PlantFmu {
         variables::info()
     }
 
-    fn instantiate(_ctx: &Context) -> Result<Self, String> {
-        Ok(PlantFmu::default())
+    fn instantiate(ctx: &Context) -> Result<Self, String> {
+        let resources = ctx
+            .resources
+            .ok_or("the FMU's resources/ directory was not given (fmuResourceLocation)")?;
+        let default_model = resources.join(DEFAULT_MODEL_FILE);
+        load_model(&default_model)?;
+        Ok(PlantFmu {
+            default_model: Some(default_model),
+            ..PlantFmu::default()
+        })
     }
 
     fn initialize(&mut self, io: &mut Values, _ctx: &Context) -> Result<(), String> {
@@ -59,25 +127,42 @@ impl Model for PlantFmu {
                 ))
             }
         };
-        match io.integer(vr::MODEL) {
-            0 => {}
+        let params = params_from(io);
+        let running = match io.integer(vr::MODEL) {
+            0 => Running::Physics(Plant::new(params, aero)?),
             1 => {
-                return Err(
-                    "model = 1 (the identified fuzzy model) is not available in this build yet: \
-                            use model = 0 (physics)"
-                        .into(),
-                )
+                params.validate()?;
+                let file = match io.string(vr::MODEL_FILE) {
+                    "" => self
+                        .default_model
+                        .clone()
+                        .ok_or("no identified model was shipped with this FMU")?,
+                    path => PathBuf::from(path),
+                };
+                let pose = Pose::new(
+                    params.x_0,
+                    params.y_0,
+                    params.altitude_0,
+                    0.0,
+                    0.0,
+                    params.yaw_0.to_radians(),
+                );
+                Running::Identified(IdentifiedPlant::new(
+                    load_model(&file)?,
+                    pose,
+                    params.amplitude_0,
+                )?)
             }
             other => {
                 return Err(format!(
                     "model = {other}: use 0 (physics) or 1 (identified fuzzy model)"
                 ))
             }
-        }
-        let plant = Plant::new(params_from(io), aero)?;
-        write_outputs(&plant, io);
-        self.plant = Some(plant);
+        };
+        write_outputs(&running, io).map_err(|_| "the initial state is not finite".to_string())?;
+        self.running = Some(running);
         self.clamp_reported = false;
+        self.ignored_reported = false;
         Ok(())
     }
 
@@ -88,8 +173,8 @@ impl Model for PlantFmu {
         io: &mut Values,
         ctx: &Context,
     ) -> Result<(), StepError> {
-        let plant = self
-            .plant
+        let running = self
+            .running
             .as_mut()
             .ok_or_else(|| StepError::Error("the plant was not initialized".into()))?;
         let inputs = PlantInputs {
@@ -97,8 +182,24 @@ impl Model for PlantFmu {
             wind: vr::WIND.map(|v| io.real(v)),
             payload: io.real(vr::PAYLOAD),
         };
-        let report = plant.step(&inputs, h).map_err(StepError::Error)?;
-        if report.clamped && !self.clamp_reported {
+        let clamped = match running {
+            Running::Physics(plant) => plant.step(&inputs, h).map_err(StepError::Error)?.clamped,
+            Running::Identified(plant) => {
+                let limit = mav_physics::AMPLITUDE_LIMIT_DEG;
+                let amps = inputs.amp_deg.map(|a| a.clamp(-limit, limit));
+                let disturbed = inputs.wind.iter().any(|w| *w != 0.0) || inputs.payload != 0.0;
+                if disturbed && !self.ignored_reported {
+                    self.ignored_reported = true;
+                    ctx.warn(
+                        "wind and payload do not act on the identified model (model = 1); \
+                         this warning is given once per instance",
+                    );
+                }
+                plant.step(amps, h).map_err(StepError::Error)?;
+                amps != inputs.amp_deg
+            }
+        };
+        if clamped && !self.clamp_reported {
             self.clamp_reported = true;
             ctx.warn(&format!(
                 "amplitude input {:?} deg (or payload {} kg) is outside its range and was clamped; \
@@ -106,13 +207,6 @@ impl Model for PlantFmu {
                 inputs.amp_deg, inputs.payload
             ));
         }
-        write_outputs(plant, io);
-        let o = plant.outputs();
-        if !(o.altitude.is_finite() && o.v_b.iter().chain(&o.w_b).all(|x| x.is_finite())) {
-            return Err(StepError::Discard(
-                "the plant state diverged (non-finite)".into(),
-            ));
-        }
-        Ok(())
+        write_outputs(running, io)
     }
 }

@@ -11,6 +11,7 @@ pub mod vr {
     pub const OUTPUTS: [u32; 12] = [100, 101, 102, 103, 104, 105, 106, 107, 108, 109, 110, 111];
     pub const MODEL: u32 = 200;
     pub const AERO: u32 = 201;
+    pub const MODEL_FILE: u32 = 250;
     const PARAM_BASE: u32 = 300;
 
     /// The value reference of `mav_physics::PARAMS[i]`.
@@ -89,7 +90,12 @@ pub fn info() -> ModelInfo {
     v.push(
         Variable::parameter("model", vr::MODEL, Start::Integer(0))
             .range(0.0, 1.0)
-            .describe("0 = physics simulator; 1 = identified Takagi-Sugeno fuzzy model"),
+            .describe("0 = physics simulator; 1 = identified Takagi-Sugeno fuzzy model (inputs amp_1..4 only; wind and payload do not act)"),
+    );
+    v.push(
+        Variable::parameter("model_file", vr::MODEL_FILE, Start::String(String::new())).describe(
+            "model = 1: path of an identified-plant JSON file (from `fwmav identify`); empty = the model shipped in resources/identified_model.json",
+        ),
     );
     v.push(
         Variable::parameter("aero", vr::AERO, Start::Integer(1))
@@ -114,7 +120,7 @@ pub fn info() -> ModelInfo {
         author: "fwmav".into(),
         version: env!("CARGO_PKG_VERSION").into(),
         variables: v,
-        needs_resources: false,
+        needs_resources: true,
         default_stop_time: 60.0,
         default_step_size: 0.01,
     }

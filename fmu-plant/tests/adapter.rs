@@ -1,8 +1,9 @@
 //! The plant adapter on the layer's safe Rust API (the C ABI around it is tested in fmi2-export
 //! and on the packaged FMU).
 
-use fmi2_export::{Description, FsmState, Instance, Logger, Model, Sink, Status};
+use fmi2_export::{Description, Instance, Logger, Model, Sink, Status};
 use fmu_plant::PlantFmu;
+use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex, OnceLock};
 
 fn desc() -> &'static Description {
@@ -17,11 +18,20 @@ fn vr(name: &str) -> u32 {
         .vr
 }
 
-fn instance() -> (Instance<PlantFmu>, Arc<Mutex<Vec<String>>>) {
+fn resources() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("resources")
+}
+
+fn capture() -> (Logger, Arc<Mutex<Vec<String>>>) {
     let log = Arc::new(Mutex::new(Vec::new()));
     let l = log.clone();
     let sink: Sink = Box::new(move |_, _, m| l.lock().unwrap().push(m.to_owned()));
-    let mut inst = Instance::new(desc(), "plant", None, Logger::new(Some(sink), false)).unwrap();
+    (Logger::new(Some(sink), false), log)
+}
+
+fn instance() -> (Instance<PlantFmu>, Arc<Mutex<Vec<String>>>) {
+    let (logger, log) = capture();
+    let mut inst = Instance::new(desc(), "plant", Some(resources()), logger).unwrap();
     assert_eq!(inst.setup_experiment(0.0, None), Status::Ok);
     assert_eq!(inst.enter_initialization_mode(), Status::Ok);
     (inst, log)
@@ -33,15 +43,54 @@ fn get(inst: &mut Instance<PlantFmu>, name: &str) -> f64 {
     x[0]
 }
 
+fn hold(inst: &mut Instance<PlantFmu>, amp: f64, steps: usize) {
+    for a in ["amp_1", "amp_2", "amp_3", "amp_4"] {
+        assert_eq!(inst.set_real(&[vr(a)], &[amp]), Status::Ok);
+    }
+    for k in 0..steps {
+        assert_eq!(inst.do_step(k as f64 * 0.01, 0.01), Status::Ok);
+    }
+}
+
 #[test]
-fn the_identified_model_is_refused_with_a_clear_error_until_it_exists() {
-    let (mut inst, log) = instance();
-    assert_eq!(inst.set_integer(&[vr("model")], &[1]), Status::Ok);
-    assert_eq!(inst.exit_initialization_mode(), Status::Error);
-    assert!(log.lock().unwrap().last().unwrap().contains("model = 1"));
-    assert_eq!(inst.state(), FsmState::InitializationMode);
-    assert_eq!(inst.set_integer(&[vr("model")], &[0]), Status::Ok);
-    assert_eq!(inst.exit_initialization_mode(), Status::Ok);
+fn the_identified_model_flies_like_the_physics_on_average() {
+    let mut altitude = Vec::new();
+    for model in [0, 1] {
+        let (mut inst, _) = instance();
+        assert_eq!(inst.set_integer(&[vr("model")], &[model]), Status::Ok);
+        assert_eq!(inst.set_real(&[vr("amplitude_0")], &[60.0]), Status::Ok);
+        assert_eq!(inst.exit_initialization_mode(), Status::Ok);
+        hold(&mut inst, 75.0, 200);
+        altitude.push(get(&mut inst, "altitude"));
+        assert!(get(&mut inst, "roll").abs() < 0.05, "model {model}: level under symmetric inputs");
+    }
+    assert!(altitude[0] > 1.0 && altitude[1] > 1.0, "both climb at 75 deg: {altitude:?}");
+    // The identified model is a data fit, not the physics: within a factor of 1.5 here
+    // (measured: 3.07 m physics, 4.39 m identified after 2 s at 75 deg).
+    let ratio = altitude[1] / altitude[0];
+    assert!((1.0 / 1.5..1.5).contains(&ratio), "{altitude:?}");
+}
+
+#[test]
+fn a_missing_or_malformed_model_file_is_refused_with_the_reason() {
+    let dir = std::env::temp_dir().join(format!("fmu-plant-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let bad = dir.join("bad.json");
+    std::fs::write(&bad, "{\"format\": \"something else\"}").unwrap();
+    for (file, why) in [(bad.clone(), "format"), (dir.join("missing.json"), "cannot read")] {
+        let (mut inst, log) = instance();
+        inst.set_integer(&[vr("model")], &[1]);
+        assert_eq!(inst.set_string(&[vr("model_file")], &[file.to_str().unwrap()]), Status::Ok);
+        assert_eq!(inst.exit_initialization_mode(), Status::Error);
+        assert!(log.lock().unwrap().last().unwrap().contains(why), "{:?}", log.lock().unwrap());
+    }
+    // A shipped model that is damaged refuses instantiation.
+    std::fs::write(dir.join(fmu_plant::DEFAULT_MODEL_FILE), "not json").unwrap();
+    let (logger, _) = capture();
+    let err = Instance::<PlantFmu>::new(desc(), "p", Some(dir.clone()), logger).err().unwrap();
+    assert!(err.contains("not JSON"), "{err}");
+    let (logger, _) = capture();
+    assert!(Instance::<PlantFmu>::new(desc(), "p", None, logger).is_err(), "no resources");
 }
 
 #[test]

@@ -545,3 +545,83 @@ impl NarxSimulator {
         &self.model
     }
 }
+
+/// A simulator as data, for saving a running simulation (e.g. an FMU state): the model in the
+/// versioned JSON format and the normalised histories.
+#[derive(Serialize, Deserialize)]
+struct SimulatorData {
+    model: String,
+    y_hist: Vec<Vec<f64>>,
+    u_hist: Vec<Vec<f64>>,
+    out: Vec<f64>,
+}
+
+impl Serialize for NarxSimulator {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        let model = self.model.to_json().map_err(serde::ser::Error::custom)?;
+        SimulatorData {
+            model,
+            y_hist: self.y_hist.clone(),
+            u_hist: self.u_hist.clone(),
+            out: self.out.clone(),
+        }
+        .serialize(s)
+    }
+}
+
+impl<'de> Deserialize<'de> for NarxSimulator {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        use serde::de::Error as _;
+        let data = SimulatorData::deserialize(d)?;
+        let model = NarxModel::from_json(&data.model).map_err(D::Error::custom)?;
+        let u0 = vec![0.0; model.structure.n_inputs()];
+        let mut sim = NarxSimulator::new(model, &data.out, &u0).map_err(D::Error::custom)?;
+        let fits = |h: &[Vec<f64>], want: &[Vec<f64>]| {
+            h.len() == want.len() && h.iter().zip(want).all(|(a, b)| a.len() == b.len())
+        };
+        if !fits(&data.y_hist, &sim.y_hist) || !fits(&data.u_hist, &sim.u_hist) {
+            return Err(D::Error::custom(
+                "simulator history does not fit its model's lags",
+            ));
+        }
+        sim.y_hist = data.y_hist;
+        sim.u_hist = data.u_hist;
+        Ok(sim)
+    }
+}
+
+#[cfg(test)]
+mod simulator_state_tests {
+    use super::*;
+
+    #[test]
+    fn a_saved_simulator_resumes_bit_identically() {
+        let n = 400;
+        let u = DMatrix::from_fn(n, 1, |k, _| (k as f64 * 0.05).sin());
+        let mut y = DMatrix::zeros(n, 1);
+        for k in 1..n {
+            y[(k, 0)] = 0.9 * y[(k - 1, 0)] + 0.2 * u[(k - 1, 0)];
+        }
+        let model = NarxModel::fit_arx(
+            &u,
+            &y,
+            NarxStructure::uniform(1, 1, 1, 1),
+            SignalNames::numbered(1, 1),
+            NormKind::ZScore,
+            0.0,
+        )
+        .unwrap();
+        let mut a = NarxSimulator::new(model, &[0.0], &[0.0]).unwrap();
+        for k in 0..50 {
+            a.step(&[u[(k, 0)]]);
+        }
+        let text = serde_json::to_string(&a).unwrap();
+        let mut b: NarxSimulator = serde_json::from_str(&text).unwrap();
+        for k in 50..100 {
+            assert_eq!(
+                a.step(&[u[(k, 0)]])[0].to_bits(),
+                b.step(&[u[(k, 0)]])[0].to_bits()
+            );
+        }
+    }
+}

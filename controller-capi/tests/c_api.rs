@@ -1,0 +1,308 @@
+//! The C API as firmware uses it: `tests/c/closed_loop.c` is compiled with `cc` against the
+//! committed header and linked with the static library (and, separately, the shared one);
+//! its output is replayed on the Rust `AltitudeController`, which must give the same
+//! commands and learned parameters bit for bit.
+//!
+//! The libraries come from this very `cargo test` run: cargo builds every crate type of the
+//! package's lib in one rustc invocation, into the `deps` directory that also holds this
+//! test executable, so no nested cargo (and no build-lock wait) is needed.
+#![cfg(target_os = "linux")]
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use mav_control::{Algorithm, AltitudeController, ControllerConfig, Measurement};
+
+const CRATE_DIR: &str = env!("CARGO_MANIFEST_DIR");
+const STEPS: usize = 700;
+
+/// The configurations closed_loop.c flies, as it prints them, and what they must mean.
+fn expected_configs() -> Vec<(i32, &'static str, ControllerConfig)> {
+    let mut pid = ControllerConfig {
+        algorithm: Algorithm::Pid,
+        ..ControllerConfig::default()
+    };
+    pid.pid.kp = 45.0;
+    vec![
+        (0, "", ControllerConfig::default()),
+        (1, r#"{"algorithm": 1, "pid": {"kp": 45.0}}"#, pid),
+        (
+            2,
+            r#"{"algorithm": "FixedFuzzy", "tilt_compensation": true}"#,
+            ControllerConfig {
+                algorithm: Algorithm::FixedFuzzy,
+                tilt_compensation: true,
+                ..ControllerConfig::default()
+            },
+        ),
+    ]
+}
+
+/// The directory holding `libfwmav_controller.{a,so}` built alongside this test, or
+/// `FWMAV_LIB_DIR` when set (to test prebuilt libraries).
+fn lib_dir() -> PathBuf {
+    if let Some(dir) = std::env::var_os("FWMAV_LIB_DIR") {
+        return dir.into();
+    }
+    let exe = std::env::current_exe().expect("test executable path");
+    exe.ancestors()
+        .skip(1)
+        .take(2)
+        .find(|d| d.join("libfwmav_controller.a").is_file())
+        .unwrap_or_else(|| {
+            panic!(
+                "libfwmav_controller.a not found next to {}; build it with \
+                 `cargo build -p controller-capi` or set FWMAV_LIB_DIR",
+                exe.display()
+            )
+        })
+        .to_path_buf()
+}
+
+fn run(cmd: &mut Command) -> String {
+    let out = cmd
+        .output()
+        .unwrap_or_else(|e| panic!("cannot run {cmd:?}: {e} (is a C compiler installed?)"));
+    assert!(
+        out.status.success(),
+        "{cmd:?} failed ({}):\n{}{}",
+        out.status,
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8(out.stdout).expect("UTF-8 output")
+}
+
+/// Compiles closed_loop.c with the flags firmware builds would use and links it with
+/// `link` (the library arguments); returns the executable.
+fn compile(name: &str, link: &[String]) -> PathBuf {
+    let crate_dir = Path::new(CRATE_DIR);
+    let exe = Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
+    let cc = std::env::var("CC").unwrap_or_else(|_| "cc".into());
+    run(Command::new(cc)
+        .args([
+            "-std=c11",
+            "-Wall",
+            "-Wextra",
+            "-Werror",
+            "-pedantic",
+            "-O2",
+        ])
+        .arg(crate_dir.join("tests/c/closed_loop.c"))
+        .arg("-I")
+        .arg(crate_dir.join("include"))
+        .args(link)
+        // What `rustc --print native-static-libs` lists for this target (glibc Linux).
+        .args([
+            "-lgcc_s",
+            "-lutil",
+            "-lrt",
+            "-lpthread",
+            "-lm",
+            "-ldl",
+            "-o",
+        ])
+        .arg(&exe));
+    exe
+}
+
+fn num(s: &str) -> f64 {
+    s.parse()
+        .unwrap_or_else(|e| panic!("bad number {s:?}: {e}"))
+}
+
+fn int(s: &str) -> i32 {
+    s.parse()
+        .unwrap_or_else(|e| panic!("bad integer {s:?}: {e}"))
+}
+
+fn same(a: f64, b: f64) -> bool {
+    a.to_bits() == b.to_bits()
+}
+
+/// The status the C API must return for these inputs (its documented checks, in order).
+fn expected_status(m: &Measurement, reference: f64, dt: f64) -> i32 {
+    let finite = reference.is_finite()
+        && [m.altitude, m.roll, m.pitch]
+            .iter()
+            .chain(&m.w_b)
+            .all(|v| v.is_finite());
+    if !finite {
+        -2
+    } else if !(dt.is_finite() && dt > 0.0) {
+        -3
+    } else {
+        0
+    }
+}
+
+/// Replays the C program's output on Rust controllers and checks every value.
+fn check_output(out: &str) {
+    let configs = expected_configs();
+    let mut ctl: Vec<Option<AltitudeController>> = vec![None, None, None];
+    let mut steps = [0usize; 3];
+    let (mut learned, mut resets) = ([false; 3], [false; 3]);
+    let mut errors = Vec::new();
+    let mut statuses = Vec::new();
+    let mut version = None;
+
+    for line in out.lines() {
+        let (tag, rest) = line.split_once(',').unwrap_or((line, ""));
+        match tag {
+            "version" => version = Some(rest.to_owned()),
+            "config" => {
+                let (alg, json) = rest.split_once(',').expect("config,<alg>,<json>");
+                let (code, want_json, config) = &configs[int(alg) as usize];
+                assert_eq!(json, *want_json, "closed_loop.c and this test disagree");
+                ctl[*code as usize] = Some(AltitudeController::new(config.clone()).unwrap());
+            }
+            "step" => {
+                let f: Vec<&str> = rest.split(',').collect();
+                assert_eq!(f.len(), 19, "{line}");
+                let a = int(f[0]) as usize;
+                let k = int(f[1]) as usize;
+                assert_eq!(k, steps[a], "steps in order");
+                steps[a] += 1;
+                let reference = num(f[2]);
+                let m = Measurement {
+                    altitude: num(f[3]),
+                    roll: num(f[4]),
+                    pitch: num(f[5]),
+                    w_b: [num(f[6]), num(f[7]), num(f[8])],
+                };
+                let dt = num(f[9]);
+                let status = int(f[10]);
+                let want_status = expected_status(&m, reference, dt);
+                assert_eq!(status, want_status, "status, algorithm {a} step {k}");
+                let c = ctl[a].as_mut().expect("config line first");
+                let want = if want_status == 0 {
+                    c.step(&m, reference, dt)
+                } else {
+                    *c.last_command()
+                };
+                let got: Vec<f64> = f[11..18].iter().map(|s| num(s)).collect();
+                let want_vals = [
+                    want.amp_deg[0],
+                    want.amp_deg[1],
+                    want.amp_deg[2],
+                    want.amp_deg[3],
+                    want.collective_deg,
+                    want.error,
+                    want.error_rate,
+                ];
+                for (i, (g, w)) in got.iter().zip(&want_vals).enumerate() {
+                    assert!(
+                        same(*g, *w),
+                        "algorithm {a} step {k} output {i}: C {g:e}, Rust {w:e}"
+                    );
+                }
+                assert_eq!(int(f[18]), i32::from(want.saturated), "{line}");
+            }
+            "reset" => {
+                let (a, k) = rest.split_once(',').unwrap();
+                let a = int(a) as usize;
+                assert_eq!(int(k) as usize + 1, steps[a]);
+                ctl[a].as_mut().unwrap().reset();
+                resets[a] = true;
+            }
+            "learned" => {
+                let f: Vec<f64> = rest.split(',').map(num).collect();
+                assert_eq!(f.len(), 1 + 10 + 10 + 25 + 1, "{line}");
+                let a = f[0] as usize;
+                let c = ctl[a].as_ref().unwrap();
+                let want: Vec<f64> = c
+                    .centres()
+                    .iter()
+                    .flatten()
+                    .chain(c.widths().iter().flatten())
+                    .chain(c.consequents())
+                    .copied()
+                    .chain([c.pid_integral()])
+                    .collect();
+                for (i, (g, w)) in f[1..].iter().zip(&want).enumerate() {
+                    assert!(
+                        same(*g, *w),
+                        "algorithm {a} learned {i}: C {g:e}, Rust {w:e}"
+                    );
+                }
+                learned[a] = true;
+            }
+            "error" => errors.push(rest.split_once(',').unwrap()),
+            "status" => {
+                let (name, code) = rest.split_once(',').unwrap();
+                statuses.push((name, int(code)));
+            }
+            _ => panic!("unexpected line {line:?}"),
+        }
+    }
+
+    assert_eq!(version.as_deref(), Some(env!("CARGO_PKG_VERSION")));
+    assert_eq!(steps, [STEPS; 3]);
+    assert_eq!(learned, [true; 3]);
+    assert_eq!(resets, [true; 3]);
+
+    // The adaptive controller learned something and the others did not: the comparison
+    // above covered a moving rule base, not just a constant one.
+    let c = ctl.iter().flatten().collect::<Vec<_>>();
+    assert_ne!(c[0].rule_base(), c[0].initial_rule_base());
+    assert_eq!(c[2].rule_base(), c[2].initial_rule_base());
+    assert_ne!(c[1].pid_integral(), 0.0);
+
+    let want_errors = [
+        (
+            "malformed",
+            &["not valid JSON", "trailing comma", "line 1 column 20"][..],
+        ),
+        ("unknown_key", &["unknown configuration key `pid.kq`"][..]),
+        ("bad_algorithm", &["algorithm must be 0", "got 9"][..]),
+        ("out_of_range", &["amplitude_limit_deg", "120"][..]),
+    ];
+    assert_eq!(errors.len(), want_errors.len(), "{errors:?}");
+    for ((name, msg), (want_name, needles)) in errors.iter().zip(want_errors) {
+        assert_eq!(*name, want_name);
+        for n in needles {
+            assert!(msg.contains(n), "{name}: {msg:?} lacks {n:?}");
+        }
+    }
+
+    use fwmav_controller::Status::*;
+    let want_statuses = [
+        ("step_null_controller", FWMAV_ERR_NULL),
+        ("step_null_measurement", FWMAV_ERR_NULL),
+        ("step_null_out", FWMAV_ERR_NULL),
+        ("step_inf_reference", FWMAV_ERR_NONFINITE),
+        ("step_negative_dt", FWMAV_ERR_DT),
+        ("learned_null_controller", FWMAV_ERR_NULL),
+        ("learned_null_out", FWMAV_ERR_NULL),
+        ("algorithm_null", FWMAV_ERR_NULL),
+    ];
+    let want_statuses: Vec<(&str, i32)> =
+        want_statuses.iter().map(|(n, s)| (*n, s.code())).collect();
+    assert_eq!(statuses, want_statuses);
+}
+
+#[test]
+fn c_program_on_static_library_matches_rust() {
+    let lib = lib_dir().join("libfwmav_controller.a");
+    let exe = compile("closed_loop_static", &[lib.display().to_string()]);
+    let out = run(&mut Command::new(&exe));
+    check_output(&out);
+}
+
+/// The shared library exports the same entry points (cdylib exports only `#[no_mangle]`
+/// items, so a missing one shows here as a link error) and computes the same numbers.
+#[test]
+fn c_program_on_shared_library_matches_rust() {
+    let dir = lib_dir();
+    assert!(dir.join("libfwmav_controller.so").is_file());
+    let exe = compile(
+        "closed_loop_shared",
+        &[
+            format!("-L{}", dir.display()),
+            "-l:libfwmav_controller.so".into(),
+            format!("-Wl,-rpath,{}", dir.display()),
+        ],
+    );
+    let out = run(&mut Command::new(&exe));
+    check_output(&out);
+}

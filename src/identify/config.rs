@@ -1,0 +1,176 @@
+//! Settings of `fwmav identify`, from defaults or a TOML file (unknown keys are refused).
+
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Config {
+    /// Seed of the validation run's random steps (the training sweep is deterministic).
+    pub seed: u64,
+    /// Length of each data run, s (the paper: 100 s).
+    pub duration: f64,
+    /// Sample time, s (the paper: 0.01 s).
+    pub step: f64,
+    pub excitation: Excitation,
+    pub model: ModelSettings,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Excitation {
+    /// Amplitude of the collective sweep around hover, deg: the commands span [-90, 90].
+    pub collective_amplitude: f64,
+    /// Frequencies of the collective sweep, Hz: a sum of sines, one per entry.
+    pub collective_frequencies: Vec<f64>,
+    /// Differential (roll, pitch, yaw) sine amplitudes, deg.
+    pub differential_amplitude: [f64; 3],
+    /// Differential (roll, pitch, yaw) sine frequencies, Hz.
+    pub differential_frequencies: [f64; 3],
+    /// Safety-pilot altitude loop that keeps the vehicle in the test volume, deg/m, deg/(m/s).
+    pub altitude_hold: [f64; 2],
+    /// Validation: random steps held between these times, s.
+    pub step_hold: [f64; 2],
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ModelSettings {
+    /// Number of rules (Gaussian MFs per regressor): the paper uses 3.
+    pub clusters: usize,
+    /// FCM weighting exponent.
+    pub m: f64,
+    pub restarts: usize,
+    pub tolerance: f64,
+    pub max_iterations: usize,
+    /// Past outputs per output signal, y(k), y(k-1), ...
+    pub output_lags: usize,
+    /// Past inputs per input signal, u(k), u(k-1), ...
+    pub input_lags: usize,
+    /// "product" (cluster [regressors, outputs] together: genfis3, Babuska) or "input".
+    pub cluster_space: String,
+    /// "local" (per-rule weighted least squares) or "global".
+    pub least_squares: String,
+    pub ridge: f64,
+}
+
+impl Default for Config {
+    fn default() -> Self {
+        Config {
+            seed: 2024,
+            duration: 100.0,
+            step: 0.01,
+            excitation: Excitation::default(),
+            model: ModelSettings::default(),
+        }
+    }
+}
+
+impl Default for Excitation {
+    fn default() -> Self {
+        Excitation {
+            collective_amplitude: 150.0,
+            collective_frequencies: vec![0.3, 0.7],
+            differential_amplitude: [0.5, 0.5, 0.5],
+            differential_frequencies: [0.43, 0.61, 0.29],
+            altitude_hold: [5.0, 10.0],
+            step_hold: [0.3, 2.0],
+        }
+    }
+}
+
+impl Default for ModelSettings {
+    fn default() -> Self {
+        ModelSettings {
+            clusters: 3,
+            m: 1.3,
+            restarts: 5,
+            tolerance: 1e-6,
+            max_iterations: 500,
+            output_lags: 1,
+            input_lags: 1,
+            cluster_space: "product".into(),
+            least_squares: "local".into(),
+            ridge: 1e-8,
+        }
+    }
+}
+
+impl Config {
+    pub fn load(path: &Path) -> Result<Config, String> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| format!("cannot read config {}: {e}", path.display()))?;
+        let c: Config =
+            toml::from_str(&text).map_err(|e| format!("config {}: {e}", path.display()))?;
+        c.validate()
+            .map_err(|e| format!("config {}: {e}", path.display()))?;
+        Ok(c)
+    }
+
+    pub fn validate(&self) -> Result<(), String> {
+        let m = &self.model;
+        if m.clusters < 2 {
+            return Err(format!(
+                "model.clusters = {} must be at least 2",
+                m.clusters
+            ));
+        }
+        if !(m.m.is_finite() && m.m > 1.0) {
+            return Err(format!(
+                "model.m = {} must be > 1 (FCM weighting exponent)",
+                m.m
+            ));
+        }
+        if m.restarts == 0 || m.max_iterations == 0 {
+            return Err("model.restarts and model.max_iterations must be at least 1".into());
+        }
+        if !(m.tolerance.is_finite() && m.tolerance > 0.0) {
+            return Err(format!("model.tolerance = {} must be > 0", m.tolerance));
+        }
+        if m.output_lags == 0 {
+            return Err(
+                "model.output_lags must be at least 1 (a NARX model feeds back y(k))".into(),
+            );
+        }
+        if m.input_lags == 0 {
+            return Err("model.input_lags must be at least 1".into());
+        }
+        if m.cluster_space != "product" && m.cluster_space != "input" {
+            return Err(format!(
+                "model.cluster_space = {:?}: use \"product\" or \"input\"",
+                m.cluster_space
+            ));
+        }
+        if m.least_squares != "local" && m.least_squares != "global" {
+            return Err(format!(
+                "model.least_squares = {:?}: use \"local\" or \"global\"",
+                m.least_squares
+            ));
+        }
+        if !(m.ridge.is_finite() && m.ridge >= 0.0) {
+            return Err(format!("model.ridge = {} must be >= 0", m.ridge));
+        }
+        if !(self.step.is_finite() && self.step > 0.0) {
+            return Err(format!("step = {} must be > 0", self.step));
+        }
+        let samples = self.duration / self.step;
+        if !(samples.is_finite() && samples >= 100.0 * m.clusters as f64) {
+            return Err(format!(
+                "duration = {} s gives {samples:.0} samples: need at least 100 per cluster",
+                self.duration
+            ));
+        }
+        let e = &self.excitation;
+        if e.collective_frequencies.is_empty()
+            || e.collective_frequencies.iter().any(|f| !(f.is_finite() && *f > 0.0))
+        {
+            return Err(
+                "excitation.collective_frequencies must be positive frequencies (Hz)".into(),
+            );
+        }
+        if !(e.step_hold[0].is_finite() && e.step_hold[0] > 0.0 && e.step_hold[1] >= e.step_hold[0]) {
+            return Err("excitation.step_hold = [min, max] with 0 < min <= max".into());
+        }
+        Ok(())
+    }
+}

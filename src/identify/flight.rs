@@ -1,0 +1,150 @@
+//! The identification data: the physics plant flown with a designed excitation.
+//!
+//! The paper sweeps all four amplitudes over [-90, 90] deg. Open loop the vehicle has no
+//! restoring attitude moment and tumbles, so, as a real flight test would, a safety pilot keeps
+//! it level and inside the test volume: the attitude-hold PD of `mav-control` plus a weak
+//! altitude loop are added to the excitation, and the amplitudes actually commanded are what
+//! is recorded as the inputs (closed-loop identification: the model learns the plant, not the
+//! pilot). Training excitation: a collective sum of sines around hover, clipped to [-90, 90],
+//! plus roll, pitch and yaw sines at other frequencies. Validation: seeded random steps.
+
+use super::config::Excitation;
+use fuzzy::SplitMix64;
+use mav_control::{AttitudeCommand, AttitudeConfig, AttitudeHold, Measurement, Mixer};
+use mav_physics::{hover_amplitude_cycle_averaged, AeroMode, Plant, PlantInputs, PlantParams};
+use nalgebra::DMatrix;
+
+pub const INPUTS: [&str; 4] = ["amp_1", "amp_2", "amp_3", "amp_4"];
+pub const OUTPUTS: [&str; 6] = ["v_bx", "v_by", "v_bz", "w_bx", "w_by", "w_bz"];
+
+/// A recorded run: row k of `u` is applied over [k h, (k+1) h]; row k of `y` is measured at k h.
+pub struct Flight {
+    pub u: DMatrix<f64>,
+    pub y: DMatrix<f64>,
+    pub altitude: Vec<f64>,
+}
+
+pub enum Signal<'a> {
+    Sweep(&'a Excitation),
+    RandomSteps(&'a Excitation, u64),
+}
+
+/// (collective increment, roll, pitch, yaw) of the excitation over time.
+struct Schedule {
+    rows: Vec<[f64; 4]>,
+}
+
+fn sweep(e: &Excitation, n: usize, h: f64) -> Schedule {
+    let tau = std::f64::consts::TAU;
+    let per = e.collective_amplitude / e.collective_frequencies.len() as f64;
+    let rows = (0..n)
+        .map(|k| {
+            let t = k as f64 * h;
+            let c: f64 = e
+                .collective_frequencies
+                .iter()
+                .enumerate()
+                .map(|(i, f)| per * (tau * f * t + i as f64).sin())
+                .sum();
+            let d = |j: usize| {
+                e.differential_amplitude[j]
+                    * (tau * e.differential_frequencies[j] * t + j as f64).sin()
+            };
+            [c, d(0), d(1), d(2)]
+        })
+        .collect();
+    Schedule { rows }
+}
+
+/// Uniform in [0, 1).
+fn unit(rng: &mut SplitMix64) -> f64 {
+    (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64
+}
+
+fn random_steps(e: &Excitation, seed: u64, n: usize, h: f64) -> Schedule {
+    let mut rng = SplitMix64::new(seed);
+    let mut rows = Vec::with_capacity(n);
+    let mut level = [0.0; 4];
+    let mut next_change = 0.0;
+    for k in 0..n {
+        let t = k as f64 * h;
+        if t >= next_change {
+            let u = |rng: &mut SplitMix64| 2.0 * unit(rng) - 1.0;
+            level = [
+                e.collective_amplitude * u(&mut rng),
+                e.differential_amplitude[0] * u(&mut rng),
+                e.differential_amplitude[1] * u(&mut rng),
+                e.differential_amplitude[2] * u(&mut rng),
+            ];
+            next_change = t + e.step_hold[0] + (e.step_hold[1] - e.step_hold[0]) * unit(&mut rng);
+        }
+        rows.push(level);
+    }
+    Schedule { rows }
+}
+
+/// Fly `duration` s at sample time `h` (cycle-averaged aerodynamics: the wingbeat is not
+/// resolved by a 0.01 s sample and would only alias into the data).
+pub fn fly(signal: Signal, duration: f64, h: f64) -> Result<Flight, String> {
+    let n = (duration / h).round() as usize;
+    let (schedule, e) = match signal {
+        Signal::Sweep(e) => (sweep(e, n, h), e),
+        Signal::RandomSteps(e, seed) => (random_steps(e, seed, n, h), e),
+    };
+    let params = PlantParams::default();
+    let hover = hover_amplitude_cycle_averaged(&params);
+    let mut plant = Plant::new(
+        PlantParams {
+            amplitude_0: hover,
+            ..params
+        },
+        AeroMode::CycleAveraged,
+    )?;
+    let pilot = AttitudeHold::new(AttitudeConfig::default());
+    let mixer = Mixer::default();
+    let mut u = DMatrix::zeros(n, 4);
+    let mut y = DMatrix::zeros(n, 6);
+    let mut altitude = Vec::with_capacity(n);
+    let mut last_altitude = 0.0;
+    for (k, ex) in schedule.rows.iter().enumerate() {
+        let o = plant.outputs();
+        let meas = Measurement {
+            altitude: o.altitude,
+            roll: o.roll,
+            pitch: o.pitch,
+            w_b: o.w_b,
+        };
+        let climb = if k == 0 {
+            0.0
+        } else {
+            (o.altitude - last_altitude) / h
+        };
+        last_altitude = o.altitude;
+        let hold = pilot.step(&meas);
+        let att = AttitudeCommand {
+            roll: hold.roll + ex[1],
+            pitch: hold.pitch + ex[2],
+            yaw: hold.yaw + ex[3],
+        };
+        let collective =
+            hover + ex[0] - e.altitude_hold[0] * o.altitude - e.altitude_hold[1] * climb;
+        let amps = mixer.mix(collective, &att);
+        for j in 0..4 {
+            u[(k, j)] = amps[j];
+        }
+        for j in 0..3 {
+            y[(k, j)] = o.v_b[j];
+            y[(k, 3 + j)] = o.w_b[j];
+        }
+        altitude.push(o.altitude);
+        plant.step(
+            &PlantInputs {
+                amp_deg: amps,
+                wind: [0.0; 3],
+                payload: 0.0,
+            },
+            h,
+        )?;
+    }
+    Ok(Flight { u, y, altitude })
+}

@@ -1,0 +1,309 @@
+//! `fwmav identify`: the paper's first half. Fly the physics plant with a designed excitation,
+//! fit a Takagi-Sugeno NARX model with FCM (and a linear ARX baseline on the same regressors),
+//! validate both on a held-out run with a different excitation, and write the metrics, the
+//! models and the plots.
+
+pub mod config;
+pub mod flight;
+
+use crate::plot::{self, Series, COLORS};
+use config::Config;
+use flight::{fly, Flight, Signal, INPUTS, OUTPUTS};
+use fuzzy::{
+    Collapse, FcmOptions, LsMethod, LsOptions, NarxModel, NarxStructure, NormKind, SignalNames,
+    TsFitOptions,
+};
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+/// Where `--install` puts the model that the plant FMU ships as its default `model = 1`.
+pub fn installed_model_path() -> PathBuf {
+    crate::dist::workspace_root().join("fmu-plant/resources/identified_model.json")
+}
+
+/// The identified plant: one MISO NARX model per output, each on its own past and the four
+/// amplitudes. Cross-output regressors made the coupled MIMO free run unstable (the lateral
+/// velocities integrate the attitude, which no output measures), so each output stands alone.
+pub struct Identified {
+    pub ts: Vec<NarxModel>,
+    pub arx: Vec<NarxModel>,
+    /// One line per FCM setting tried, saying whether it collapsed.
+    pub clustering_notes: Vec<String>,
+    /// output, model, split, mode, rmse, nrmse, vaf.
+    pub rows: Vec<MetricRow>,
+    pub validation: Flight,
+    pub ts_free_run: nalgebra::DMatrix<f64>,
+    pub arx_free_run: nalgebra::DMatrix<f64>,
+}
+
+pub type MetricRow = (
+    String,
+    &'static str,
+    &'static str,
+    &'static str,
+    Option<f64>,
+    Option<f64>,
+    Option<f64>,
+);
+
+fn ts_options(config: &Config, m: f64) -> TsFitOptions {
+    let s = &config.model;
+    let mut opts = TsFitOptions::new(s.clusters);
+    opts.fcm = FcmOptions {
+        m,
+        tol: s.tolerance,
+        max_iter: s.max_iterations,
+        seed: config.seed,
+        restarts: s.restarts,
+        ..FcmOptions::new(s.clusters)
+    };
+    opts.cluster_space = if s.cluster_space == "input" {
+        fuzzy::ClusterSpace::Input
+    } else {
+        fuzzy::ClusterSpace::Product
+    };
+    opts.ls = LsOptions {
+        method: if s.least_squares == "global" {
+            LsMethod::Global
+        } else {
+            LsMethod::Local
+        },
+        ridge: s.ridge,
+    };
+    opts
+}
+
+fn describe_fcm(m: f64, f: &fuzzy::FcmResult, clusters: usize) -> String {
+    let verdict = match f.collapse.status {
+        Collapse::None => "clusters are distinct".to_string(),
+        Collapse::Trivial => format!("COLLAPSED to the trivial solution (FPC {:.4} = 1/c)", f.fpc),
+        Collapse::CoincidentCentres => "COLLAPSED: centres coincide".to_string(),
+    };
+    format!(
+        "FCM c = {clusters}, m = {m}: FPC {:.4} (1/c = {:.4}), {} iterations, J = {:.6e}: {verdict}",
+        f.fpc,
+        1.0 / clusters as f64,
+        f.iterations,
+        f.objective
+    )
+}
+
+/// The paper clusters one MIMO product space: all six outputs and four inputs at k, and the
+/// six outputs at k + 1 (16 dimensions). Report what FCM does there with the paper's m = 2
+/// and with the configured m, before the per-output models are fitted.
+fn paper_setting_check(config: &Config, train: &Flight) -> Result<Vec<String>, String> {
+    let structure = NarxStructure::uniform(OUTPUTS.len(), 1, INPUTS.len(), 1);
+    let mut notes = Vec::new();
+    let mut ms = vec![2.0];
+    if config.model.m != 2.0 {
+        ms.push(config.model.m);
+    }
+    for m in ms {
+        let (_, f) = NarxModel::fit_ts(
+            &train.u,
+            &train.y,
+            structure.clone(),
+            SignalNames::new(INPUTS, OUTPUTS),
+            NormKind::ZScore,
+            &ts_options(config, m),
+        )
+        .map_err(|e| e.to_string())?;
+        notes.push(format!(
+            "paper's MIMO product space (16-D): {}",
+            describe_fcm(m, &f, config.model.clusters)
+        ));
+    }
+    Ok(notes)
+}
+
+fn column(m: &nalgebra::DMatrix<f64>, o: usize) -> nalgebra::DMatrix<f64> {
+    nalgebra::DMatrix::from_column_slice(m.nrows(), 1, m.column(o).as_slice())
+}
+
+pub fn identify(config: &Config) -> Result<Identified, String> {
+    config.validate()?;
+    let e = &config.excitation;
+    let train = fly(Signal::Sweep(e), config.duration, config.step)?;
+    let validation = fly(
+        Signal::RandomSteps(e, config.seed),
+        config.duration,
+        config.step,
+    )?;
+    let s = &config.model;
+    let structure = NarxStructure::uniform(1, s.output_lags, INPUTS.len(), s.input_lags);
+    let err = |e: fuzzy::Error| e.to_string();
+    let n = validation.y.nrows();
+    let mut ts_free_run = nalgebra::DMatrix::zeros(n, OUTPUTS.len());
+    let mut arx_free_run = nalgebra::DMatrix::zeros(n, OUTPUTS.len());
+    let (mut ts_models, mut arx_models, mut rows) = (Vec::new(), Vec::new(), Vec::new());
+    let mut clustering_notes = paper_setting_check(config, &train)?;
+    for (o, name) in OUTPUTS.iter().enumerate() {
+        let names = || SignalNames::new(INPUTS, [*name]);
+        let y = column(&train.y, o);
+        let (mut ts, f) = NarxModel::fit_ts(
+            &train.u,
+            &y,
+            structure.clone(),
+            names(),
+            NormKind::ZScore,
+            &ts_options(config, s.m),
+        )
+        .map_err(err)?;
+        let note = format!("{name}: {}", describe_fcm(s.m, &f, s.clusters));
+        if f.collapse.status != Collapse::None {
+            return Err(format!(
+                "{note}: lower model.m (1.2-1.5 works on this data) or change model.clusters"
+            ));
+        }
+        clustering_notes.push(note);
+        let mut arx = NarxModel::fit_arx(
+            &train.u,
+            &y,
+            structure.clone(),
+            names(),
+            NormKind::ZScore,
+            s.ridge,
+        )
+        .map_err(err)?;
+        for (label, model, free) in [
+            ("ts", &mut ts, &mut ts_free_run),
+            ("arx", &mut arx, &mut arx_free_run),
+        ] {
+            for (split, flight) in [("training", &train), ("validation", &validation)] {
+                let ev = model
+                    .evaluate(&flight.u, &column(&flight.y, o))
+                    .map_err(err)?;
+                for (mode, m) in [("one-step", &ev.one_step), ("free-run", &ev.free_run)] {
+                    rows.push((
+                        name.to_string(),
+                        label,
+                        split,
+                        mode,
+                        m.rmse[0],
+                        m.nrmse[0],
+                        m.vaf[0],
+                    ));
+                    model.metrics.insert(format!("{split}_{mode}"), m.clone());
+                }
+                if split == "validation" {
+                    free.set_column(o, &ev.free_run_prediction.y.column(0));
+                }
+            }
+        }
+        ts_models.push(ts);
+        arx_models.push(arx);
+    }
+    // Rows grouped as the CSV reads best: by model, split, mode, then output.
+    let order = |r: &MetricRow| (r.1 != "ts", r.2 != "training", r.3 != "one-step");
+    rows.sort_by_key(|r| order(r));
+    Ok(Identified {
+        ts: ts_models,
+        arx: arx_models,
+        clustering_notes,
+        rows,
+        validation,
+        ts_free_run,
+        arx_free_run,
+    })
+}
+
+fn fmt(x: Option<f64>, digits: usize) -> String {
+    x.map_or("undefined".into(), |v| format!("{v:.digits$}"))
+}
+
+pub fn run(config: &Config, out: &Path, install: bool, plots: bool) -> Result<(), String> {
+    let started = std::time::Instant::now();
+    let id = identify(config)?;
+    std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+    let mut csv = String::from("output,model,split,mode,rmse,nrmse,vaf\n");
+    for (o, model, split, mode, rmse, nrmse, vaf) in &id.rows {
+        let f = |x: &Option<f64>| x.map_or(String::new(), |v| format!("{v}"));
+        let _ = writeln!(
+            csv,
+            "{o},{model},{split},{mode},{},{},{}",
+            f(rmse),
+            f(nrmse),
+            f(vaf)
+        );
+    }
+    let write = |name: &str, text: &str| {
+        let p = out.join(name);
+        std::fs::write(&p, text).map_err(|e| format!("cannot write {}: {e}", p.display()))
+    };
+    write("metrics.csv", &csv)?;
+    let ts_json = fmu_plant::identified::bundle(&id.ts, config.step)?;
+    write("ts_model.json", &ts_json)?;
+    write(
+        "arx_model.json",
+        &fmu_plant::identified::bundle(&id.arx, config.step)?,
+    )?;
+    if install {
+        let path = installed_model_path();
+        std::fs::write(&path, &ts_json)
+            .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        println!("installed the TS model as {}", path.display());
+    }
+    if plots {
+        plot_outputs(out, &id, config.step)?;
+    }
+
+    for note in &id.clustering_notes {
+        println!("{note}");
+    }
+    println!(
+        "\n{:<6} {:<4} {:<10} {:<8} {:>10} {:>8} {:>9}",
+        "output", "model", "split", "mode", "rmse", "nrmse", "vaf %"
+    );
+    for (o, model, split, mode, rmse, nrmse, vaf) in &id.rows {
+        println!(
+            "{o:<6} {model:<5} {split:<10} {mode:<8} {:>10} {:>8} {:>9}",
+            fmt(*rmse, 5),
+            fmt(*nrmse, 4),
+            fmt(*vaf, 2)
+        );
+    }
+    println!(
+        "\nwrote {}/metrics.csv, ts_model.json, arx_model.json{} in {:.1} s",
+        out.display(),
+        if plots { " and the plots" } else { "" },
+        started.elapsed().as_secs_f64()
+    );
+    Ok(())
+}
+
+/// Like the paper's Figs. 3-4: each output on the validation run, simulated by the plant and
+/// predicted in free run by both models.
+fn plot_outputs(out: &Path, id: &Identified, h: f64) -> Result<(), String> {
+    for (o, name) in OUTPUTS.iter().enumerate() {
+        let series = |m: &nalgebra::DMatrix<f64>| -> Vec<(f64, f64)> {
+            (0..m.nrows()).map(|k| (k as f64 * h, m[(k, o)])).collect()
+        };
+        let truth = series(&id.validation.y);
+        let ts = series(&id.ts_free_run);
+        let arx = series(&id.arx_free_run);
+        plot::lines(
+            &out.join(format!("{name}.png")),
+            &format!("{name}: validation run, free-run simulation"),
+            "time (s)",
+            name,
+            &[
+                Series {
+                    name: "physics plant",
+                    points: &truth,
+                    color: COLORS[0],
+                },
+                Series {
+                    name: "TS fuzzy model",
+                    points: &ts,
+                    color: COLORS[1],
+                },
+                Series {
+                    name: "linear ARX",
+                    points: &arx,
+                    color: COLORS[2],
+                },
+            ],
+        )?;
+    }
+    Ok(())
+}

@@ -1,0 +1,87 @@
+"""Finds the FMUs under test and hands each test one of them.
+
+By default: every dist/*.fmu of the repository, of which FWMAVPlant.fmu and FWMAVController.fmu
+must exist (they are written by `cargo run --release -- dist --trivial`, which also writes the
+FWMAVTrivial.fmu test FMU). FWMAV_FMUS=a.fmu:b.fmu tests other FMUs instead.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+from pathlib import Path
+
+import pytest
+
+sys.path.insert(0, str(Path(__file__).parent))  # so the tests can `import fmuutil`
+from fmuutil import load_fmu  # noqa: E402
+
+REPO = Path(__file__).resolve().parents[2]
+DIST = REPO / "dist"
+REQUIRED = ("FWMAVPlant.fmu", "FWMAVController.fmu")
+BUILD_HINT = "run `cargo run --release -- dist --trivial` at the repository root first"
+
+
+def fmu_paths() -> list[Path]:
+    override = os.environ.get("FWMAV_FMUS")
+    if override:
+        paths = [Path(p).resolve() for p in override.split(":") if p]
+        missing = [str(p) for p in paths if not p.is_file()]
+        if missing:
+            raise pytest.UsageError(f"FWMAV_FMUS names missing files: {', '.join(missing)}")
+        return paths
+    missing = [name for name in REQUIRED if not (DIST / name).is_file()]
+    if missing:
+        raise pytest.UsageError(f"missing {', '.join('dist/' + m for m in missing)}: {BUILD_HINT}")
+    return sorted(DIST.glob("*.fmu"))
+
+
+def pytest_configure(config):
+    config._fwmav_fmus = fmu_paths()
+    config._fwmav_passed = 0
+
+
+def pytest_generate_tests(metafunc):
+    # `fmu`: every FMU under test; `trivial`: the trivial FMU alone, when it is there.
+    paths = metafunc.config._fwmav_fmus
+    if "fmu" in metafunc.fixturenames:
+        metafunc.parametrize("fmu", paths, ids=[p.stem for p in paths], indirect=True)
+    if "trivial" in metafunc.fixturenames:
+        trivial = [p for p in paths if p.stem == "FWMAVTrivial"]
+        metafunc.parametrize("trivial", trivial, ids=[p.stem for p in trivial], indirect=True)
+
+
+_loaded: dict[Path, object] = {}
+
+
+def _load(request, tmp_path_factory):
+    # Unpack each FMU once per session: every test then makes its own instances from it.
+    path = request.param
+    if path not in _loaded:
+        _loaded[path] = load_fmu(path, tmp_path_factory.mktemp(path.stem))
+    return _loaded[path]
+
+
+@pytest.fixture
+def fmu(request, tmp_path_factory):
+    return _load(request, tmp_path_factory)
+
+
+@pytest.fixture
+def trivial(request, tmp_path_factory):
+    return _load(request, tmp_path_factory)
+
+
+@pytest.hookimpl(hookwrapper=True)
+def pytest_runtest_makereport(item, call):
+    outcome = yield
+    rep = outcome.get_result()
+    if rep.when == "call" and rep.passed:
+        item.config._fwmav_passed += 1
+
+
+def pytest_sessionfinish(session, exitstatus):
+    # A run in which nothing passed (all skipped, or nothing collected) is a failure, not a success.
+    if exitstatus == 0 and session.config._fwmav_passed == 0:
+        print("\nERROR: no test passed (all skipped or none collected)", file=sys.stderr)
+        session.exitstatus = 1
