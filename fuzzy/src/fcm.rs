@@ -7,6 +7,10 @@
 //! centres V from the current U, distances to V, J(U, V) appended to the history, new U from
 //! the distances. The Frobenius rule compares the new U with the one it replaced; the
 //! objective rule compares consecutive history entries (absolute change, like MATLAB).
+//!
+//! Large problems sweep the data on several threads ([`FcmOptions::threads`]); the sums are
+//! formed per fixed segment of samples and added in segment order, so the results are bit for
+//! bit the same whatever the thread count.
 
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
@@ -14,17 +18,11 @@ use serde::{Deserialize, Serialize};
 use crate::error::{check_finite, Error, Result};
 use crate::rng::{restart_seed, SplitMix64};
 
-/// Squared distances are floored here so a sample sitting on a centre gets u = 1 (to rounding) for that
-/// centre (1 / 1e-300 swamps every other term; equal shares if it sits on several) instead
-/// of 0/0.
-const MIN_D2: f64 = 1e-300;
+#[cfg(target_arch = "x86_64")]
+mod fma;
+mod sweep;
 
-/// Samples per block: the block's distances and memberships stay in L1 while its columns of
-/// the data are read once for distances and once for the next centres.
-const BLOCK: usize = 128;
-
-/// Samples per register-blocked distance chunk (BLOCK is a multiple of it).
-const DCH: usize = 16;
+use sweep::{thread_count, Cpu, PowFuzzifier, SquareFuzzifier, Workspace};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -102,6 +100,10 @@ pub struct FcmOptions {
     /// Independent random starts; the run with the lowest final objective is returned.
     pub restarts: usize,
     pub collapse: CollapseThresholds,
+    /// Threads for the sweeps; 0 = automatic: as many as the problem size pays for, at most
+    /// the environment variable FWMAV_FCM_THREADS (if set) or the available parallelism.
+    /// Results do not depend on it: the samples are summed in fixed segments, in fixed order.
+    pub threads: usize,
 }
 
 impl FcmOptions {
@@ -117,6 +119,7 @@ impl FcmOptions {
             seed: 0,
             restarts: 1,
             collapse: CollapseThresholds::default(),
+            threads: 0,
         }
     }
 }
@@ -182,9 +185,15 @@ pub struct FcmResult {
 
 /// Clusters the rows of `data` (N x d).
 pub fn fcm(data: &DMatrix<f64>, opts: &FcmOptions) -> Result<FcmResult> {
+    fcm_on(data, opts, Cpu::detect())
+}
+
+fn fcm_on(data: &DMatrix<f64>, opts: &FcmOptions, cpu: Cpu) -> Result<FcmResult> {
     let (n, d) = data.shape();
     validate(data, opts)?;
-    let mut ws = Workspace::new(data.as_slice(), n, d, opts.clusters);
+    let c = opts.clusters;
+    let threads = thread_count(opts.threads, n, d, c);
+    let mut ws = Workspace::new(data.as_slice(), n, d, c, threads, cpu);
     let runs = if opts.init.is_random() {
         opts.restarts
     } else {
@@ -303,310 +312,7 @@ fn validate(data: &DMatrix<f64>, opts: &FcmOptions) -> Result<()> {
     Ok(())
 }
 
-/// The two exponent-dependent pieces of an iteration, monomorphised so m = 2 needs no `powf`.
-trait Fuzzifier {
-    /// u^m
-    fn weight(&self, u: f64) -> f64;
-    /// Memberships of `len` samples from their squared distances (both cluster-major with
-    /// stride BLOCK); `s` is per-sample scratch.
-    fn memberships(&self, d2: &[f64], u: &mut [f64], c: usize, len: usize, s: &mut [f64]);
-}
-
-struct SquareFuzzifier;
-
-impl Fuzzifier for SquareFuzzifier {
-    #[inline(always)]
-    fn weight(&self, u: f64) -> f64 {
-        u * u
-    }
-
-    #[inline(always)]
-    fn memberships(&self, d2: &[f64], u: &mut [f64], c: usize, len: usize, s: &mut [f64]) {
-        // u_ik = (1/d2_ik) / sum_j (1/d2_jk) = q_ik / sum_j q_jk with q_ik = prod_{j != i} d2_jk:
-        // one division per sample instead of c + 1 (divisions dominated the sweep). The
-        // products are built from prefix and suffix products; if they under- or overflow
-        // (a sample on two centres at once, extreme c) the block is redone with reciprocals.
-        let (_, tot) = s.split_at_mut(BLOCK);
-        let tot = &mut tot[..len];
-        tot.fill(0.0);
-        for i in 0..c {
-            let di = &d2[i * BLOCK..i * BLOCK + len];
-            let ui = &mut u[i * BLOCK..i * BLOCK + len];
-            for ((tv, uv), &dv) in tot.iter_mut().zip(ui.iter_mut()).zip(di) {
-                let inv = 1.0 / dv;
-                *uv = inv;
-                *tv += inv;
-            }
-        }
-        scale_by_inverse(u, c, len, tot);
-    }
-}
-
-struct PowFuzzifier {
-    m: f64,
-    /// -1/(m-1): exponent applied to squared distances.
-    q: f64,
-}
-
-impl PowFuzzifier {
-    fn new(m: f64) -> Self {
-        Self {
-            m,
-            q: -1.0 / (m - 1.0),
-        }
-    }
-}
-
-impl Fuzzifier for PowFuzzifier {
-    #[inline(always)]
-    fn weight(&self, u: f64) -> f64 {
-        u.powf(self.m)
-    }
-
-    #[inline(always)]
-    fn memberships(&self, d2: &[f64], u: &mut [f64], c: usize, len: usize, s: &mut [f64]) {
-        // Scaling by the nearest distance keeps every ratio >= 1, so ratio^q lies in (0, 1]
-        // and cannot overflow for m close to 1.
-        let s = &mut s[..len];
-        s.copy_from_slice(&d2[..len]);
-        for i in 1..c {
-            for (sv, &dv) in s.iter_mut().zip(&d2[i * BLOCK..i * BLOCK + len]) {
-                *sv = sv.min(dv);
-            }
-        }
-        for i in 0..c {
-            let di = &d2[i * BLOCK..i * BLOCK + len];
-            let ui = &mut u[i * BLOCK..i * BLOCK + len];
-            for ((uv, &dv), &mn) in ui.iter_mut().zip(di).zip(s.iter()) {
-                *uv = (dv / mn).powf(self.q);
-            }
-        }
-        s.fill(0.0);
-        for i in 0..c {
-            for (sv, &t) in s.iter_mut().zip(&u[i * BLOCK..i * BLOCK + len]) {
-                *sv += t;
-            }
-        }
-        scale_by_inverse(u, c, len, s);
-    }
-}
-
-#[inline(always)]
-fn scale_by_inverse(u: &mut [f64], c: usize, len: usize, s: &mut [f64]) {
-    for sv in s.iter_mut() {
-        *sv = 1.0 / *sv;
-    }
-    for i in 0..c {
-        let ui = &mut u[i * BLOCK..i * BLOCK + len];
-        for (uv, &sv) in ui.iter_mut().zip(s.iter()) {
-            *uv *= sv;
-        }
-    }
-}
-
-/// Buffers for one clustering problem, reused across restarts so the loop never allocates.
-/// Everything is feature- or cluster-major (nalgebra's column-major N x d / N x c), so the
-/// inner loops run over contiguous samples.
-struct Workspace<'a> {
-    x: &'a [f64],
-    n: usize,
-    d: usize,
-    c: usize,
-    u: Vec<f64>,
-    w: Vec<f64>,
-    v: Vec<f64>,
-    v_next: Vec<f64>,
-    den: Vec<f64>,
-    blk_d2: Vec<f64>,
-    blk_u: Vec<f64>,
-    blk_s: Vec<f64>,
-    #[cfg(target_arch = "x86_64")]
-    avx2: bool,
-}
-
-struct PassStats {
-    j_old: f64,
-    j_new: f64,
-    delta2: f64,
-}
-
-impl<'a> Workspace<'a> {
-    fn new(x: &'a [f64], n: usize, d: usize, c: usize) -> Self {
-        Self {
-            x,
-            n,
-            d,
-            c,
-            u: vec![0.0; c * n],
-            w: vec![0.0; c * n],
-            v: vec![0.0; c * d],
-            v_next: vec![0.0; c * d],
-            den: vec![0.0; c],
-            blk_d2: vec![0.0; c * BLOCK],
-            blk_u: vec![0.0; c * BLOCK],
-            blk_s: vec![0.0; 2 * BLOCK],
-            #[cfg(target_arch = "x86_64")]
-            avx2: std::arch::is_x86_feature_detected!("avx2"),
-        }
-    }
-
-    /// w = u^m and the centres of the current U into `v`.
-    fn centres_from_u<F: Fuzzifier>(&mut self, f: &F) {
-        let (n, d, c) = (self.n, self.d, self.c);
-        for (wv, &uv) in self.w.iter_mut().zip(&self.u) {
-            *wv = f.weight(uv);
-        }
-        for i in 0..c {
-            let wi = &self.w[i * n..(i + 1) * n];
-            let den = sum(wi);
-            for j in 0..d {
-                self.v[i * d + j] = dot(wi, &self.x[j * n..(j + 1) * n]) / den;
-            }
-        }
-    }
-
-    /// One fused sweep: distances to `v`, J(U, v), new U (and w = U^m), |dU|^2, J(U_new, v)
-    /// and the centres of U_new into `v_next`.
-    fn pass<F: Fuzzifier>(&mut self, f: &F) -> PassStats {
-        #[cfg(target_arch = "x86_64")]
-        if self.avx2 {
-            // SAFETY: the CPU was checked for AVX2 when the workspace was made.
-            return unsafe { self.pass_avx2(f) };
-        }
-        self.pass_impl(f)
-    }
-
-    /// The same code compiled for 4-wide vectors; the default x86-64 target only has SSE2's
-    /// 2 lanes, and this is where nearly all the time goes.
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
-    unsafe fn pass_avx2<F: Fuzzifier>(&mut self, f: &F) -> PassStats {
-        self.pass_impl(f)
-    }
-
-    #[inline(always)]
-    fn pass_impl<F: Fuzzifier>(&mut self, f: &F) -> PassStats {
-        let (n, d, c) = (self.n, self.d, self.c);
-        let x = self.x;
-        self.v_next.fill(0.0);
-        self.den.fill(0.0);
-        let mut j_old = 0.0;
-        let mut j_new = 0.0;
-        let mut delta2 = 0.0;
-        let mut k0 = 0;
-        while k0 < n {
-            let k1 = (k0 + BLOCK).min(n);
-            let len = k1 - k0;
-            for i in 0..c {
-                let di = &mut self.blk_d2[i * BLOCK..i * BLOCK + len];
-                let vi = &self.v[i * d..(i + 1) * d];
-                // DCH samples at a time with the sums kept in registers across features; DCH
-                // independent accumulators hide the latency of the adds.
-                let full = len - len % DCH;
-                for (ch, dch) in di[..full].chunks_exact_mut(DCH).enumerate() {
-                    let kk = k0 + ch * DCH;
-                    let mut acc = [0.0; DCH];
-                    for (j, &vij) in vi.iter().enumerate() {
-                        let xj: &[f64; DCH] = x[j * n + kk..j * n + kk + DCH]
-                            .try_into()
-                            .expect("chunk of DCH");
-                        for l in 0..DCH {
-                            let t = xj[l] - vij;
-                            acc[l] += t * t;
-                        }
-                    }
-                    for l in 0..DCH {
-                        dch[l] = acc[l].max(MIN_D2);
-                    }
-                }
-                for (off, dv) in di.iter_mut().enumerate().skip(full) {
-                    let k = k0 + off;
-                    let s: f64 = vi
-                        .iter()
-                        .enumerate()
-                        .map(|(j, &vij)| {
-                            let t = x[j * n + k] - vij;
-                            t * t
-                        })
-                        .sum();
-                    *dv = s.max(MIN_D2);
-                }
-            }
-            f.memberships(&self.blk_d2, &mut self.blk_u, c, len, &mut self.blk_s);
-            for i in 0..c {
-                let un = &self.blk_u[i * BLOCK..i * BLOCK + len];
-                let dd = &self.blk_d2[i * BLOCK..i * BLOCK + len];
-                let uo = &mut self.u[i * n + k0..i * n + k1];
-                let wo = &mut self.w[i * n + k0..i * n + k1];
-                let mut acc_du = [0.0; 8];
-                let mut acc_jo = [0.0; 8];
-                let mut acc_j = [0.0; 8];
-                let mut acc_w = [0.0; 8];
-                let mut cu = un.chunks_exact(8);
-                let mut cd = dd.chunks_exact(8);
-                let mut co = uo.chunks_exact_mut(8);
-                let mut cw = wo.chunks_exact_mut(8);
-                for (((xu, xd), xo), xw) in (&mut cu).zip(&mut cd).zip(&mut co).zip(&mut cw) {
-                    for l in 0..8 {
-                        let a = xu[l];
-                        let du = a - xo[l];
-                        acc_du[l] += du * du;
-                        xo[l] = a;
-                        acc_jo[l] += xw[l] * xd[l];
-                        let wv = f.weight(a);
-                        xw[l] = wv;
-                        acc_j[l] += wv * xd[l];
-                        acc_w[l] += wv;
-                    }
-                }
-                let (mut s_du, mut s_jo, mut s_j, mut s_w) = (
-                    acc_du.iter().sum::<f64>(),
-                    acc_jo.iter().sum::<f64>(),
-                    acc_j.iter().sum::<f64>(),
-                    acc_w.iter().sum::<f64>(),
-                );
-                for (((&a, &dv), o), wr) in cu
-                    .remainder()
-                    .iter()
-                    .zip(cd.remainder())
-                    .zip(co.into_remainder())
-                    .zip(cw.into_remainder())
-                {
-                    let du = a - *o;
-                    s_du += du * du;
-                    *o = a;
-                    s_jo += *wr * dv;
-                    let wv = f.weight(a);
-                    *wr = wv;
-                    s_j += wv * dv;
-                    s_w += wv;
-                }
-                delta2 += s_du;
-                j_old += s_jo;
-                j_new += s_j;
-                self.den[i] += s_w;
-                let wo = &self.w[i * n + k0..i * n + k1];
-                for j in 0..d {
-                    self.v_next[i * d + j] += dot(wo, &x[j * n + k0..j * n + k1]);
-                }
-            }
-            k0 = k1;
-        }
-        for i in 0..c {
-            let den = self.den[i];
-            for vv in &mut self.v_next[i * d..(i + 1) * d] {
-                *vv /= den;
-            }
-        }
-        PassStats {
-            j_old,
-            j_new,
-            delta2,
-        }
-    }
-}
-
-fn run<F: Fuzzifier>(
+fn run<F: sweep::Fuzzifier>(
     ws: &mut Workspace<'_>,
     f: &F,
     opts: &FcmOptions,
@@ -660,12 +366,15 @@ fn run<F: Fuzzifier>(
     let mut converged = false;
     let mut last_change = f64::NAN;
     let mut j_final = f64::NAN;
-    for _ in 0..opts.max_iter {
-        let st = ws.pass(f);
+    let mut blown_up = None;
+    ws.sweeps(f, |st| {
         history.push(st.j_old);
         last_change = st.delta2.sqrt();
         j_final = st.j_new;
-        std::mem::swap(&mut ws.v, &mut ws.v_next);
+        if !st.j_old.is_finite() || !st.delta2.is_finite() {
+            blown_up = Some(st.j_old);
+            return false;
+        }
         let done = match opts.stop {
             StopRule::MembershipChange => last_change < opts.tol,
             StopRule::ObjectiveChange => {
@@ -673,17 +382,14 @@ fn run<F: Fuzzifier>(
                 h >= 2 && (history[h - 1] - history[h - 2]).abs() < opts.tol
             }
         };
-        if !st.j_old.is_finite() || !st.delta2.is_finite() {
-            return Err(Error::Numerical(format!(
-                "FCM objective became {} after {} iterations: normalise the data",
-                st.j_old,
-                history.len()
-            )));
-        }
-        if done {
-            converged = true;
-            break;
-        }
+        converged = done;
+        !done && history.len() < opts.max_iter
+    });
+    if let Some(j) = blown_up {
+        return Err(Error::Numerical(format!(
+            "FCM objective became {j} after {} iterations: normalise the data",
+            history.len()
+        )));
     }
     // `v` now holds the centres of the final U; the returned centres are the ones the final
     // U was computed from (scikit-fuzzy's `cntr`), which were swapped into `v_next`.
@@ -711,9 +417,8 @@ fn run<F: Fuzzifier>(
 
 /// Turns the centres in `v` into the start U (one membership sweep, not counted as an
 /// iteration) and leaves the centres of that U in `v`.
-fn start_from_centres<F: Fuzzifier>(ws: &mut Workspace<'_>, f: &F) {
-    ws.pass(f);
-    std::mem::swap(&mut ws.v, &mut ws.v_next);
+fn start_from_centres<F: sweep::Fuzzifier>(ws: &mut Workspace<'_>, f: &F) {
+    ws.sweeps(f, |_| false);
 }
 
 fn row_d2(ws: &Workspace<'_>, k: usize, centre: &[f64]) -> f64 {
@@ -798,7 +503,7 @@ fn collapse_check(
     let mut var_total = 0.0;
     for j in 0..d {
         let col = &ws.x[j * n..(j + 1) * n];
-        let mean = sum(col) / n as f64;
+        let mean = sweep::sum(col) / n as f64;
         var_total += col.iter().map(|x| (x - mean) * (x - mean)).sum::<f64>() / n as f64;
     }
     let spread = var_total.sqrt();
@@ -853,16 +558,17 @@ pub fn memberships_to_centres(
         )));
     }
     check_finite("data", data.as_slice())?;
-    let mut ws = Workspace::new(data.as_slice(), n, d, c);
+    let threads = thread_count(0, n, d, c);
+    let mut ws = Workspace::new(data.as_slice(), n, d, c, threads, Cpu::detect());
     for i in 0..c {
         for j in 0..d {
             ws.v[i * d + j] = centres[(i, j)];
         }
     }
     if m == 2.0 {
-        ws.pass(&SquareFuzzifier);
+        ws.sweeps(&SquareFuzzifier, |_| false);
     } else {
-        ws.pass(&PowFuzzifier::new(m));
+        ws.sweeps(&PowFuzzifier::new(m), |_| false);
     }
     Ok(DMatrix::from_column_slice(n, c, &ws.u))
 }
@@ -872,38 +578,90 @@ pub fn partition_coefficient(memberships: &DMatrix<f64>) -> f64 {
     memberships.iter().map(|u| u * u).sum::<f64>() / memberships.nrows() as f64
 }
 
-#[inline(always)]
-fn sum(a: &[f64]) -> f64 {
-    let mut acc = [0.0; 8];
-    let mut ch = a.chunks_exact(8);
-    for blk in &mut ch {
-        for l in 0..8 {
-            acc[l] += blk[l];
-        }
-    }
-    let mut s: f64 = acc.iter().sum();
-    for &r in ch.remainder() {
-        s += r;
-    }
-    s
-}
+#[cfg(test)]
+mod tests {
+    use super::*;
 
-/// Dot product with sixteen independent accumulators: without them the compiler must keep
-/// the sequential order and cannot vectorise the reduction, and with fewer the adds wait on
-/// each other's latency.
-#[inline(always)]
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    let mut acc = [0.0; 16];
-    let mut ca = a.chunks_exact(16);
-    let mut cb = b.chunks_exact(16);
-    for (xa, xb) in (&mut ca).zip(&mut cb) {
-        for l in 0..16 {
-            acc[l] += xa[l] * xb[l];
+    /// Smooth, clustered data in `d` dimensions (three lobes plus a wobble), reproducible.
+    fn lobes(n: usize, d: usize, seed: u64) -> DMatrix<f64> {
+        let mut rng = SplitMix64::new(seed);
+        DMatrix::from_fn(n, d, |k, j| {
+            let lobe = (k % 3) as f64;
+            lobe * (1.0 + j as f64 * 0.3)
+                + (0.1 * k as f64 + j as f64).sin() * 0.4
+                + 0.3 * (rng.open01() - 0.5)
+        })
+    }
+
+    #[test]
+    fn vector_kernel_matches_portable_kernel() {
+        // n leaves tails of every length the vector kernel handles apart (8-sample chunks,
+        // 4-sample centre sums) and a partial last block and segment.
+        for (c, d, n) in [(2, 3, 1003), (3, 10, 1205), (4, 5, 517), (3, 1, 7)] {
+            let x = lobes(n, d, 7 + c as u64);
+            let mut o = FcmOptions::new(c);
+            o.seed = 3;
+            o.tol = 1e-9;
+            o.threads = 1;
+            let fast = fcm_on(&x, &o, Cpu::detect()).unwrap();
+            let plain = fcm_on(&x, &o, Cpu::portable()).unwrap();
+            assert_eq!(fast.iterations, plain.iterations, "c = {c}");
+            let rel = (fast.objective - plain.objective).abs() / plain.objective;
+            assert!(rel < 1e-12, "c = {c}: objective differs by {rel:e}");
+            let du = (&fast.memberships - &plain.memberships).abs().max();
+            assert!(du < 1e-9, "c = {c}: memberships differ by {du:e}");
+            let dv = (&fast.centres - &plain.centres).abs().max();
+            assert!(dv < 1e-9, "c = {c}: centres differ by {dv:e}");
         }
     }
-    let mut s: f64 = acc.iter().sum();
-    for (&ra, &rb) in ca.remainder().iter().zip(cb.remainder()) {
-        s += ra * rb;
+
+    #[test]
+    fn thread_count_does_not_change_results() {
+        let x = lobes(5000, 4, 11);
+        for m in [2.0, 1.7] {
+            let mut o = FcmOptions::new(3);
+            o.m = m;
+            o.threads = 1;
+            let one = fcm(&x, &o).unwrap();
+            for t in [2, 3, 7] {
+                o.threads = t;
+                assert_eq!(fcm(&x, &o).unwrap(), one, "m = {m}, {t} threads");
+            }
+        }
+        // The size threshold keeps small problems on one thread; an explicit count is taken.
+        assert_eq!(thread_count(0, 100, 2, 3), 1);
+        assert_eq!(thread_count(2, 5000, 4, 3), 2);
+        assert_eq!(thread_count(64, 5000, 4, 3), 5000usize.div_ceil(sweep::SEG));
     }
-    s
+
+    #[test]
+    fn product_form_falls_back_on_coincident_centres() {
+        // Two centres on the same point: a sample there has both distances at the floor, their
+        // product underflows and the vector kernel must switch to reciprocals (equal halves).
+        let mut x = DMatrix::from_fn(16, 2, |k, j| (k * (j + 2)) as f64 * 0.1);
+        x[(3, 0)] = 0.5;
+        x[(3, 1)] = 0.5;
+        let v = DMatrix::from_row_slice(3, 2, &[0.5, 0.5, 0.5, 0.5, 2.0, 1.0]);
+        let u = memberships_to_centres(&x, &v, 2.0).unwrap();
+        assert!((u[(3, 0)] - 0.5).abs() <= f64::EPSILON);
+        assert!((u[(3, 1)] - 0.5).abs() <= f64::EPSILON);
+        assert!(u[(3, 2)] < 1e-299);
+        for k in 0..16 {
+            assert!((u.row(k).sum() - 1.0).abs() < 1e-15, "row {k}");
+            assert!(u.row(k).iter().all(|p| p.is_finite() && *p >= 0.0));
+        }
+        let plain = {
+            let mut ws = Workspace::new(x.as_slice(), 16, 2, 3, 1, Cpu::portable());
+            ws.v.copy_from_slice(&[0.5, 0.5, 0.5, 0.5, 2.0, 1.0]);
+            ws.sweeps(&SquareFuzzifier, |_| false);
+            DMatrix::from_column_slice(16, 3, &ws.u)
+        };
+        assert!((u - plain).abs().max() < 1e-14);
+        // All three on one point: every product underflows to 0, 0/0 without the fallback.
+        let v = DMatrix::from_row_slice(3, 2, &[0.5, 0.5, 0.5, 0.5, 0.5, 0.5]);
+        let u = memberships_to_centres(&x, &v, 2.0).unwrap();
+        for i in 0..3 {
+            assert!((u[(3, i)] - 1.0 / 3.0).abs() <= f64::EPSILON);
+        }
+    }
 }
