@@ -102,5 +102,31 @@ fn main() {
                 0.01e9 / ns
             );
         }
+        let mut inst = ready(&import, &[("model", 1)], &[]);
+        let ns = round_trip(
+            &mut inst,
+            vr(&import, "amp_1"),
+            61.0,
+            &outputs(&import),
+            100_000,
+        );
+        println!("  FWMAVPlant model=1 identified  {ns:10.0} ns/step");
+    }
+    if let Some(import) = load("FWMAVController") {
+        for (algorithm, label) in [
+            (0, "adaptive fuzzy"),
+            (1, "PID           "),
+            (2, "fixed fuzzy   "),
+        ] {
+            let mut inst = ready(&import, &[("algorithm", algorithm), ("reference", 2)], &[]);
+            let ns = round_trip(
+                &mut inst,
+                vr(&import, "altitude"),
+                0.3,
+                &outputs(&import),
+                100_000,
+            );
+            println!("  FWMAVController {label} {ns:10.0} ns/step");
+        }
     }
 }

@@ -54,20 +54,38 @@ pub fn run(out: &Path, trivial: bool) -> Result<(), String> {
         let path = package(spec, out)?;
         println!("wrote {}", path.display());
     }
+    write_ssp(out)
+}
+
+fn write_ssp(out: &Path) -> Result<(), String> {
+    let shipped = fmus::shipped();
+    let path = crate::ssp::package(out, &shipped[0].description, &shipped[1].description)?;
+    println!("wrote {}", path.display());
     Ok(())
 }
 
 /// Build every shipped FMU and repackage those whose shared object is newer than the .fmu.
 pub fn ensure(out: &Path) -> Result<(), String> {
     std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+    let mut repackaged = false;
     for spec in fmus::shipped() {
         build(&spec)?;
         let fmu = out.join(format!("{}.fmu", spec.description.model_identifier()));
         let modified = |p: &Path| std::fs::metadata(p).and_then(|m| m.modified()).ok();
-        let so = release_dir().join(&spec.artifact);
-        if modified(&fmu) < modified(&so) || modified(&fmu).is_none() {
+        let newest_input = spec
+            .resources
+            .iter()
+            .map(|(_, p)| modified(p))
+            .chain([modified(&release_dir().join(&spec.artifact))])
+            .max()
+            .flatten();
+        if modified(&fmu).is_none() || modified(&fmu) < newest_input {
             println!("wrote {}", package(&spec, out)?.display());
+            repackaged = true;
         }
+    }
+    if repackaged || !out.join("AltitudeLoop.ssp").exists() {
+        write_ssp(out)?;
     }
     Ok(())
 }

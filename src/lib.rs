@@ -8,3 +8,5 @@ pub mod identify;
 pub mod master;
 pub mod paper;
 pub mod plot;
+pub mod ssp;
+pub mod sweep;

@@ -72,6 +72,21 @@ enum Command {
         #[arg(long)]
         no_plots: bool,
     },
+    /// Run a sweep of closed-loop runs from a TOML spec, in parallel, resumable.
+    Sweep {
+        /// The spec (see examples/ and the README).
+        spec: PathBuf,
+        #[arg(long)]
+        out: PathBuf,
+        /// Worker threads (default: all cores).
+        #[arg(long)]
+        jobs: Option<usize>,
+        #[arg(long)]
+        no_plots: bool,
+        /// Directory of the packaged FMUs.
+        #[arg(long, default_value = "dist")]
+        dist: PathBuf,
+    },
     /// Write modelDescription/<id>.xml and <id>.h from the variable tables (or --check them).
     Describe {
         #[arg(long, default_value = "modelDescription")]
@@ -82,11 +97,60 @@ enum Command {
     },
 }
 
+/// Prints the FMUs' warnings and errors, which reach fwmav through the fmi crate's logger.
+struct StderrLog;
+
+impl log::Log for StderrLog {
+    fn enabled(&self, m: &log::Metadata) -> bool {
+        m.level() <= log::Level::Warn
+    }
+    fn log(&self, record: &log::Record) {
+        if self.enabled(record.metadata()) {
+            eprintln!(
+                "fwmav: {}: {}",
+                record.level().as_str().to_lowercase(),
+                record.args()
+            );
+        }
+    }
+    fn flush(&self) {}
+}
+
+static LOGGER: StderrLog = StderrLog;
+
 fn main() -> ExitCode {
+    let _ = log::set_logger(&LOGGER).map(|()| log::set_max_level(log::LevelFilter::Warn));
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Dist { out, trivial } => dist::run(&out, trivial),
         Command::Describe { out, check } => describe::run(&out, check),
+        Command::Sweep {
+            spec,
+            out,
+            jobs,
+            no_plots,
+            dist: dist_dir,
+        } => (|| {
+            let shipped = fwmav::fmus::shipped();
+            let spec = fwmav::sweep::spec::Spec::load(
+                &spec,
+                &shipped[0].description,
+                &shipped[1].description,
+            )?;
+            dist::ensure(&dist_dir)?;
+            let jobs =
+                jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+            if jobs == 0 {
+                return Err("--jobs must be at least 1".into());
+            }
+            let opts = fwmav::sweep::Options {
+                out,
+                jobs,
+                plots: !no_plots,
+                progress: std::io::IsTerminal::is_terminal(&std::io::stderr()),
+            };
+            fwmav::sweep::run(&spec, &dist_dir, &opts)
+        })(),
         Command::Identify {
             config,
             print_config,

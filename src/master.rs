@@ -54,15 +54,19 @@ impl Fmu {
             .ok_or_else(|| format!("{} has no variable {name:?}", self.id))
     }
 
-    /// The start value the modelDescription.xml declares for a Real variable.
-    pub fn real_start(&self, name: &str) -> Option<f64> {
-        let v = self
-            .import
+    /// The variable as modelDescription.xml declares it.
+    pub fn import_variable(&self, name: &str) -> Option<&fmi::fmi2::schema::ScalarVariable> {
+        self.import
             .model_description()
             .model_variables
             .variables
             .iter()
-            .find(|v| v.name == name)?;
+            .find(|v| v.name == name)
+    }
+
+    /// The start value the modelDescription.xml declares for a Real variable.
+    pub fn real_start(&self, name: &str) -> Option<f64> {
+        let v = self.import_variable(name)?;
         match &v.elem {
             fmi::fmi2::schema::ScalarVariableElement::Real(r) => r.start,
             _ => None,
@@ -128,10 +132,28 @@ pub struct Loop<'a> {
     insts: [InstanceCS; 2],
     /// (source FMU, source vr, target vr), the target being the other FMU.
     links: Vec<(usize, u32, u32)>,
+    link_names: Vec<String>,
     buffer: Vec<f64>,
 }
 
+/// What the master adds to the plain loop: inputs it sets itself and changes to connected
+/// values on their way (a reference from a file, disturbances, sensor noise).
+pub trait Drive {
+    /// Values to set before the step from `t`, after the connections were copied.
+    fn inputs(&mut self, _t: f64, _out: &mut Vec<(Probe, f64)>) {}
+    /// A connected value on its way from its source to its target.
+    fn transfer(&mut self, _name: &str, value: f64) -> f64 {
+        value
+    }
+}
+
+/// The plain loop.
+pub struct NoDrive;
+
+impl Drive for NoDrive {}
+
 /// A recorded signal: which FMU and which variable.
+#[derive(Clone, Copy, Debug)]
 pub struct Probe {
     pub fmu: usize,
     pub vr: u32,
@@ -146,12 +168,13 @@ impl<'a> Loop<'a> {
         stop: f64,
     ) -> Result<Loop<'a>, String> {
         let fmus = [a, b];
-        let mut links = Vec::new();
+        let (mut links, mut link_names) = (Vec::new(), Vec::new());
         for (src, dst) in [(0, 1), (1, 0)] {
             let inputs = fmus[dst].names_with(Causality::Input);
             for name in fmus[src].names_with(Causality::Output) {
                 if inputs.contains(&name) {
                     links.push((src, fmus[src].vr(name)?, fmus[dst].vr(name)?));
+                    link_names.push(name.to_owned());
                 }
             }
         }
@@ -164,6 +187,7 @@ impl<'a> Loop<'a> {
             fmus,
             insts,
             links,
+            link_names,
         })
     }
 
@@ -179,13 +203,13 @@ impl<'a> Loop<'a> {
     }
 
     /// Copy every connected output (all read before any is written: Jacobi).
-    fn exchange(&mut self) -> Result<(), String> {
+    fn exchange(&mut self, drive: &mut dyn Drive) -> Result<(), String> {
         for (k, &(src, vr, _)) in self.links.iter().enumerate() {
             let mut x = [0.0];
             self.insts[src]
                 .get_real(&[vr], &mut x)
                 .map_err(|e| format!("{}: fmi2GetReal: {e}", self.fmus[src].id))?;
-            self.buffer[k] = x[0];
+            self.buffer[k] = drive.transfer(&self.link_names[k], x[0]);
         }
         for (k, &(src, _, vr)) in self.links.iter().enumerate() {
             let dst = 1 - src;
@@ -199,18 +223,18 @@ impl<'a> Loop<'a> {
     /// Run `steps` steps of `h` from t = 0, recording `probes` at every communication point
     /// (including t = 0): row k holds the values at t = k h.
     pub fn run(&mut self, h: f64, steps: usize, probes: &[Probe]) -> Result<Vec<Vec<f64>>, String> {
-        self.run_driven(h, steps, probes, None)
+        self.run_with(h, steps, probes, &mut NoDrive)
     }
 
-    /// [`Loop::run`], with an input the master drives from outside: before each step at t the
-    /// probe's variable is set to `drive.1(t)`.
-    pub fn run_driven(
+    /// [`Loop::run`] with inputs and connections the master drives from outside ([`Drive`]).
+    pub fn run_with(
         &mut self,
         h: f64,
         steps: usize,
         probes: &[Probe],
-        drive: Option<(&Probe, &dyn Fn(f64) -> f64)>,
+        drive: &mut dyn Drive,
     ) -> Result<Vec<Vec<f64>>, String> {
+        let mut driven = Vec::new();
         let mut rows = Vec::with_capacity(steps + 1);
         let mut record = |insts: &mut [InstanceCS; 2]| -> Result<(), String> {
             let mut row = Vec::with_capacity(probes.len());
@@ -227,10 +251,12 @@ impl<'a> Loop<'a> {
         record(&mut self.insts)?;
         for k in 0..steps {
             let t = k as f64 * h;
-            self.exchange()?;
-            if let Some((p, f)) = drive {
+            self.exchange(drive)?;
+            driven.clear();
+            drive.inputs(t, &mut driven);
+            for (p, x) in &driven {
                 self.insts[p.fmu]
-                    .set_real(&[p.vr], &[f(t)])
+                    .set_real(&[p.vr], &[*x])
                     .map_err(|e| format!("{}: fmi2SetReal: {e}", self.fmus[p.fmu].id))?;
             }
             for (i, inst) in self.insts.iter_mut().enumerate() {

@@ -7,7 +7,7 @@
 //! reference (40 s by default). RMSE is taken over the whole run: the root mean square of
 //! r(t) - z(t) at t = 0, h, ..., T - h.
 
-use crate::master::{Fmu, Loop, StartValues};
+use crate::master::{Drive, Fmu, Loop, Probe, StartValues};
 use crate::plot::{self, Series, COLORS};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -35,7 +35,7 @@ impl Algorithm {
     pub const ALL: [Algorithm; 3] = [Algorithm::Pid, Algorithm::Fuzzy, Algorithm::Fixed];
 
     /// The controller FMU's `algorithm` parameter.
-    fn code(self) -> i32 {
+    pub fn code(self) -> i32 {
         match self {
             Algorithm::Fuzzy => 0,
             Algorithm::Pid => 1,
@@ -51,7 +51,7 @@ impl Algorithm {
         }
     }
 
-    fn slug(self) -> &'static str {
+    pub fn slug(self) -> &'static str {
         match self {
             Algorithm::Pid => "pid",
             Algorithm::Fuzzy => "fuzzy",
@@ -69,7 +69,7 @@ pub enum PlantKind {
 impl PlantKind {
     pub const ALL: [PlantKind; 2] = [PlantKind::Identified, PlantKind::Physics];
 
-    fn model(self) -> i32 {
+    pub fn model(self) -> i32 {
         match self {
             PlantKind::Physics => 0,
             PlantKind::Identified => 1,
@@ -160,7 +160,19 @@ impl ReferenceSource {
     }
 }
 
-fn interpolate(samples: &[(f64, f64)], t: f64) -> f64 {
+/// Feeds a sampled reference to the controller's `altitude_ref` input.
+pub struct TableReference<'a> {
+    pub input: Probe,
+    pub samples: &'a [(f64, f64)],
+}
+
+impl Drive for TableReference<'_> {
+    fn inputs(&mut self, t: f64, out: &mut Vec<(Probe, f64)>) {
+        out.push((self.input, interpolate(self.samples, t)));
+    }
+}
+
+pub fn interpolate(samples: &[(f64, f64)], t: f64) -> f64 {
     let i = samples.partition_point(|&(ti, _)| ti <= t);
     match (i.checked_sub(1).map(|j| samples[j]), samples.get(i)) {
         (Some((t0, z0)), Some(&(t1, z1))) => z0 + (z1 - z0) * (t - t0) / (t1 - t0),
@@ -185,6 +197,80 @@ pub struct Setup {
     pub duration: f64,
 }
 
+/// One row per communication point t = 0, h, ..., T - h: t, reference, altitude, amp_1..4,
+/// roll, pitch.
+pub type Row = [f64; 9];
+
+/// Probes of a [`Row`], in order (the reference and the amplitudes come from the controller).
+const ROW_SIGNALS: [(usize, &str); 8] = [
+    (1, "reference_value"),
+    (0, "altitude"),
+    (1, "amp_1"),
+    (1, "amp_2"),
+    (1, "amp_3"),
+    (1, "amp_4"),
+    (0, "roll"),
+    (0, "pitch"),
+];
+
+/// Everything of one closed-loop run but the FMUs: start values, length and what the master
+/// drives from outside.
+pub struct LoopSpec<'a> {
+    pub plant: StartValues,
+    pub controller: StartValues,
+    pub duration: f64,
+    pub drive: &'a mut dyn Drive,
+}
+
+/// Run the controller FMU against the plant FMU and return the realigned rows.
+pub fn closed_loop(plant: &Fmu, controller: &Fmu, spec: LoopSpec) -> Result<Vec<Row>, String> {
+    let mut lp = Loop::new(
+        plant,
+        &spec.plant,
+        controller,
+        &spec.controller,
+        spec.duration,
+    )?;
+    let probes = ROW_SIGNALS
+        .iter()
+        .map(|&(f, n)| lp.probe(f, n))
+        .collect::<Result<Vec<_>, _>>()?;
+    let steps = (spec.duration / STEP).round() as usize;
+    let raw = lp.run_with(STEP, steps, &probes, spec.drive)?;
+    // reference_value after the step from t holds r(t): realign it with z(t).
+    let rows: Vec<Row> = (0..steps)
+        .map(|k| {
+            let (now, next) = (&raw[k], &raw[k + 1]);
+            [
+                k as f64 * STEP,
+                next[0],
+                now[1],
+                now[2],
+                now[3],
+                now[4],
+                now[5],
+                now[6],
+                now[7],
+            ]
+        })
+        .collect();
+    if rows.iter().any(|r| !r[2].is_finite()) {
+        return Err("the closed loop diverged (non-finite altitude)".into());
+    }
+    Ok(rows)
+}
+
+pub fn rmse(rows: &[Row]) -> f64 {
+    (rows.iter().map(|r| (r[1] - r[2]).powi(2)).sum::<f64>() / rows.len().max(1) as f64).sqrt()
+}
+
+/// The plant starts in hover trim: its actuators at the controller's `hover_amplitude`.
+pub fn hover_trim(controller: &Fmu) -> Result<f64, String> {
+    controller
+        .real_start("hover_amplitude")
+        .ok_or_else(|| "FWMAVController declares no hover_amplitude start value".to_string())
+}
+
 impl Setup {
     pub fn run(
         &self,
@@ -192,13 +278,9 @@ impl Setup {
         reference: &ReferenceSource,
         algorithm: Algorithm,
     ) -> Result<Run, String> {
-        let hover = self
-            .controller
-            .real_start("hover_amplitude")
-            .ok_or("FWMAVController declares no hover_amplitude start value")?;
         let plant_starts = StartValues {
             integers: vec![("model".into(), plant.model())],
-            reals: vec![("amplitude_0".into(), hover)],
+            reals: vec![("amplitude_0".into(), hover_trim(&self.controller)?)],
             ..Default::default()
         };
         let builtin = match reference {
@@ -212,64 +294,34 @@ impl Setup {
             ],
             ..Default::default()
         };
-        let mut lp = Loop::new(
-            &self.plant,
-            &plant_starts,
-            &self.controller,
-            &ctrl_starts,
-            self.duration,
-        )?;
-        let names = [
-            (1, "reference_value"),
-            (0, "altitude"),
-            (1, "amp_1"),
-            (1, "amp_2"),
-            (1, "amp_3"),
-            (1, "amp_4"),
-            (0, "roll"),
-            (0, "pitch"),
-        ];
-        let probes = names
-            .iter()
-            .map(|&(f, n)| lp.probe(f, n))
-            .collect::<Result<Vec<_>, _>>()?;
-        let steps = (self.duration / STEP).round() as usize;
-        let raw = match reference {
-            ReferenceSource::Paper(_) => lp.run(STEP, steps, &probes)?,
+        let mut table;
+        let mut none = crate::master::NoDrive;
+        let drive: &mut dyn Drive = match reference {
+            ReferenceSource::Paper(_) => &mut none,
             ReferenceSource::Table { samples, .. } => {
-                let input = lp.probe(1, "altitude_ref")?;
-                let f = |t: f64| interpolate(samples, t);
-                lp.run_driven(STEP, steps, &probes, Some((&input, &f)))?
+                table = TableReference {
+                    input: Probe {
+                        fmu: 1,
+                        vr: self.controller.vr("altitude_ref")?,
+                    },
+                    samples,
+                };
+                &mut table
             }
         };
-        // reference_value after the step from t holds r(t): realign it with z(t).
-        let rows: Vec<[f64; 9]> = (0..steps)
-            .map(|k| {
-                let (now, next) = (&raw[k], &raw[k + 1]);
-                [
-                    k as f64 * STEP,
-                    next[0],
-                    now[1],
-                    now[2],
-                    now[3],
-                    now[4],
-                    now[5],
-                    now[6],
-                    now[7],
-                ]
-            })
-            .collect();
-        let rmse =
-            (rows.iter().map(|r| (r[1] - r[2]).powi(2)).sum::<f64>() / rows.len() as f64).sqrt();
-        if !rmse.is_finite() {
-            return Err("the closed loop diverged (non-finite altitude)".into());
-        }
+        let spec = LoopSpec {
+            plant: plant_starts,
+            controller: ctrl_starts,
+            duration: self.duration,
+            drive,
+        };
+        let rows = closed_loop(&self.plant, &self.controller, spec)?;
         Ok(Run {
             plant,
             reference: reference.name(),
             algorithm,
+            rmse: rmse(&rows),
             rows,
-            rmse,
         })
     }
 }

@@ -16,11 +16,26 @@ fn the_default_identification_reaches_the_documented_quality() {
     let id = identify::identify(&Config::default()).unwrap();
     let ts = vaf(&id, "v_bz", "ts");
     assert!(ts >= 90.0, "validation free-run VAF of v_bz is {ts} %");
-    assert!(ts > vaf(&id, "v_bz", "arx"), "TS beats ARX on v_bz in free run");
+    assert!(
+        ts > vaf(&id, "v_bz", "arx"),
+        "TS beats ARX on v_bz in free run"
+    );
     // The paper's setting (one MIMO product space, m = 2) collapses; the configured m does not.
-    assert!(id.clustering_notes[0].contains("m = 2") && id.clustering_notes[0].contains("COLLAPSED"));
-    assert!(id.clustering_notes[1..].iter().all(|n| n.contains("distinct")), "{:?}", id.clustering_notes);
-    assert_eq!(id.rows.len(), 6 * 2 * 2 * 2, "output x model x split x mode");
+    assert!(
+        id.clustering_notes[0].contains("m = 2") && id.clustering_notes[0].contains("COLLAPSED")
+    );
+    assert!(
+        id.clustering_notes[1..]
+            .iter()
+            .all(|n| n.contains("distinct")),
+        "{:?}",
+        id.clustering_notes
+    );
+    assert_eq!(
+        id.rows.len(),
+        6 * 2 * 2 * 2,
+        "output x model x split x mode"
+    );
 }
 
 fn numbers_close(a: &serde_json::Value, b: &serde_json::Value, path: &str) -> Result<(), String> {
@@ -29,7 +44,8 @@ fn numbers_close(a: &serde_json::Value, b: &serde_json::Value, path: &str) -> Re
         (Number(x), Number(y)) => {
             let (x, y) = (x.as_f64().unwrap(), y.as_f64().unwrap());
             let ok = (x - y).abs() <= 1e-6 * x.abs().max(y.abs()).max(1e-3);
-            ok.then_some(()).ok_or_else(|| format!("{path}: {x} vs {y}"))
+            ok.then_some(())
+                .ok_or_else(|| format!("{path}: {x} vs {y}"))
         }
         (Array(x), Array(y)) if x.len() == y.len() => x
             .iter()
@@ -50,8 +66,10 @@ fn the_model_shipped_in_the_plant_fmu_is_what_identify_produces() {
     let id = identify::identify(&Config::default()).unwrap();
     let fresh = fmu_plant::identified::bundle(&id.ts, Config::default().step).unwrap();
     let shipped = std::fs::read_to_string(identify::installed_model_path()).unwrap();
-    let (a, b): (serde_json::Value, serde_json::Value) =
-        (serde_json::from_str(&fresh).unwrap(), serde_json::from_str(&shipped).unwrap());
+    let (a, b): (serde_json::Value, serde_json::Value) = (
+        serde_json::from_str(&fresh).unwrap(),
+        serde_json::from_str(&shipped).unwrap(),
+    );
     numbers_close(&a, &b, "model").unwrap_or_else(|e| {
         panic!("the shipped model differs ({e}): run `cargo run --release -- identify --install`")
     });
@@ -66,14 +84,22 @@ fn impossible_settings_are_refused_with_the_key() {
     let mut c = Config::default();
     c.model.m = 1.0;
     assert!(c.validate().unwrap_err().contains("model.m"));
-    let mut c = Config::default();
-    c.duration = 1.0;
+    let c = Config {
+        duration: 1.0,
+        ..Config::default()
+    };
     assert!(c.validate().unwrap_err().contains("duration"));
 }
 
 fn fwmav(args: &[&str]) -> (bool, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_fwmav")).args(args).output().unwrap();
-    (out.status.success(), String::from_utf8_lossy(&out.stderr).into_owned())
+    let out = Command::new(env!("CARGO_BIN_EXE_fwmav"))
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
 }
 
 #[test]
@@ -88,7 +114,14 @@ fn the_command_exits_non_zero_on_bad_config_files() {
     for (name, text, want) in cases {
         let path = dir.join(name);
         std::fs::write(&path, text).unwrap();
-        let (ok, err) = fwmav(&["identify", "--no-plots", "--out", dir.to_str().unwrap(), "--config", path.to_str().unwrap()]);
+        let (ok, err) = fwmav(&[
+            "identify",
+            "--no-plots",
+            "--out",
+            dir.to_str().unwrap(),
+            "--config",
+            path.to_str().unwrap(),
+        ]);
         assert!(!ok && err.contains(want), "{name}: {err}");
     }
     let (ok, err) = fwmav(&["identify", "--config", "/no/such/file.toml"]);

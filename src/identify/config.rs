@@ -162,13 +162,16 @@ impl Config {
         }
         let e = &self.excitation;
         if e.collective_frequencies.is_empty()
-            || e.collective_frequencies.iter().any(|f| !(f.is_finite() && *f > 0.0))
+            || e.collective_frequencies
+                .iter()
+                .any(|f| !(f.is_finite() && *f > 0.0))
         {
             return Err(
                 "excitation.collective_frequencies must be positive frequencies (Hz)".into(),
             );
         }
-        if !(e.step_hold[0].is_finite() && e.step_hold[0] > 0.0 && e.step_hold[1] >= e.step_hold[0]) {
+        if !(e.step_hold[0].is_finite() && e.step_hold[0] > 0.0 && e.step_hold[1] >= e.step_hold[0])
+        {
             return Err("excitation.step_hold = [min, max] with 0 < min <= max".into());
         }
         Ok(())

@@ -1,0 +1,148 @@
+//! `dist/AltitudeLoop.ssp`: an SSP 1.0 package of the closed loop, the two FMUs with every
+//! same-named output and input connected, for SSP tools and FMPy's `simulate_ssp`.
+
+use fmi2_export::{Causality, Description, VarType};
+use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
+use quick_xml::Writer;
+use std::io::Write as _;
+use std::path::{Path, PathBuf};
+
+const NS: [(&str, &str); 3] = [
+    (
+        "xmlns:ssd",
+        "http://ssp-standard.org/SSP1/SystemStructureDescription",
+    ),
+    (
+        "xmlns:ssc",
+        "http://ssp-standard.org/SSP1/SystemStructureCommon",
+    ),
+    (
+        "xmlns:ssv",
+        "http://ssp-standard.org/SSP1/SystemStructureParameterValues",
+    ),
+];
+
+/// The SSD of the loop: components `plant` and `controller`, each with its Real inputs and outputs.
+pub fn system_structure(plant: &Description, controller: &Description, stop_time: f64) -> String {
+    let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
+    let mut ev = |e: Event| w.write_event(e).expect("write to Vec");
+    ev(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)));
+    let mut root = BytesStart::new("ssd:SystemStructureDescription");
+    for (k, v) in NS {
+        root.push_attribute((k, v));
+    }
+    root.push_attribute(("version", "1.0"));
+    root.push_attribute(("name", "AltitudeLoop"));
+    ev(Event::Start(root));
+    ev(Event::Start(
+        BytesStart::new("ssd:System").with_attributes([("name", "AltitudeLoop")]),
+    ));
+    ev(Event::Start(BytesStart::new("ssd:Elements")));
+    let components = [("plant", plant), ("controller", controller)];
+    for (name, d) in components {
+        let source = format!("resources/{}.fmu", d.model_identifier());
+        ev(Event::Start(
+            BytesStart::new("ssd:Component").with_attributes([
+                ("name", name),
+                ("type", "application/x-fmu-sharedlibrary"),
+                ("source", source.as_str()),
+            ]),
+        ));
+        ev(Event::Start(BytesStart::new("ssd:Connectors")));
+        for v in &d.info.variables {
+            let kind = match v.causality {
+                Causality::Input => "input",
+                Causality::Output => "output",
+                _ => continue,
+            };
+            if v.var_type != VarType::Real {
+                continue;
+            }
+            ev(Event::Start(
+                BytesStart::new("ssd:Connector")
+                    .with_attributes([("name", v.name.as_str()), ("kind", kind)]),
+            ));
+            ev(Event::Empty(BytesStart::new("ssc:Real")));
+            ev(Event::End(BytesEnd::new("ssd:Connector")));
+        }
+        ev(Event::End(BytesEnd::new("ssd:Connectors")));
+        ev(Event::End(BytesEnd::new("ssd:Component")));
+    }
+    ev(Event::End(BytesEnd::new("ssd:Elements")));
+    ev(Event::Start(BytesStart::new("ssd:Connections")));
+    for (from, src) in components {
+        for (to, dst) in components {
+            if from == to {
+                continue;
+            }
+            for v in src
+                .info
+                .variables
+                .iter()
+                .filter(|v| v.causality == Causality::Output)
+            {
+                let connected = dst
+                    .variable_by_name(&v.name)
+                    .is_some_and(|w| w.causality == Causality::Input && w.var_type == v.var_type);
+                if connected {
+                    ev(Event::Empty(
+                        BytesStart::new("ssd:Connection").with_attributes([
+                            ("startElement", from),
+                            ("startConnector", v.name.as_str()),
+                            ("endElement", to),
+                            ("endConnector", v.name.as_str()),
+                        ]),
+                    ));
+                }
+            }
+        }
+    }
+    ev(Event::End(BytesEnd::new("ssd:Connections")));
+    ev(Event::End(BytesEnd::new("ssd:System")));
+    let stop = format!("{stop_time:?}");
+    ev(Event::Empty(
+        BytesStart::new("ssd:DefaultExperiment")
+            .with_attributes([("startTime", "0.0"), ("stopTime", stop.as_str())]),
+    ));
+    ev(Event::End(BytesEnd::new("ssd:SystemStructureDescription")));
+    let mut text = String::from_utf8(w.into_inner()).expect("UTF-8");
+    text.push('\n');
+    text
+}
+
+/// Zip the SSD with the two packaged FMUs from `dist`.
+pub fn package(
+    dist: &Path,
+    plant: &Description,
+    controller: &Description,
+) -> Result<PathBuf, String> {
+    let path = dist.join("AltitudeLoop.ssp");
+    let partial = dist.join(".AltitudeLoop.ssp.partial");
+    let ssd = system_structure(plant, controller, 40.0);
+    let write = || -> Result<(), String> {
+        let file = std::fs::File::create(&partial).map_err(|e| e.to_string())?;
+        let mut zip = zip::ZipWriter::new(file);
+        let options = zip::write::SimpleFileOptions::default()
+            .compression_method(zip::CompressionMethod::Deflated);
+        zip.start_file("SystemStructure.ssd", options)
+            .map_err(|e| e.to_string())?;
+        zip.write_all(ssd.as_bytes()).map_err(|e| e.to_string())?;
+        for d in [plant, controller] {
+            let id = d.model_identifier();
+            let bytes = std::fs::read(dist.join(format!("{id}.fmu")))
+                .map_err(|e| format!("{id}.fmu: {e}"))?;
+            // Stored: the .fmu is already compressed.
+            let stored = zip::write::SimpleFileOptions::default()
+                .compression_method(zip::CompressionMethod::Stored);
+            zip.start_file(format!("resources/{id}.fmu"), stored)
+                .map_err(|e| e.to_string())?;
+            zip.write_all(&bytes).map_err(|e| e.to_string())?;
+        }
+        zip.finish().map_err(|e| e.to_string())?;
+        Ok(())
+    };
+    write().map_err(|e| format!("cannot write {}: {e}", partial.display()))?;
+    std::fs::rename(&partial, &path)
+        .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+    Ok(path)
+}

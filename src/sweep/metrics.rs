@@ -1,0 +1,137 @@
+//! Tracking measures of one run, from its rows (t, reference, altitude, amp_1..4, ...).
+
+use crate::paper::Row;
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Measures {
+    pub rmse: f64,
+    /// Integral of |e| dt, m.s.
+    pub iae: f64,
+    pub max_error: f64,
+    /// Past the final reference, in the direction of the last change, m (0 when none).
+    pub overshoot: f64,
+    /// From the last reference change until |e| stays within 2 % of that change (at least
+    /// 0.05 m), s; None when the run ends before it settles, or the reference never stops moving.
+    pub settling_time: Option<f64>,
+    /// Share of steps with a wing at the actuator limit.
+    pub saturation_fraction: f64,
+}
+
+pub const AMPLITUDE_LIMIT: f64 = 90.0;
+
+pub fn measure(rows: &[Row], h: f64) -> Measures {
+    let n = rows.len().max(1) as f64;
+    let e = |r: &Row| r[1] - r[2];
+    let rmse = crate::paper::rmse(rows);
+    let iae = rows.iter().map(|r| e(r).abs()).sum::<f64>() * h;
+    let max_error = rows.iter().map(|r| e(r).abs()).fold(0.0, f64::max);
+    let saturated = rows
+        .iter()
+        .filter(|r| r[3..7].iter().any(|a| a.abs() >= AMPLITUDE_LIMIT - 1e-9))
+        .count();
+    // The last sample where the reference moved, and the size of that move (from the
+    // vehicle's initial altitude when the reference never moves).
+    let last_change = (1..rows.len())
+        .rev()
+        .find(|&k| (rows[k][1] - rows[k - 1][1]).abs() > 1e-9);
+    let (start, before) = match last_change {
+        Some(k) => (k, rows[k - 1][1]),
+        None => (0, rows.first().map_or(0.0, |r| r[2])),
+    };
+    let (overshoot, settling_time) = match rows.last() {
+        Some(last) if start + 1 < rows.len() => {
+            let target = last[1];
+            let step = target - before;
+            let sign = if step >= 0.0 { 1.0 } else { -1.0 };
+            let overshoot = rows[start..]
+                .iter()
+                .map(|r| sign * (r[2] - target))
+                .fold(0.0, f64::max);
+            let band = (0.02 * step.abs()).max(0.05);
+            let settled_from = (start..rows.len())
+                .rev()
+                .find(|&k| e(&rows[k]).abs() > band)
+                .map_or(start, |k| k + 1);
+            let settling = (settled_from < rows.len()).then(|| (settled_from - start) as f64 * h);
+            (overshoot, settling)
+        }
+        _ => (0.0, None),
+    };
+    Measures {
+        rmse,
+        iae,
+        max_error,
+        overshoot,
+        settling_time,
+        saturation_fraction: saturated as f64 / n,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn rows(reference: impl Fn(f64) -> f64, altitude: impl Fn(f64) -> f64) -> Vec<Row> {
+        (0..1000)
+            .map(|k| {
+                let t = k as f64 * 0.01;
+                [
+                    t,
+                    reference(t),
+                    altitude(t),
+                    60.0,
+                    60.0,
+                    60.0,
+                    60.0,
+                    0.0,
+                    0.0,
+                ]
+            })
+            .collect()
+    }
+
+    #[test]
+    fn a_step_response_is_measured() {
+        // A first-order response to a 1 m step at 2 s, overshoot-free, time constant 0.5 s.
+        let r = rows(
+            |t| if t >= 2.0 { 1.0 } else { 0.0 },
+            |t| {
+                if t >= 2.0 {
+                    1.0 - (-(t - 2.0) / 0.5).exp()
+                } else {
+                    0.0
+                }
+            },
+        );
+        let m = measure(&r, 0.01);
+        assert!(m.overshoot.abs() < 1e-12);
+        // Within 0.05 m after ln(20) * 0.5 = 1.50 s.
+        assert!((m.settling_time.unwrap() - 1.5).abs() < 0.02, "{m:?}");
+        assert!((m.iae - 0.5).abs() < 0.01, "{m:?}");
+        assert!((m.max_error - 1.0).abs() < 0.03);
+        assert_eq!(m.saturation_fraction, 0.0);
+    }
+
+    #[test]
+    fn overshoot_and_saturation() {
+        let r: Vec<Row> = rows(|_| 2.0, |t| 2.0 + 0.3 * (-(t - 1.0).powi(2)).exp())
+            .into_iter()
+            .enumerate()
+            .map(|(k, mut row)| {
+                if k % 4 == 0 {
+                    row[4] = 90.0;
+                }
+                row
+            })
+            .collect();
+        let m = measure(&r, 0.01);
+        assert!((m.overshoot - 0.3).abs() < 1e-3, "{m:?}");
+        assert!((m.saturation_fraction - 0.25).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_moving_reference_has_no_settling_time() {
+        let m = measure(&rows(|t| t.sin(), |_| 0.0), 0.01);
+        assert_eq!(m.settling_time, None);
+    }
+}

@@ -1,0 +1,316 @@
+//! Sweep specifications (TOML): fixed settings, grid axes (every combination) and zipped axes
+//! (varied together), checked against the FMUs' variable tables before any run.
+//!
+//! ```toml
+//! duration = 40.0
+//! [fixed]
+//! "plant.model" = 0
+//! [grid]
+//! algorithm = ["pid", "fuzzy", "fixed"]
+//! reference = [1, 2, 3]
+//! [zip]
+//! "plant.mass" = [0.036, 0.040, 0.044]
+//! "plant.flap_frequency" = [21.0, 22.0, 23.0]
+//! ```
+//!
+//! Keys: `algorithm` ("pid", "fuzzy", "fixed"); `reference` (1..6, the paper's, or a path to
+//! a `t,z` CSV file, relative to the spec); `plant.NAME` and `controller.NAME` for any
+//! parameter of the FMUs; `disturbance.payload` (kg) at `disturbance.payload_time` (s);
+//! `disturbance.gust` (m/s, a 1-cosine gust of wind_x) at `disturbance.gust_time` (s) lasting
+//! `disturbance.gust_duration` (s); `noise.altitude` (m, standard deviation of Gaussian noise
+//! on the altitude the controller sees) with `noise.seed`.
+
+use fmi2_export::{Causality, Description, VarType};
+use serde::Deserialize;
+use std::collections::BTreeMap;
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+/// A setting's value.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Value {
+    Number(f64),
+    Text(String),
+}
+
+impl fmt::Display for Value {
+    fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        match self {
+            Value::Number(x) => write!(f, "{x}"),
+            Value::Text(s) => write!(f, "{s}"),
+        }
+    }
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawSpec {
+    #[serde(default = "default_duration")]
+    duration: f64,
+    #[serde(default = "default_step")]
+    step: f64,
+    #[serde(default)]
+    fixed: BTreeMap<String, toml::Value>,
+    #[serde(default)]
+    grid: toml::Table,
+    #[serde(default)]
+    zip: toml::Table,
+}
+
+fn default_duration() -> f64 {
+    40.0
+}
+
+fn default_step() -> f64 {
+    0.01
+}
+
+/// The most runs one spec may ask for.
+pub const MAX_RUNS: usize = 1_000_000;
+
+/// A checked spec, expanded into runs.
+#[derive(Clone, Debug)]
+pub struct Spec {
+    pub duration: f64,
+    pub step: f64,
+    /// The varied keys, in the order of the CSV columns: grid keys, then zip keys.
+    pub axes: Vec<String>,
+    /// One map per run: every key (fixed and varied) to its value.
+    pub runs: Vec<BTreeMap<String, Value>>,
+    /// Directory that relative reference files are taken from.
+    pub base: PathBuf,
+}
+
+const SPECIAL: [&str; 9] = [
+    "algorithm",
+    "reference",
+    "disturbance.payload",
+    "disturbance.payload_time",
+    "disturbance.gust",
+    "disturbance.gust_time",
+    "disturbance.gust_duration",
+    "noise.altitude",
+    "noise.seed",
+];
+
+fn convert(key: &str, v: &toml::Value) -> Result<Value, String> {
+    match v {
+        toml::Value::Integer(i) => Ok(Value::Number(*i as f64)),
+        toml::Value::Float(x) if x.is_finite() => Ok(Value::Number(*x)),
+        toml::Value::String(s) => Ok(Value::Text(s.clone())),
+        other => Err(format!("{key}: {other} is not a number or a string")),
+    }
+}
+
+/// Is `value` acceptable for `key`? FMU parameters are checked against their declarations.
+fn check(
+    key: &str,
+    value: &Value,
+    plant: &Description,
+    controller: &Description,
+) -> Result<(), String> {
+    let num = |v: &Value| match v {
+        Value::Number(x) => Ok(*x),
+        Value::Text(s) => Err(format!("{key} = {s:?}: expected a number")),
+    };
+    match key {
+        "algorithm" => match value {
+            Value::Text(s) if ["pid", "fuzzy", "fixed"].contains(&s.as_str()) => Ok(()),
+            Value::Number(x) if [0.0, 1.0, 2.0].contains(x) => Ok(()),
+            _ => Err(format!(
+                "algorithm = {value}: use \"pid\", \"fuzzy\" or \"fixed\""
+            )),
+        },
+        "reference" => match value {
+            Value::Number(x) if (1.0..=6.0).contains(x) && x.fract() == 0.0 => Ok(()),
+            Value::Text(_) => Ok(()),
+            _ => Err(format!(
+                "reference = {value}: use 1..6 (the paper's) or a CSV file path"
+            )),
+        },
+        "noise.seed" => {
+            let x = num(value)?;
+            (x >= 0.0 && x.fract() == 0.0)
+                .then_some(())
+                .ok_or_else(|| format!("noise.seed = {x}: a non-negative integer"))
+        }
+        k if SPECIAL.contains(&k) => {
+            let x = num(value)?;
+            (x >= 0.0)
+                .then_some(())
+                .ok_or_else(|| format!("{k} = {x} must be >= 0"))
+        }
+        _ => {
+            let (fmu, name) = key
+                .split_once('.')
+                .ok_or_else(|| format!("unknown key {key:?}: use algorithm, reference, plant.NAME, controller.NAME, disturbance.* or noise.*"))?;
+            let d = match fmu {
+                "plant" => plant,
+                "controller" => controller,
+                _ => return Err(format!("unknown key {key:?}: the prefix must be plant., controller., disturbance. or noise.")),
+            };
+            let v = d
+                .variable_by_name(name)
+                .filter(|v| v.causality == Causality::Parameter)
+                .ok_or_else(|| {
+                    format!(
+                        "unknown key {key:?}: {} has no parameter {name:?}",
+                        d.model_identifier()
+                    )
+                })?;
+            if fmu == "controller" && (name == "algorithm" || name == "reference") {
+                return Err(format!("{key}: use the key {name:?} instead"));
+            }
+            match (v.var_type, value) {
+                (VarType::String, Value::Text(_)) => Ok(()),
+                (VarType::Real, Value::Number(x)) => in_range(key, *x, v.min, v.max),
+                (VarType::Integer, Value::Number(x)) if x.fract() == 0.0 => {
+                    in_range(key, *x, v.min, v.max)
+                }
+                _ => Err(format!(
+                    "{key} = {value}: expected a {}",
+                    v.var_type.xml_name()
+                )),
+            }
+        }
+    }
+}
+
+fn in_range(key: &str, x: f64, min: Option<f64>, max: Option<f64>) -> Result<(), String> {
+    if min.is_some_and(|lo| x < lo) || max.is_some_and(|hi| x > hi) {
+        return Err(format!(
+            "{key} = {x} is outside [{}, {}]",
+            min.unwrap_or(f64::NEG_INFINITY),
+            max.unwrap_or(f64::INFINITY)
+        ));
+    }
+    Ok(())
+}
+
+fn list(key: &str, v: &toml::Value) -> Result<Vec<Value>, String> {
+    let items = v
+        .as_array()
+        .ok_or_else(|| format!("{key}: expected a list of values"))?;
+    if items.is_empty() {
+        return Err(format!("{key}: the list is empty"));
+    }
+    items.iter().map(|x| convert(key, x)).collect()
+}
+
+impl Spec {
+    pub fn load(
+        path: &Path,
+        plant: &Description,
+        controller: &Description,
+    ) -> Result<Spec, String> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| format!("cannot read spec {}: {e}", path.display()))?;
+        let base = path.parent().map(Path::to_path_buf).unwrap_or_default();
+        Spec::parse(&text, base, plant, controller)
+            .map_err(|e| format!("spec {}: {e}", path.display()))
+    }
+
+    pub fn parse(
+        text: &str,
+        base: PathBuf,
+        plant: &Description,
+        controller: &Description,
+    ) -> Result<Spec, String> {
+        let raw: RawSpec = toml::from_str(text).map_err(|e| e.to_string())?;
+        if !(raw.duration.is_finite() && raw.duration > 0.0) {
+            return Err(format!("duration = {} must be > 0", raw.duration));
+        }
+        if !(raw.step.is_finite() && raw.step > 0.0 && raw.step <= raw.duration) {
+            return Err(format!(
+                "step = {} must be > 0 and at most the duration",
+                raw.step
+            ));
+        }
+        let mut fixed = BTreeMap::new();
+        for (k, v) in &raw.fixed {
+            let value = convert(k, v)?;
+            check(k, &value, plant, controller)?;
+            fixed.insert(k.clone(), value);
+        }
+        let mut axes = Vec::new();
+        let mut grid: Vec<(String, Vec<Value>)> = Vec::new();
+        for (k, v) in &raw.grid {
+            let values = list(&format!("grid.{k}"), v)?;
+            for value in &values {
+                check(k, value, plant, controller)?;
+            }
+            grid.push((k.clone(), values));
+        }
+        let mut zip: Vec<(String, Vec<Value>)> = Vec::new();
+        for (k, v) in &raw.zip {
+            let values = list(&format!("zip.{k}"), v)?;
+            for value in &values {
+                check(k, value, plant, controller)?;
+            }
+            if let Some((k0, v0)) = zip.first() {
+                if v0.len() != values.len() {
+                    return Err(format!("zip.{k} has {} values but zip.{k0} has {}: zipped lists must be equally long", values.len(), v0.len()));
+                }
+            }
+            zip.push((k.clone(), values));
+        }
+        for (k, _) in grid.iter().chain(&zip) {
+            if fixed.contains_key(k) || axes.contains(k) {
+                return Err(format!(
+                    "{k} is given more than once (in fixed, grid or zip)"
+                ));
+            }
+            axes.push(k.clone());
+        }
+        let zip_len = zip.first().map_or(1, |(_, v)| v.len());
+        let total = grid
+            .iter()
+            .try_fold(zip_len, |n, (_, v)| n.checked_mul(v.len()))
+            .filter(|n| *n <= MAX_RUNS)
+            .ok_or_else(|| format!("the grid asks for more than {MAX_RUNS} runs"))?;
+        let mut runs = Vec::with_capacity(total);
+        for index in 0..total {
+            let mut run = fixed.clone();
+            let mut rest = index;
+            for (k, values) in grid.iter().rev() {
+                run.insert(k.clone(), values[rest % values.len()].clone());
+                rest /= values.len();
+            }
+            for (k, values) in &zip {
+                run.insert(k.clone(), values[rest].clone());
+            }
+            runs.push(run);
+        }
+        let spec = Spec {
+            duration: raw.duration,
+            step: raw.step,
+            axes,
+            runs,
+            base,
+        };
+        spec.check_references()?;
+        Ok(spec)
+    }
+
+    /// Every reference file must exist and parse before anything runs.
+    fn check_references(&self) -> Result<(), String> {
+        let mut seen = Vec::new();
+        for run in &self.runs {
+            if let Some(Value::Text(file)) = run.get("reference") {
+                if !seen.contains(file) {
+                    crate::paper::ReferenceSource::from_csv(&self.base.join(file))?;
+                    seen.push(file.clone());
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The identity of a run: its settings, canonical (sorted keys), for resuming.
+pub fn run_id(run: &BTreeMap<String, Value>) -> String {
+    run.iter()
+        .map(|(k, v)| format!("{k}={v}"))
+        .collect::<Vec<_>>()
+        .join(";")
+}
