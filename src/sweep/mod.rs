@@ -138,7 +138,7 @@ fn simulate(
             Value::Text(s) => starts.strings.push((name.into(), s.clone())),
         }
     }
-    let probe = |fmu: &Fmu, index, name| fmu.vr(name).map(|vr| Probe { fmu: index, vr });
+    let probe = |fmu: &Fmu, index, name: &str| fmu.vr(name).map(|vr| Probe { fmu: index, vr });
     let payload = number(run, "disturbance.payload", 0.0);
     let gust = number(run, "disturbance.gust", 0.0);
     let noise = number(run, "noise.altitude", 0.0);
@@ -151,7 +151,11 @@ fn simulate(
             .transpose()?,
         gust: (gust > 0.0)
             .then(|| {
-                probe(plant, 0, "wind_x").map(|p| {
+                let axis = match run.get("disturbance.gust_axis") {
+                    Some(Value::Text(a)) => a.clone(),
+                    _ => "x".to_string(),
+                };
+                probe(plant, 0, &format!("wind_{axis}")).map(|p| {
                     (
                         p,
                         gust,

@@ -16,7 +16,8 @@
 //! Keys: `algorithm` ("pid", "fuzzy", "fixed"); `reference` (1..6, the paper's, or a path to
 //! a `t,z` CSV file, relative to the spec); `plant.NAME` and `controller.NAME` for any
 //! parameter of the FMUs; `disturbance.payload` (kg) at `disturbance.payload_time` (s);
-//! `disturbance.gust` (m/s, a 1-cosine gust of wind_x) at `disturbance.gust_time` (s) lasting
+//! `disturbance.gust` (m/s, a 1-cosine gust of wind along `disturbance.gust_axis`, "x", "y" or
+//! "z", world NED, default "x") at `disturbance.gust_time` (s) lasting
 //! `disturbance.gust_duration` (s); `noise.altitude` (m, standard deviation of Gaussian noise
 //! on the altitude the controller sees) with `noise.seed`.
 
@@ -81,7 +82,8 @@ pub struct Spec {
     pub base: PathBuf,
 }
 
-const SPECIAL: [&str; 9] = [
+const SPECIAL: [&str; 10] = [
+    "disturbance.gust_axis",
     "algorithm",
     "reference",
     "disturbance.payload",
@@ -126,6 +128,12 @@ fn check(
             Value::Text(_) => Ok(()),
             _ => Err(format!(
                 "reference = {value}: use 1..6 (the paper's) or a CSV file path"
+            )),
+        },
+        "disturbance.gust_axis" => match value {
+            Value::Text(a) if ["x", "y", "z"].contains(&a.as_str()) => Ok(()),
+            _ => Err(format!(
+                "disturbance.gust_axis = {value}: use \"x\", \"y\" or \"z\" (world NED axes)"
             )),
         },
         "noise.seed" => {
