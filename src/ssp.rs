@@ -22,7 +22,22 @@ const NS: [(&str, &str); 3] = [
     ),
 ];
 
-/// The SSD of the loop: components `plant` and `controller`, each with its Real inputs and outputs.
+/// Is `v` of `from` connected to a same-named variable of the other description?
+fn connected(v: &fmi2_export::Variable, other: &Description) -> bool {
+    let wanted = match v.causality {
+        Causality::Output => Causality::Input,
+        Causality::Input => Causality::Output,
+        _ => return false,
+    };
+    v.var_type == VarType::Real
+        && other
+            .variable_by_name(&v.name)
+            .is_some_and(|w| w.causality == wanted && w.var_type == v.var_type)
+}
+
+/// The SSD of the loop: components `plant` and `controller` with their Real outputs and their
+/// connected Real inputs. Unconnected inputs are left out: FMPy 0.3.32's `get_connections`
+/// wires an input without a connection to the previous connection's source.
 pub fn system_structure(plant: &Description, controller: &Description, stop_time: f64) -> String {
     let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
     let mut ev = |e: Event| w.write_event(e).expect("write to Vec");
@@ -39,25 +54,26 @@ pub fn system_structure(plant: &Description, controller: &Description, stop_time
     ));
     ev(Event::Start(BytesStart::new("ssd:Elements")));
     let components = [("plant", plant), ("controller", controller)];
-    for (name, d) in components {
+    for (i, (name, d)) in components.iter().enumerate() {
+        let other = components[1 - i].1;
         let source = format!("resources/{}.fmu", d.model_identifier());
         ev(Event::Start(
             BytesStart::new("ssd:Component").with_attributes([
-                ("name", name),
+                ("name", *name),
                 ("type", "application/x-fmu-sharedlibrary"),
                 ("source", source.as_str()),
             ]),
         ));
         ev(Event::Start(BytesStart::new("ssd:Connectors")));
-        for v in &d.info.variables {
-            let kind = match v.causality {
-                Causality::Input => "input",
-                Causality::Output => "output",
-                _ => continue,
+        let declared = |v: &&fmi2_export::Variable| {
+            (v.causality == Causality::Output && v.var_type == VarType::Real) || connected(v, other)
+        };
+        for v in d.info.variables.iter().filter(declared) {
+            let kind = if v.causality == Causality::Input {
+                "input"
+            } else {
+                "output"
             };
-            if v.var_type != VarType::Real {
-                continue;
-            }
             ev(Event::Start(
                 BytesStart::new("ssd:Connector")
                     .with_attributes([("name", v.name.as_str()), ("kind", kind)]),

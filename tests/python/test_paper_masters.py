@@ -1,0 +1,135 @@
+"""The paper's experiment (reference 5, 20 s, physics plant) through four masters, compared row by row.
+
+The Rust built-in master (`target/release/fwmav paper`, which first rebuilds the FMU libraries and
+repackages dist/ when they are stale) is the reference; scripts/paper_masters.py runs the same
+experiment through FMPy, libcosim and FMPy's simulate_ssp. Measured on the FMUs of 2026-12-12 18:09
+(max abs difference to the Rust run over the 2000 rows; in brackets the worst of all 36 runs of
+references 1..6, both plants and the three controllers over 40 s):
+
+fmpy   The Rust master's protocol: bit-identical, 0.0 on every column [0.0].
+cosim  The same Jacobi coupling, first step included (libcosim transfers the outputs after
+       exitInitializationMode), but libcosim's times are integer nanoseconds converted to seconds:
+       fmi2DoStep gets t_k = k*1e7/1e9 and h_k = t_{k+1} - t_k (0.009999999999999787, ...) instead
+       of k*0.01 and 0.01. Altitude 8.0e-15 (PID), 2.3e-14 (adaptive fuzzy), 1.2e-14 (fixed fuzzy)
+       [1.9e-13]; reference 0 [5.6e-14, the sine]; RMSE 3e-16. Asserted to 1e-9 on altitude and
+       reference, and to 1e-12 (measured: 0) against the FMPy loop fed libcosim's times.
+ssp    Jacobi too, but every connector starts at 0.0: the plant's first 0.01 s runs with
+       amp_1..4 = 0 (the controller's with altitude etc. = 0, as they are anyway), and time is
+       accumulated (t += h). The lost lift delays the climb: altitude 0.067..0.068 m off around
+       t = 1.2..1.4 s for each controller [0.089 m], decaying to below 1e-3 m by t = 20 s; RMSE
+       0.012 m higher [0.013]; reference identical [one row of the square reference (3) switches a
+       step apart with accumulated time: 2 m]. Asserted within 0.1 m (altitude), 0.05 m (RMSE),
+       1e-9 (reference), 1e-3 m on the last row, and to 1e-12 (measured: 0) against the FMPy loop
+       with zero first inputs and accumulated time.
+"""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from fmuutil import LogCapture
+
+REPO = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(REPO / "scripts"))
+import paper_masters as pm  # noqa: E402
+
+BINARY = REPO / "target" / "release" / "fwmav"
+REFERENCE, PLANT, DURATION = 5, "physics", 20.0
+CONTROLLERS = ["pid", "fuzzy", "fixed"]
+
+
+def experiment(controller: str) -> pm.Experiment:
+    return pm.Experiment(reference=REFERENCE, controller=controller, plant=PLANT, duration=DURATION)
+
+
+@pytest.fixture(scope="module")
+def rust_runs(tmp_path_factory) -> dict[str, np.ndarray]:
+    """The Rust master's runs/<plant>_ref5_<controller>.csv for all three controllers (one call)."""
+    if not BINARY.is_file():
+        pytest.skip(f"{BINARY.relative_to(REPO)} is missing: run `cargo build --release` first")
+    out = tmp_path_factory.mktemp("rust_paper")
+    cmd = [str(BINARY), "paper", "--reference", str(REFERENCE), "--plant", PLANT,
+           "--duration", str(DURATION), "--no-plots", "--out", str(out), "--dist", str(pm.DIST)]
+    proc = subprocess.run(cmd, cwd=REPO, capture_output=True, text=True, timeout=900)
+    assert proc.returncode == 0, f"{' '.join(cmd)} failed:\n{proc.stdout}\n{proc.stderr}"
+    runs = {}
+    for c in CONTROLLERS:
+        rows = np.loadtxt(out / "runs" / f"{PLANT}_ref{REFERENCE}_{pm.SLUG[c]}.csv", delimiter=",",
+                          skiprows=1)
+        assert rows.shape == (experiment(c).steps, len(pm.COLUMNS)), rows.shape
+        runs[c] = rows
+    return runs
+
+
+def max_abs(a: np.ndarray, b: np.ndarray, column: str) -> tuple[float, float]:
+    """Largest |a - b| in a column and the time at which it occurs."""
+    j = pm.COLUMNS.index(column)
+    d = np.abs(a[:, j] - b[:, j])
+    k = int(np.argmax(d))
+    return float(d[k]), float(a[k, 0])
+
+
+def assert_close(ours, rust, column, tol, master):
+    err, t = max_abs(ours, rust, column)
+    assert err <= tol, f"{master}: {column} differs from the Rust master by {err:.3g} at t = {t} (> {tol})"
+
+
+@pytest.mark.parametrize("controller", CONTROLLERS)
+def test_fmpy_loop_matches_rust(rust_runs, controller):
+    logs = [LogCapture(), LogCapture()]
+    ours = pm.run_fmpy(experiment(controller), callbacks=[log.callbacks for log in logs])
+    assert ours.shape == rust_runs[controller].shape
+    for column in pm.COLUMNS:
+        assert_close(ours, rust_runs[controller], column, 1e-9, "FMPy loop")
+    for log in logs:
+        assert not log.errors(), log.text()
+
+
+@pytest.mark.parametrize("controller", CONTROLLERS)
+def test_libcosim_matches_rust(rust_runs, controller):
+    ours = pm.run_cosim(experiment(controller))
+    rust = rust_runs[controller]
+    assert ours.shape == rust.shape
+    for column in ("altitude", "reference"):
+        assert_close(ours, rust, column, 1e-9, "libcosim")
+    # The whole difference is libcosim's nanosecond times: the FMPy loop fed them agrees to rounding.
+    same = pm.run_fmpy(experiment(controller), times="ns")
+    for column in pm.COLUMNS:
+        assert_close(ours, same, column, 1e-12, "libcosim vs the FMPy loop on libcosim's times")
+
+
+@pytest.mark.parametrize("controller", CONTROLLERS)
+def test_simulate_ssp_close_to_rust(rust_runs, controller):
+    ours = pm.run_ssp(experiment(controller))
+    rust = rust_runs[controller]
+    assert ours.shape == rust.shape
+    assert_close(ours, rust, "reference", 1e-9, "simulate_ssp")
+    assert_close(ours, rust, "altitude", 0.1, "simulate_ssp")
+    assert abs(ours[-1, 2] - rust[-1, 2]) <= 1e-3, "simulate_ssp: the first-step difference did not decay"
+    assert abs(pm.rmse(ours) - pm.rmse(rust)) <= 0.05, (pm.rmse(ours), pm.rmse(rust))
+    # The difference is the first step's zero inputs (and accumulated time): the FMPy loop doing
+    # the same agrees to rounding from t = h on (row 0 of simulate_ssp holds its initial 0.0).
+    same = pm.run_fmpy(experiment(controller), times="accumulated", zero_first_inputs=True)
+    for column in pm.COLUMNS:
+        assert_close(ours[1:], same[1:], column, 1e-12, "simulate_ssp vs the FMPy loop doing the same")
+
+
+def test_simulate_ssp_sees_exactly_the_declared_connections():
+    """FMPy 0.3.32's get_connections wires an unconnected input to the source of the previous
+    input's connection; AltitudeLoop.ssp declares only connected connectors, so what FMPy
+    connects is what the SSD declares: the 10 same-named pairs."""
+    from fmpy.ssp.simulation import add_path, get_connections
+    from fmpy.ssp.ssd import read_ssd
+
+    ssd = read_ssd(str(pm.DIST / "AltitudeLoop.ssp"))
+    add_path(ssd.system)
+    seen = {(a.path, b.path) for a, b in get_connections(ssd.system)}
+    declared = {(f"{c.startElement}.{c.startConnector}", f"{c.endElement}.{c.endConnector}")
+                for c in ssd.system.connections}
+    assert len(declared) == 10, sorted(declared)
+    assert seen == declared, sorted(seen ^ declared)
