@@ -393,27 +393,20 @@ pub fn run(setup: &Setup, opts: &Options) -> Result<(), String> {
                 ReferenceSource::Paper(k) => Some(PAPER[k - 1]),
                 ReferenceSource::Table { .. } => None,
             };
-            let _ = writeln!(
-                csv,
-                "{},{},{},{},{},{},{}",
+            let f = [
                 reference.name(),
-                plant.name(),
+                plant.name().to_owned(),
                 fmt(rmse(Algorithm::Pid)),
                 fmt(rmse(Algorithm::Fuzzy)),
                 fmt(rmse(Algorithm::Fixed)),
                 fmt(paper.map(|p| p.1)),
                 fmt(paper.map(|p| p.2)),
-            );
+            ];
+            let _ = writeln!(csv, "{}", f.join(","));
             let _ = writeln!(
                 table,
                 "{:<24} {:<11} {:>9} {:>9} {:>9} | {:>9} {:>9}",
-                reference.name(),
-                plant.name(),
-                fmt(rmse(Algorithm::Pid)),
-                fmt(rmse(Algorithm::Fuzzy)),
-                fmt(rmse(Algorithm::Fixed)),
-                fmt(paper.map(|p| p.1)),
-                fmt(paper.map(|p| p.2)),
+                f[0], f[1], f[2], f[3], f[4], f[5], f[6]
             );
             if opts.plots {
                 plot_runs(&opts.out, plant, reference, &runs)?;

@@ -62,9 +62,15 @@ fn the_identified_model_flies_like_the_physics_on_average() {
         assert_eq!(inst.exit_initialization_mode(), Status::Ok);
         hold(&mut inst, 75.0, 200);
         altitude.push(get(&mut inst, "altitude"));
-        assert!(get(&mut inst, "roll").abs() < 0.05, "model {model}: level under symmetric inputs");
+        assert!(
+            get(&mut inst, "roll").abs() < 0.05,
+            "model {model}: level under symmetric inputs"
+        );
     }
-    assert!(altitude[0] > 1.0 && altitude[1] > 1.0, "both climb at 75 deg: {altitude:?}");
+    assert!(
+        altitude[0] > 1.0 && altitude[1] > 1.0,
+        "both climb at 75 deg: {altitude:?}"
+    );
     // The identified model is a data fit, not the physics: within a factor of 1.5 here
     // (measured: 3.07 m physics, 4.39 m identified after 2 s at 75 deg).
     let ratio = altitude[1] / altitude[0];
@@ -77,20 +83,35 @@ fn a_missing_or_malformed_model_file_is_refused_with_the_reason() {
     std::fs::create_dir_all(&dir).unwrap();
     let bad = dir.join("bad.json");
     std::fs::write(&bad, "{\"format\": \"something else\"}").unwrap();
-    for (file, why) in [(bad.clone(), "format"), (dir.join("missing.json"), "cannot read")] {
+    for (file, why) in [
+        (bad.clone(), "format"),
+        (dir.join("missing.json"), "cannot read"),
+    ] {
         let (mut inst, log) = instance();
         inst.set_integer(&[vr("model")], &[1]);
-        assert_eq!(inst.set_string(&[vr("model_file")], &[file.to_str().unwrap()]), Status::Ok);
+        assert_eq!(
+            inst.set_string(&[vr("model_file")], &[file.to_str().unwrap()]),
+            Status::Ok
+        );
         assert_eq!(inst.exit_initialization_mode(), Status::Error);
-        assert!(log.lock().unwrap().last().unwrap().contains(why), "{:?}", log.lock().unwrap());
+        assert!(
+            log.lock().unwrap().last().unwrap().contains(why),
+            "{:?}",
+            log.lock().unwrap()
+        );
     }
     // A shipped model that is damaged refuses instantiation.
     std::fs::write(dir.join(fmu_plant::DEFAULT_MODEL_FILE), "not json").unwrap();
     let (logger, _) = capture();
-    let err = Instance::<PlantFmu>::new(desc(), "p", Some(dir.clone()), logger).err().unwrap();
+    let err = Instance::<PlantFmu>::new(desc(), "p", Some(dir.clone()), logger)
+        .err()
+        .unwrap();
     assert!(err.contains("not JSON"), "{err}");
     let (logger, _) = capture();
-    assert!(Instance::<PlantFmu>::new(desc(), "p", None, logger).is_err(), "no resources");
+    assert!(
+        Instance::<PlantFmu>::new(desc(), "p", None, logger).is_err(),
+        "no resources"
+    );
 }
 
 #[test]

@@ -1,7 +1,8 @@
 //! SplitMix64 (Steele, Lea & Flood 2014).
 //!
-//! A fixed, tiny generator instead of `rand`, so a seed written into a model file reproduces
-//! the same random start whatever `rand` version the workspace moves to.
+//! A fixed, tiny generator instead of `rand`, so a seed written into a model file (or a sweep
+//! spec, or a tuning run) reproduces the same stream whatever `rand` version the workspace
+//! moves to. The whole workspace draws from this one.
 
 #[derive(Debug, Clone)]
 pub struct SplitMix64 {
@@ -25,6 +26,18 @@ impl SplitMix64 {
     /// always be normalised.
     pub fn open01(&mut self) -> f64 {
         ((self.next_u64() >> 11) as f64 + 0.5) * (1.0 / (1u64 << 53) as f64)
+    }
+
+    /// Uniform in [0, 1).
+    pub fn uniform(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+    }
+
+    /// Standard normal (Box-Muller, one value per call).
+    pub fn normal(&mut self) -> f64 {
+        let u1 = 1.0 - self.uniform();
+        let u2 = self.uniform();
+        (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
     }
 
     /// Uniform integer in 0..n (n > 0); the modulo bias is below 2^-40 for any n this crate sees.

@@ -23,7 +23,6 @@ pub mod mixer;
 pub mod partition;
 pub mod pid;
 pub mod reference;
-pub mod rng;
 pub mod rule_base;
 pub mod signals;
 pub mod sim;

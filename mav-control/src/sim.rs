@@ -5,8 +5,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::controller::AltitudeController;
 use crate::reference::Reference;
-use crate::rng::SplitMix64;
 use crate::signals::{Command, Measurement};
+use fuzzy::SplitMix64;
 
 /// A plant the controller can fly: read the sensors, apply four amplitudes for dt.
 pub trait ControlledPlant {

@@ -17,8 +17,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::controller::{Algorithm, AltitudeController, ControllerConfig};
 use crate::reference::Reference;
-use crate::rng::SplitMix64;
 use crate::sim::{run, ControlledPlant, RunStats, SensorNoise};
+use fuzzy::SplitMix64;
 
 /// One training run: a plant in its initial state, a reference and a duration.
 #[derive(Clone, Debug)]

@@ -196,7 +196,7 @@ fn learned_parameters_stay_bounded_over_one_hour_with_sensor_noise() {
         angle: 0.0,
         rate: 0.0,
     };
-    let mut rng = mav_control::rng::SplitMix64::new(noise.seed);
+    let mut rng = fuzzy::SplitMix64::new(noise.seed);
     let levels = [1.0, 4.0, 2.0, 6.0];
     let hour = (3600.0 / DT) as usize;
     let (mut sum_tail, mut n_tail) = (0.0, 0usize);

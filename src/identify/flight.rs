@@ -56,11 +56,6 @@ fn sweep(e: &Excitation, n: usize, h: f64) -> Schedule {
     Schedule { rows }
 }
 
-/// Uniform in [0, 1).
-fn unit(rng: &mut SplitMix64) -> f64 {
-    (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64
-}
-
 fn random_steps(e: &Excitation, seed: u64, n: usize, h: f64) -> Schedule {
     let mut rng = SplitMix64::new(seed);
     let mut rows = Vec::with_capacity(n);
@@ -69,14 +64,14 @@ fn random_steps(e: &Excitation, seed: u64, n: usize, h: f64) -> Schedule {
     for k in 0..n {
         let t = k as f64 * h;
         if t >= next_change {
-            let u = |rng: &mut SplitMix64| 2.0 * unit(rng) - 1.0;
+            let u = |rng: &mut SplitMix64| 2.0 * rng.uniform() - 1.0;
             level = [
                 e.collective_amplitude * u(&mut rng),
                 e.differential_amplitude[0] * u(&mut rng),
                 e.differential_amplitude[1] * u(&mut rng),
                 e.differential_amplitude[2] * u(&mut rng),
             ];
-            next_change = t + e.step_hold[0] + (e.step_hold[1] - e.step_hold[0]) * unit(&mut rng);
+            next_change = t + e.step_hold[0] + (e.step_hold[1] - e.step_hold[0]) * rng.uniform();
         }
         rows.push(level);
     }

@@ -60,17 +60,10 @@ impl Drive for Disturbances<'_> {
 
     fn transfer(&mut self, name: &str, value: f64) -> f64 {
         match (&mut self.noise, name) {
-            (Some((sigma, rng)), "altitude") => value + *sigma * gaussian(rng),
+            (Some((sigma, rng)), "altitude") => value + *sigma * rng.normal(),
             _ => value,
         }
     }
-}
-
-/// Standard normal (Box-Muller), from the project's seeded generator.
-fn gaussian(rng: &mut SplitMix64) -> f64 {
-    let u = |rng: &mut SplitMix64| ((rng.next_u64() >> 11) as f64 + 0.5) / (1u64 << 53) as f64;
-    let (a, b) = (u(rng), u(rng));
-    (-2.0 * a.ln()).sqrt() * (std::f64::consts::TAU * b).cos()
 }
 
 fn number(run: &BTreeMap<String, Value>, key: &str, default: f64) -> f64 {
