@@ -114,7 +114,10 @@ mod tests {
 
     #[test]
     fn overshoot_and_saturation() {
-        let r: Vec<Row> = rows(|_| 2.0, |t| 2.0 + 0.3 * (-(t - 1.0).powi(2)).exp())
+        // A climb from 0 to a constant 2 m that overshoots by 0.3 m around t = 3 s.
+        let climb =
+            |t: f64| 2.0 * (1.0 - (-5.0 * t).exp()) + 0.3 * (-4.0 * (t - 3.0).powi(2)).exp();
+        let r: Vec<Row> = rows(|_| 2.0, climb)
             .into_iter()
             .enumerate()
             .map(|(k, mut row)| {
