@@ -5,6 +5,7 @@
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
 use fmi::traits::FmiImport;
+use fwmav::master::output_vrs;
 use std::time::Instant;
 
 fn load(id: &str) -> Option<Fmi2Import> {
@@ -65,22 +66,17 @@ fn round_trip(inst: &mut InstanceCS, input: u32, value: f64, outputs: &[u32], st
     best
 }
 
-fn outputs(import: &Fmi2Import) -> Vec<u32> {
-    import
-        .model_description()
-        .model_variables
-        .variables
-        .iter()
-        .filter(|v| v.causality == fmi::fmi2::schema::Causality::Output)
-        .map(|v| v.value_reference)
-        .collect()
-}
-
 fn main() {
     println!("FMU round trip through the C ABI (fmi crate master): set 1 input + fmi2DoStep(0.01) + get all outputs");
     if let Some(import) = load("FWMAVTrivial") {
         let mut inst = ready(&import, &[], &[]);
-        let ns = round_trip(&mut inst, vr(&import, "u"), 1.0, &outputs(&import), 200_000);
+        let ns = round_trip(
+            &mut inst,
+            vr(&import, "u"),
+            1.0,
+            &output_vrs(&import),
+            200_000,
+        );
         println!("  FWMAVTrivial                 {ns:10.0} ns/step  (the layer's own overhead)");
     }
     if let Some(import) = load("FWMAVPlant") {
@@ -94,7 +90,7 @@ fn main() {
                 &mut inst,
                 vr(&import, "amp_1"),
                 hover,
-                &outputs(&import),
+                &output_vrs(&import),
                 steps,
             );
             println!(
@@ -107,7 +103,7 @@ fn main() {
             &mut inst,
             vr(&import, "amp_1"),
             61.0,
-            &outputs(&import),
+            &output_vrs(&import),
             100_000,
         );
         println!("  FWMAVPlant model=1 identified  {ns:10.0} ns/step");
@@ -123,7 +119,7 @@ fn main() {
                 &mut inst,
                 vr(&import, "altitude"),
                 0.3,
-                &outputs(&import),
+                &output_vrs(&import),
                 100_000,
             );
             println!("  FWMAVController {label} {ns:10.0} ns/step");

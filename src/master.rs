@@ -12,6 +12,18 @@ use fmi::traits::FmiImport;
 use std::collections::HashMap;
 use std::path::Path;
 
+/// The value references of an FMU's outputs, in declaration order.
+pub fn output_vrs(import: &Fmi2Import) -> Vec<u32> {
+    import
+        .model_description()
+        .model_variables
+        .variables
+        .iter()
+        .filter(|v| v.causality == Causality::Output)
+        .map(|v| v.value_reference)
+        .collect()
+}
+
 /// A loaded .fmu: unpacked once, instantiated as often as needed.
 pub struct Fmu {
     pub import: Fmi2Import,

@@ -82,14 +82,7 @@ fn each_fmu_loads_initializes_and_reads_back_its_start_values() {
 fn fmu_state_round_trips_through_serialization() {
     for id in ids() {
         let import: Fmi2Import = fmi::import::from_path(packaged(id)).unwrap();
-        let outputs: Vec<u32> = import
-            .model_description()
-            .model_variables
-            .variables
-            .iter()
-            .filter(|v| v.causality == fmi::fmi2::schema::Causality::Output)
-            .map(|v| v.value_reference)
-            .collect();
+        let outputs = fwmav::master::output_vrs(&import);
         let mut inst = import.instantiate_cs("state", false, false).unwrap();
         inst.setup_experiment(None, 0.0, None).unwrap();
         inst.enter_initialization_mode().unwrap();
