@@ -60,27 +60,12 @@
 //! consequent_limit] with the increment the actuator can realise, [lo, hi]: a consequent
 //! beyond that can only ever command saturation.
 
+use crate::fuzzy_controller::FuzzyConfig;
 use crate::partition::MIN_SEPARATION;
 use crate::rule_base::{Inference, RuleBase, SETS};
 
-/// Settings of the law, taken from the fuzzy configuration.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct LawSettings {
-    pub lambda: f64,
-    pub rate_consequent: f64,
-    pub rate_centre: f64,
-    pub rate_width: f64,
-    pub leakage: f64,
-    pub teach_limit: f64,
-    pub dead_zone: f64,
-    pub width_min: f64,
-    pub width_max: f64,
-    pub consequent_limit: f64,
-    pub output_scale: f64,
-}
-
 /// s = de/dt + lambda e, bounded to the teach limit, with a continuous dead zone.
-pub fn teaching_signal(e: f64, de: f64, law: &LawSettings) -> f64 {
+pub fn teaching_signal(e: f64, de: f64, law: &FuzzyConfig) -> f64 {
     let s = (de + law.lambda * e).clamp(-law.teach_limit, law.teach_limit);
     if s.abs() <= law.dead_zone {
         0.0
@@ -116,7 +101,7 @@ pub fn adapt(
     s: f64,
     dt: f64,
     (lo, hi): (f64, f64),
-    law: &LawSettings,
+    law: &FuzzyConfig,
 ) {
     let s = beta * s;
     let inv_u = 1.0 / law.output_scale;

@@ -10,7 +10,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::adaptation::{adapt, frozen, learning_weight, teaching_signal, LawSettings};
+use crate::adaptation::{adapt, frozen, learning_weight, teaching_signal};
 use crate::partition::{place, PartitionSpec};
 use crate::rule_base::{RuleBase, RULES, SETS};
 
@@ -147,22 +147,6 @@ impl FuzzyConfig {
         Ok(())
     }
 
-    fn law(&self) -> LawSettings {
-        LawSettings {
-            lambda: self.lambda,
-            rate_consequent: self.rate_consequent,
-            rate_centre: self.rate_centre,
-            rate_width: self.rate_width,
-            leakage: self.leakage,
-            teach_limit: self.teach_limit,
-            dead_zone: self.dead_zone,
-            width_min: self.width_min,
-            width_max: self.width_max,
-            consequent_limit: self.consequent_limit,
-            output_scale: self.output_scale,
-        }
-    }
-
     fn partition_spec(&self) -> PartitionSpec {
         PartitionSpec {
             error_scale: self.error_scale,
@@ -248,8 +232,8 @@ impl FuzzyController {
         let beta = learning_weight(self.unclipped_inputs(e, de));
         let u = self.blend(inf.u, beta, x);
         if dt > 0.0 && beta > 0.0 {
-            let law = self.config.law();
-            let s = teaching_signal(e, de, &law);
+            let law = &self.config;
+            let s = teaching_signal(e, de, law);
             if frozen(u, s, lo, hi) {
                 self.frozen_steps += 1;
             } else if s != 0.0 || law.leakage > 0.0 {
@@ -261,7 +245,7 @@ impl FuzzyController {
                     s,
                     dt,
                     (lo, hi),
-                    &law,
+                    law,
                 );
             }
         }
