@@ -2,7 +2,7 @@
 #ifndef FWMAVCONTROLLER_VALUE_REFERENCES_H
 #define FWMAVCONTROLLER_VALUE_REFERENCES_H
 
-#define FWMAVCONTROLLER_GUID "{c3410cae-0cfd-5c75-8f40-b960b71b808f}"
+#define FWMAVCONTROLLER_GUID "{88b61c08-6093-52bc-9f5e-f9e16406195e}"
 
 /* Real input [m]: Altitude reference, used when reference = 0 */
 #define FWMAVCONTROLLER_VR_ALTITUDE_REF 1u
@@ -58,25 +58,39 @@
 #define FWMAVCONTROLLER_VR_PID_KI 403u
 /* Real parameter: PID derivative gain, deg per m/s of error rate */
 #define FWMAVCONTROLLER_VR_PID_KD 404u
+/* Real parameter [deg]: PID anti-windup: bound on the integral term */
+#define FWMAVCONTROLLER_VR_PID_INTEGRAL_LIMIT 405u
 /* Real parameter [s]: PID error-rate filter time constant */
-#define FWMAVCONTROLLER_VR_PID_DERIVATIVE_TIME_CONSTANT 405u
-/* Real parameter: Fuzzy input scaling of e, 1/m */
-#define FWMAVCONTROLLER_VR_FUZZY_ERROR_SCALE 406u
-/* Real parameter: Fuzzy input scaling of de/dt, s/m */
-#define FWMAVCONTROLLER_VR_FUZZY_RATE_SCALE 407u
-/* Real parameter [deg]: Largest initial fuzzy consequent */
-#define FWMAVCONTROLLER_VR_FUZZY_OUTPUT_SCALE 408u
-/* Real parameter [s]: Fuzzy error-rate filter time constant */
-#define FWMAVCONTROLLER_VR_FUZZY_DERIVATIVE_TIME_CONSTANT 409u
-/* Real parameter [1/s]: Slope of the sliding error s = de/dt + lambda e that teaches the adaptive law */
-#define FWMAVCONTROLLER_VR_FUZZY_LAMBDA 410u
-/* Real parameter: Consequent learning rate, deg per (m/s) per s */
-#define FWMAVCONTROLLER_VR_FUZZY_RATE_CONSEQUENT 411u
+#define FWMAVCONTROLLER_VR_PID_DERIVATIVE_TIME_CONSTANT 406u
+/* Real parameter [1/s]: Slope of the closing-speed demand f(e) near the target */
+#define FWMAVCONTROLLER_VR_FUZZY_CLOSING_GAIN 407u
+/* Real parameter: Fraction of the braking authority the demand f(e) plans with */
+#define FWMAVCONTROLLER_VR_FUZZY_BRAKING_FRACTION 408u
+/* Real parameter [s/m]: Fuzzy input scaling of the closing speeds f(e) and de/dt */
+#define FWMAVCONTROLLER_VR_FUZZY_RATE_SCALE 409u
+/* Real parameter [m/s2]: Slope of the initial fuzzy surface per unit of scaled input */
+#define FWMAVCONTROLLER_VR_FUZZY_OUTPUT_SCALE 410u
+/* Real parameter [m/s2]: Bound on every rule consequent */
+#define FWMAVCONTROLLER_VR_FUZZY_CONSEQUENT_LIMIT 411u
+/* Real parameter: Multiplier on the FCM-derived MF widths */
+#define FWMAVCONTROLLER_VR_FUZZY_WIDTH_SCALE 412u
+/* Real parameter [s]: Time constant of the reference-rate filter */
+#define FWMAVCONTROLLER_VR_FUZZY_DERIVATIVE_TIME_CONSTANT 413u
+/* Real parameter [1/s]: Bandwidth of the climb-rate observer */
+#define FWMAVCONTROLLER_VR_FUZZY_OBSERVER_BANDWIDTH 414u
+/* Real parameter: Consequent learning rate, (m/s2) per (m/s) per s */
+#define FWMAVCONTROLLER_VR_FUZZY_RATE_CONSEQUENT 415u
 /* Real parameter: MF centre learning rate */
-#define FWMAVCONTROLLER_VR_FUZZY_RATE_CENTRE 412u
+#define FWMAVCONTROLLER_VR_FUZZY_RATE_CENTRE 416u
 /* Real parameter: MF width learning rate */
-#define FWMAVCONTROLLER_VR_FUZZY_RATE_WIDTH 413u
+#define FWMAVCONTROLLER_VR_FUZZY_RATE_WIDTH 417u
+/* Real parameter: Learning rate of the shared output offset, (m/s2) per (m/s) per s */
+#define FWMAVCONTROLLER_VR_FUZZY_RATE_BIAS 418u
+/* Real parameter [m/s2]: Bound on the learned output offset */
+#define FWMAVCONTROLLER_VR_FUZZY_BIAS_LIMIT 419u
+/* Real parameter [m/s]: The law learns only while the sliding error is below this */
+#define FWMAVCONTROLLER_VR_FUZZY_TEACH_LIMIT 420u
 /* Real parameter [1/s]: Leakage of the learned parameters toward the initial rule base */
-#define FWMAVCONTROLLER_VR_FUZZY_LEAKAGE 414u
+#define FWMAVCONTROLLER_VR_FUZZY_LEAKAGE 421u
 
 #endif /* FWMAVCONTROLLER_VALUE_REFERENCES_H */

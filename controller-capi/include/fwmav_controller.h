@@ -144,9 +144,14 @@ typedef struct {
    */
   double widths[2][5];
   /**
-   * consequents[5 a + b]: output of the rule for error set a and rate set b, deg.
+   * consequents[5 a + b]: output of the rule for error set a and rate set b: a net
+   * vertical acceleration, m/s^2.
    */
   double consequents[25];
+  /**
+   * The learned offset added to every rule's output, m/s^2.
+   */
+  double output_offset;
   /**
    * PID integrator state (integral of the error), m s; 0 unless the PID algorithm runs.
    */

@@ -151,8 +151,11 @@ pub struct Learned {
     pub centres: [[f64; 5]; 2],
     /// widths[k][i]: Gaussian sigma of set i of input k, scaled units.
     pub widths: [[f64; 5]; 2],
-    /// consequents[5 a + b]: output of the rule for error set a and rate set b, deg.
+    /// consequents[5 a + b]: output of the rule for error set a and rate set b: a net
+    /// vertical acceleration, m/s^2.
     pub consequents: [f64; 25],
+    /// The learned offset added to every rule's output, m/s^2.
+    pub output_offset: f64,
     /// PID integrator state (integral of the error), m s; 0 unless the PID algorithm runs.
     pub pid_integral: f64,
 }
@@ -396,6 +399,7 @@ pub unsafe extern "C" fn fwmav_controller_learned(
         centres: *c.inner.centres(),
         widths: *c.inner.widths(),
         consequents: *c.inner.consequents(),
+        output_offset: c.inner.output_offset(),
         pid_integral: c.inner.pid_integral(),
     }));
     match learned {

@@ -207,7 +207,7 @@ fn check_output(out: &str) {
             }
             "learned" => {
                 let f: Vec<f64> = rest.split(',').map(num).collect();
-                assert_eq!(f.len(), 1 + 10 + 10 + 25 + 1, "{line}");
+                assert_eq!(f.len(), 1 + 10 + 10 + 25 + 1 + 1, "{line}");
                 let a = f[0] as usize;
                 let c = ctl[a].as_ref().unwrap();
                 let want: Vec<f64> = c
@@ -217,7 +217,7 @@ fn check_output(out: &str) {
                     .chain(c.widths().iter().flatten())
                     .chain(c.consequents())
                     .copied()
-                    .chain([c.pid_integral()])
+                    .chain([c.output_offset(), c.pid_integral()])
                     .collect();
                 for (i, (g, w)) in f[1..].iter().zip(&want).enumerate() {
                     assert!(

@@ -56,15 +56,22 @@ config_params! {
     "pid_kp", "", "PID proportional gain, deg per m of error", pid.kp;
     "pid_ki", "", "PID integral gain, deg per m.s of error", pid.ki;
     "pid_kd", "", "PID derivative gain, deg per m/s of error rate", pid.kd;
+    "pid_integral_limit", "deg", "PID anti-windup: bound on the integral term", pid.integral_limit_deg;
     "pid_derivative_time_constant", "s", "PID error-rate filter time constant", pid.derivative_time_constant;
-    "fuzzy_error_scale", "", "Fuzzy input scaling of e, 1/m", fuzzy.error_scale;
-    "fuzzy_rate_scale", "", "Fuzzy input scaling of de/dt, s/m", fuzzy.rate_scale;
-    "fuzzy_output_scale", "deg", "Largest initial fuzzy consequent", fuzzy.output_scale;
-    "fuzzy_derivative_time_constant", "s", "Fuzzy error-rate filter time constant", fuzzy.derivative_time_constant;
-    "fuzzy_lambda", "1/s", "Slope of the sliding error s = de/dt + lambda e that teaches the adaptive law", fuzzy.lambda;
-    "fuzzy_rate_consequent", "", "Consequent learning rate, deg per (m/s) per s", fuzzy.rate_consequent;
+    "fuzzy_closing_gain", "1/s", "Slope of the closing-speed demand f(e) near the target", fuzzy.closing_gain;
+    "fuzzy_braking_fraction", "", "Fraction of the braking authority the demand f(e) plans with", fuzzy.braking_fraction;
+    "fuzzy_rate_scale", "s/m", "Fuzzy input scaling of the closing speeds f(e) and de/dt", fuzzy.rate_scale;
+    "fuzzy_output_scale", "m/s2", "Slope of the initial fuzzy surface per unit of scaled input", fuzzy.output_scale;
+    "fuzzy_consequent_limit", "m/s2", "Bound on every rule consequent", fuzzy.consequent_limit;
+    "fuzzy_width_scale", "", "Multiplier on the FCM-derived MF widths", fuzzy.width_scale;
+    "fuzzy_derivative_time_constant", "s", "Time constant of the reference-rate filter", fuzzy.derivative_time_constant;
+    "fuzzy_observer_bandwidth", "1/s", "Bandwidth of the climb-rate observer", fuzzy.observer_bandwidth;
+    "fuzzy_rate_consequent", "", "Consequent learning rate, (m/s2) per (m/s) per s", fuzzy.rate_consequent;
     "fuzzy_rate_centre", "", "MF centre learning rate", fuzzy.rate_centre;
     "fuzzy_rate_width", "", "MF width learning rate", fuzzy.rate_width;
+    "fuzzy_rate_bias", "", "Learning rate of the shared output offset, (m/s2) per (m/s) per s", fuzzy.rate_bias;
+    "fuzzy_bias_limit", "m/s2", "Bound on the learned output offset", fuzzy.bias_limit;
+    "fuzzy_teach_limit", "m/s", "The law learns only while the sliding error is below this", fuzzy.teach_limit;
     "fuzzy_leakage", "1/s", "Leakage of the learned parameters toward the initial rule base", fuzzy.leakage;
 }
 

@@ -1,14 +1,15 @@
-//! Tunes PID and adaptive fuzzy on the physics plant (cycle-averaged) over the training set
-//! (never the paper's references) with the same budget, then reports the training costs of
+//! Tunes PID and adaptive fuzzy over the training set (never the paper's references) on the
+//! physics plant (cycle-averaged) and on the identified model, with the same budget, then reports the training costs of
 //! PID, adaptive fuzzy and fixed fuzzy, and the six paper references as a held-out check.
 //!
-//! cargo run --release -p mav-control --example tune [budget] [seed]
+//! cargo run --release -p mav-control --example tune [budget] [seed] [fuzzy]
+//! (`fuzzy` tunes the fuzzy law alone, keeping the stored PID defaults)
 
 #[path = "../tests/common/mod.rs"]
 mod common;
 
-use common::{PhysicsPlant, TRAINING_PAYLOAD};
-use mav_control::tuning::{case_stats, space_for, training_set, tune};
+use common::{EitherPlant, IdentifiedPlant, PhysicsPlant, TRAINING_PAYLOAD};
+use mav_control::tuning::{case_stats, space_for, training_set, tune, TrainingCase};
 use mav_control::{
     run, Algorithm, AltitudeController, ControllerConfig, Reference, PAPER_REFERENCE_NAMES,
 };
@@ -24,34 +25,64 @@ fn start_config() -> ControllerConfig {
     c.pid.kd = 15.0;
     c.pid.integral_limit_deg = 30.0;
     c.pid.derivative_time_constant = 0.05;
-    c.fuzzy.error_scale = 0.5;
-    c.fuzzy.rate_scale = 0.4;
-    c.fuzzy.output_scale = 30.0;
-    c.fuzzy.derivative_time_constant = 0.05;
+    c.fuzzy.closing_gain = 1.5;
+    c.fuzzy.braking_fraction = 0.5;
+    c.fuzzy.rate_scale = 0.25;
+    c.fuzzy.output_scale = 40.0;
+    c.fuzzy.derivative_time_constant = 0.001;
     c.fuzzy.width_scale = 1.0;
-    c.fuzzy.lambda = 1.5;
-    c.fuzzy.rate_consequent = 20.0;
+    c.fuzzy.observer_bandwidth = 10.0;
+    c.fuzzy.rate_consequent = 0.5;
     c.fuzzy.rate_centre = 0.2;
     c.fuzzy.rate_width = 0.1;
-    c.fuzzy.leakage = 0.002;
+    c.fuzzy.rate_bias = 0.5;
+    c.fuzzy.bias_limit = 5.0;
+    c.fuzzy.leakage = 1e-4;
+    c.fuzzy.teach_limit = 1.0;
     c
+}
+
+/// The training set on the physics plant (cycle-averaged), then again on the identified
+/// model the paper flies, without the payload case (that model has no payload input).
+fn training_cases() -> Vec<TrainingCase<EitherPlant>> {
+    let hover = ControllerConfig::default().hover_amplitude_deg;
+    let mut cases = training_set(|payload| {
+        let p = PhysicsPlant::cycle_averaged();
+        EitherPlant::Physics(Box::new(if payload {
+            p.with_payload(TRAINING_PAYLOAD)
+        } else {
+            p
+        }))
+    });
+    let identified = training_set(|payload| {
+        (!payload).then(|| EitherPlant::Identified(IdentifiedPlant::shipped(hover)))
+    });
+    for case in identified {
+        if let Some(plant) = case.plant {
+            cases.push(TrainingCase {
+                name: format!("{} (identified)", case.name),
+                plant,
+                reference: case.reference,
+                duration: case.duration,
+                noise: case.noise,
+            });
+        }
+    }
+    cases
 }
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let budget: usize = args.get(1).and_then(|s| s.parse().ok()).unwrap_or(200);
     let seed: u64 = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(2024);
-    let cases = training_set(|payload| {
-        let p = PhysicsPlant::cycle_averaged();
-        if payload {
-            p.with_payload(TRAINING_PAYLOAD)
-        } else {
-            p
-        }
-    });
+    let cases = training_cases();
     let base = start_config();
     let mut tuned = Vec::new();
-    for alg in [Algorithm::Pid, Algorithm::AdaptiveFuzzy] {
+    let algs: Vec<Algorithm> = match args.get(3).map(String::as_str) {
+        Some("fuzzy") => vec![Algorithm::AdaptiveFuzzy],
+        _ => vec![Algorithm::Pid, Algorithm::AdaptiveFuzzy],
+    };
+    for alg in algs {
         let mut start = base.clone();
         start.algorithm = alg;
         let t0 = std::time::Instant::now();
@@ -69,8 +100,12 @@ fn main() {
         }
         tuned.push(r.config);
     }
-    let mut combined = tuned[1].clone();
-    combined.pid = tuned[0].pid.clone();
+    let mut combined = tuned.last().cloned().unwrap_or(base);
+    if tuned.len() == 2 {
+        combined.pid = tuned[0].pid.clone();
+    } else {
+        combined.pid = ControllerConfig::default().pid;
+    }
     println!("\ntraining set RMSE per case (tuned defaults):");
     for alg in Algorithm::ALL {
         let mut c = combined.clone();
@@ -88,19 +123,31 @@ fn main() {
             list.join(", ")
         );
     }
-    println!("\npaper references (held out), RMSE over 60 s:");
-    for (i, name) in PAPER_REFERENCE_NAMES.iter().enumerate() {
-        let r = Reference::paper(i).expect("six references");
-        let mut line = format!("  {name:20}");
-        for alg in Algorithm::ALL {
-            let mut c = combined.clone();
-            c.algorithm = alg;
-            let mut ctl = AltitudeController::new(c).expect("valid");
-            let mut plant = PhysicsPlant::cycle_averaged();
-            let s = run(&mut ctl, &mut plant, &r, 60.0, DT, None, |_, _, _, _| {});
-            line += &format!("  {}: {:.4}", alg.name(), s.rmse);
+    println!("\npaper references (held out), RMSE over 40 s, in-process (no FMUs):");
+    let hover = combined.hover_amplitude_deg;
+    for (plant_name, proto) in [
+        (
+            "physics",
+            EitherPlant::Physics(Box::new(PhysicsPlant::cycle_averaged())),
+        ),
+        (
+            "identified",
+            EitherPlant::Identified(IdentifiedPlant::shipped(hover)),
+        ),
+    ] {
+        for (i, name) in PAPER_REFERENCE_NAMES.iter().enumerate() {
+            let r = Reference::paper(i).expect("six references");
+            let mut line = format!("  {name:20} {plant_name:10}");
+            for alg in Algorithm::ALL {
+                let mut c = combined.clone();
+                c.algorithm = alg;
+                let mut ctl = AltitudeController::new(c).expect("valid");
+                let mut plant = proto.clone();
+                let s = run(&mut ctl, &mut plant, &r, 40.0, DT, None, |_, _, _, _| {});
+                line += &format!("  {}: {:.4}", alg.name(), s.rmse);
+            }
+            println!("{line}");
         }
-        println!("{line}");
     }
     println!(
         "\nconfig (JSON):\n{}",

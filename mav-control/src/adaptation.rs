@@ -2,28 +2,42 @@
 //!
 //! # Teaching signal
 //! Altitude is second order in thrust, so the error itself has relative degree two and is a
-//! poor gradient signal. The law teaches on the sliding error s = de/dt + lambda e: on
-//! s = 0 the error decays as exp(-lambda t), and s has relative degree one in thrust, since
-//! ds/dt = z_ref'' + lambda de/dt - (b(a) - g + d), with b the increasing amplitude-to-lift map
-//! (lift ~ a |a|, the sign of its slope b' > 0 is all the law needs to know).
+//! poor gradient signal. The law teaches on the sliding error s = de/dt + f(e), with f the
+//! closing-speed demand of [`crate::closing`] (slope k near the target): on s = 0 the error
+//! decays as exp(-k t) near the target and follows the braking curve far from it, and s has
+//! relative degree one in thrust, since ds/dt = z_ref'' + f'(e) de/dt - (b u - d) with u
+//! the commanded acceleration, b > 0 the true lift gain over the one assumed by the lift
+//! law (1 when the trim is right) and d what the lift law does not see (drag, payload,
+//! trim error). Only the sign of b is needed.
 //!
 //! # Law (continuous time, integrated by forward Euler at the control step)
 //! With u = sum_j wbar_j theta_j and the cost J = s^2 / 2, steepest descent through the
-//! plant's known sign, dJ/dtheta = s ds/du du/dtheta and sgn(ds/du) = -sgn(b') = -1, gives
+//! plant's known sign, dJ/dtheta = s ds/du du/dtheta and sgn(ds/du) = -sgn(b) = -1, gives
 //!   theta_j' =  g_theta s wbar_j                                      - sigma (theta_j - theta_j0)
 //!   c_ki'    =  g_c s sum_{j in ki} (theta_j - u) wbar_j (x_k - c_ki) / s_ki^2 / U  - sigma (c_ki - c_ki0)
 //!   s_ki'    =  g_s s sum_{j in ki} (theta_j - u) wbar_j (x_k - c_ki)^2 / s_ki^3 / U - sigma (s_ki - s_ki0)
 //! where j in ki runs over the five rules using set i of input k, U = `output_scale`
 //! makes g_c and g_s independent of the output units, and sigma is the leakage.
 //!
+//! # Shared offset
+//! The applied output is u + b, with one offset b common to every rule:
+//!   b' = g_b beta s - sigma b,  projected onto [-bias_limit, bias_limit].
+//! Its regressor is 1, so this is the same gradient step and adds the same kind of term,
+//! b~^2 / (2 g_b), to V below. A trim error (payload, lift gain, the identified model's
+//! offsets) is the same at every input, and b corrects it everywhere at once where each
+//! consequent would learn it only where its rule fires. With the loop closed an offset
+//! error db leaves s of about db / K, K = `output_scale` `rate_scale`, so b corrects it at
+//! the rate g_b / K (1/s); the same holds for a consequent with wbar_j = 1. The tuner keeps
+//! both below the closing gain (time-scale separation), which the argument below assumes.
+//!
 //! # Stability argument
 //! For the consequents (the linear-in-parameters part) this is L.-X. Wang's direct adaptive
-//! fuzzy law on the sliding error. Linearising the lift about trim, ds/dt = -b' u + f(t)
-//! with b' > 0. Assume an ideal theta* with |u*(x) - theta*^T wbar(x)| <= eps making
-//! ds/dt = -k s. With V = s^2 / 2 + b' |theta - theta*|^2 / (2 g_theta),
-//!   V' = -k s^2 + b' s eps_x - (b' sigma / g_theta) (theta - theta*)^T (theta - theta0),
-//! the adaptation term cancelling the cross term -b' s (theta - theta*)^T wbar exactly.
-//! The leakage term is <= (b' sigma / 2 g_theta)(|theta* - theta0|^2 - |theta - theta*|^2),
+//! fuzzy law on the sliding error. With the lift law inverted, ds/dt = -b u + f(t) with
+//! b > 0. Assume an ideal theta* with |u*(x) - theta*^T wbar(x)| <= eps making
+//! ds/dt = -k s. With V = s^2 / 2 + b |theta - theta*|^2 / (2 g_theta),
+//!   V' = -k s^2 + b s eps_x - (b sigma / g_theta) (theta - theta*)^T (theta - theta0),
+//! the adaptation term cancelling the cross term -b s (theta - theta*)^T wbar exactly.
+//! The leakage term is <= (b sigma / 2 g_theta)(|theta* - theta0|^2 - |theta - theta*|^2),
 //! so V' < 0 outside a ball whose size grows with eps and sigma |theta* - theta0|: s and the
 //! parameter error are uniformly ultimately bounded, hence e is (s = 0 is a stable filter
 //! of e). The projection (clamping theta to a box, centres to ordered positions in [-1, 1]
@@ -37,16 +51,17 @@
 //! Unmodelled dynamics (the actuator lag, the attitude coupling, sensor noise) are handled
 //! by the usual robust modifications: the leakage (sigma-modification toward the initial
 //! FCM rule base, so a long excitation-free hover cannot let the parameters drift), a dead
-//! zone on |s| (noise alone does not teach), a bound on |s| (a reference step does not
-//! produce one huge update), and a freeze while the output is saturated in the direction the
+//! zone on |s| (noise alone does not teach), the learning zone below (a reference step does
+//! not produce one huge update), and a freeze while the output is saturated in the direction the
 //! update would push (the plant did not see the commanded input, so the gradient is wrong;
 //! updates that move the output back into range are still allowed).
 //!
 //! Learning zone and supervisor: the argument above holds on a compact set of inputs where
 //! the rule base is asked to approximate u*; here that is the box where neither scaled
-//! input is clipped. Outside it (large errors: the vehicle climbing or descending as fast
-//! as it can) the error reflects the plant's rate limit rather than a wrong rule, so the law
-//! is off, and, as in L.-X. Wang's supervisory scheme, a controller known to bring the state
+//! input is clipped and the state is near the sliding surface, |s| < `teach_limit`. Outside
+//! it (large errors, the vehicle climbing or descending as fast as it can, or a reference
+//! moving faster than the vehicle can follow) the error reflects the plant's rate and
+//! acceleration limits rather than a wrong rule, so the law is off, and, as in L.-X. Wang's supervisory scheme, a controller known to bring the state
 //! back into the set takes over: the initial (FCM, PD-like) rule base, which the fixed fuzzy
 //! controller shows to be stabilising. The hand-over is blended over the outer
 //! [`ZONE_BLEND_START`]..1 of each scaled input, u = beta u_learned + (1 - beta) u_initial,
@@ -57,16 +72,19 @@
 //! the rule base to its bounds, the fuzzy equivalent of integrator windup.
 //!
 //! The consequent projection box is the intersection of [-consequent_limit,
-//! consequent_limit] with the increment the actuator can realise, [lo, hi]: a consequent
-//! beyond that can only ever command saturation.
+//! consequent_limit] with the acceleration the actuator can realise now, [lo, hi] (a
+//! consequent beyond that can only ever command saturation), widened to contain the rule's
+//! initial value: tilt shrinks [lo, hi] below the level-attitude range the initial surface
+//! was clipped to, and a box that excluded theta0 would flatten the initial surface on the
+//! first learning step and fight the leakage forever after.
 
 use crate::fuzzy_controller::FuzzyConfig;
 use crate::partition::MIN_SEPARATION;
 use crate::rule_base::{Inference, RuleBase, SETS};
 
-/// s = de/dt + lambda e, bounded to the teach limit, with a continuous dead zone.
-pub fn teaching_signal(e: f64, de: f64, law: &FuzzyConfig) -> f64 {
-    let s = (de + law.lambda * e).clamp(-law.teach_limit, law.teach_limit);
+/// The sliding error `s` bounded to the teach limit, with a continuous dead zone.
+pub fn teaching_signal(s: f64, law: &FuzzyConfig) -> f64 {
+    let s = s.clamp(-law.teach_limit, law.teach_limit);
     if s.abs() <= law.dead_zone {
         0.0
     } else {
@@ -82,16 +100,15 @@ pub fn frozen(u: f64, s: f64, lo: f64, hi: f64) -> bool {
 /// Where the hand-over from the learned rule base to the supervisor starts, in |scaled input|.
 pub const ZONE_BLEND_START: f64 = 0.8;
 
-/// Weight beta of the learned rule base at unclipped scaled inputs `raw`: 1 well inside the
-/// learning zone, 0 at and beyond its edge.
-pub fn learning_weight(raw: [f64; 2]) -> f64 {
-    raw.iter()
-        .map(|x| ((1.0 - x.abs()) / (1.0 - ZONE_BLEND_START)).clamp(0.0, 1.0))
-        .product()
+/// Weight beta of the learned rule base at unclipped scaled inputs `raw` and sliding error
+/// `s`: 1 well inside the learning zone, 0 at and beyond its edge.
+pub fn learning_weight(raw: [f64; 2], s: f64, law: &FuzzyConfig) -> f64 {
+    let fade = |x: f64| ((1.0 - x.abs()) / (1.0 - ZONE_BLEND_START)).clamp(0.0, 1.0);
+    raw.iter().map(|&x| fade(x)).product::<f64>() * fade(s / law.teach_limit)
 }
 
 /// One Euler step of the law. `inf` is the learned rule base's inference, `beta` its weight
-/// in the applied output; `lo..hi` the realisable increment.
+/// in the applied output; `lo..hi` the realisable acceleration.
 #[allow(clippy::too_many_arguments)]
 pub fn adapt(
     rb: &mut RuleBase,
@@ -132,7 +149,7 @@ pub fn adapt(
         .zip(&inf.wbar)
     {
         *th += dt * (law.rate_consequent * s * w - law.leakage * (*th - th0));
-        *th = th.clamp(th_lo, th_hi);
+        *th = th.clamp(th_lo.min(*th0), th_hi.max(*th0));
     }
     for k in 0..2 {
         for i in 0..SETS {

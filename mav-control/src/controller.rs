@@ -6,7 +6,9 @@ use serde::{Deserialize, Serialize};
 use crate::attitude::{AttitudeConfig, AttitudeHold};
 use crate::filter::DerivativeFilter;
 use crate::fuzzy_controller::{FuzzyConfig, FuzzyController};
+use crate::lift::LiftLaw;
 use crate::mixer::Mixer;
+use crate::observer::VerticalObserver;
 use crate::pid::{Pid, PidConfig};
 use crate::rule_base::{RuleBase, RULES, SETS};
 use crate::signals::{Command, Measurement};
@@ -71,6 +73,9 @@ pub struct ControllerConfig {
     /// Divide the collective by sqrt(cos(roll) cos(pitch)) so the vertical lift (~ a^2)
     /// does not drop when the vehicle tilts.
     pub tilt_compensation: bool,
+    /// s, first-order lag of the wing amplitudes behind their commands (the plant's
+    /// `actuator_time_constant`); the fuzzy law's climb-rate observer models it.
+    pub actuator_time_constant: f64,
     pub pid: PidConfig,
     pub fuzzy: FuzzyConfig,
     pub attitude: AttitudeConfig,
@@ -83,6 +88,7 @@ impl Default for ControllerConfig {
             hover_amplitude_deg: DEFAULT_HOVER_AMPLITUDE_DEG,
             amplitude_limit_deg: 90.0,
             tilt_compensation: true,
+            actuator_time_constant: 0.05,
             pid: PidConfig::default(),
             fuzzy: FuzzyConfig::default(),
             attitude: AttitudeConfig::default(),
@@ -91,6 +97,14 @@ impl Default for ControllerConfig {
 }
 
 impl ControllerConfig {
+    /// The lift law of the vehicle this controller is trimmed for.
+    pub fn lift_law(&self) -> LiftLaw {
+        LiftLaw {
+            hover_deg: self.hover_amplitude_deg,
+            limit_deg: self.amplitude_limit_deg,
+        }
+    }
+
     pub fn validate(&self) -> Result<(), String> {
         let l = self.amplitude_limit_deg;
         if !(l.is_finite() && l > 0.0 && l <= 90.0) {
@@ -100,6 +114,12 @@ impl ControllerConfig {
         if !(h.is_finite() && h > 0.0 && h < l) {
             return Err(format!(
                 "hover_amplitude_deg must be in (0, amplitude_limit_deg = {l}), got {h}"
+            ));
+        }
+        let tau = self.actuator_time_constant;
+        if !(tau.is_finite() && tau >= 0.0) {
+            return Err(format!(
+                "actuator_time_constant must be finite and >= 0 s, got {tau}"
             ));
         }
         self.pid.validate()?;
@@ -121,6 +141,11 @@ fn rate_filter_tau(config: &ControllerConfig) -> f64 {
 pub struct AltitudeController {
     config: ControllerConfig,
     filter: DerivativeFilter,
+    observer: VerticalObserver,
+    /// Acceleration the fuzzy law commanded for the step now ending, m/s^2.
+    last_accel: f64,
+    /// That command through the actuator lag: what the observer assumes the wings gave.
+    applied_accel: f64,
     pid: Pid,
     fuzzy: FuzzyController,
     attitude: AttitudeHold,
@@ -135,6 +160,7 @@ impl AltitudeController {
         let fuzzy = FuzzyController::new(
             config.fuzzy.clone(),
             config.algorithm == Algorithm::AdaptiveFuzzy,
+            &config.lift_law(),
         );
         Ok(Self::assemble(config, fuzzy))
     }
@@ -148,6 +174,7 @@ impl AltitudeController {
         let fuzzy = FuzzyController::with_rule_base(
             config.fuzzy.clone(),
             config.algorithm == Algorithm::AdaptiveFuzzy,
+            &config.lift_law(),
             rules,
         );
         Ok(Self::assemble(config, fuzzy))
@@ -156,6 +183,9 @@ impl AltitudeController {
     fn assemble(config: ControllerConfig, fuzzy: FuzzyController) -> Self {
         let mut c = Self {
             filter: DerivativeFilter::new(rate_filter_tau(&config)),
+            observer: VerticalObserver::new(config.fuzzy.observer_bandwidth),
+            last_accel: 0.0,
+            applied_accel: 0.0,
             pid: Pid::new(config.pid.clone()),
             fuzzy,
             attitude: AttitudeHold::new(config.attitude.clone()),
@@ -199,6 +229,9 @@ impl AltitudeController {
     /// (FCM) state.
     pub fn reset(&mut self) {
         self.filter.reset();
+        self.observer.reset();
+        self.last_accel = 0.0;
+        self.applied_accel = 0.0;
         self.pid.reset();
         self.fuzzy.reset();
         self.last = self.idle_command();
@@ -218,7 +251,6 @@ impl AltitudeController {
             return self.last;
         }
         let e = reference - meas.altitude;
-        let de = self.filter.update(e, dt);
         let l = self.config.amplitude_limit_deg;
         let trim = self.config.hover_amplitude_deg;
         let tilt = if self.config.tilt_compensation {
@@ -226,21 +258,37 @@ impl AltitudeController {
         } else {
             1.0
         };
-        let (lo, hi) = (-l / tilt - trim, l / tilt - trim);
-        let u = match self.config.algorithm {
-            Algorithm::Pid => self.pid.update(e, de, dt, lo, hi),
+        let (level, saturated, de) = match self.config.algorithm {
+            Algorithm::Pid => {
+                let de = self.filter.update(e, dt);
+                let (lo, hi) = (-l / tilt - trim, l / tilt - trim);
+                let u = self.pid.update(e, de, dt, lo, hi);
+                (trim + u, u > hi || u < lo, de)
+            }
             Algorithm::AdaptiveFuzzy | Algorithm::FixedFuzzy => {
-                self.fuzzy.update(e, de, dt, lo, hi)
+                // de/dt = r' - z': the reference rate by the derivative filter, the climb
+                // rate from the observer (see `observer` for why not the filtered error).
+                let tau = self.config.actuator_time_constant;
+                self.applied_accel += dt / (tau + dt) * (self.last_accel - self.applied_accel);
+                let climb = self.observer.update(meas.altitude, self.applied_accel, dt);
+                let ref_rate = self.filter.update(reference, dt);
+                self.fuzzy.reference_rate = ref_rate;
+                let de = ref_rate - climb;
+                let lift = self.config.lift_law();
+                let (lo, hi) = lift.acceleration_range(tilt);
+                let a = self.fuzzy.update(e, de, dt, lo, hi);
+                self.last_accel = a.clamp(lo, hi);
+                (lift.collective(self.last_accel), a > hi || a < lo, de)
             }
         };
-        let collective = ((trim + u) * tilt).clamp(-l, l);
+        let collective = (level * tilt).clamp(-l, l);
         let att = self.attitude.step(meas);
         self.last = Command {
             amp_deg: self.mixer.mix(collective, &att),
             collective_deg: collective,
             error: e,
             error_rate: de,
-            saturated: u > hi || u < lo,
+            saturated,
         };
         self.last
     }
@@ -271,6 +319,11 @@ impl AltitudeController {
     /// consequents[5 a + b], deg.
     pub fn consequents(&self) -> &[f64; RULES] {
         &self.fuzzy.rule_base().consequents
+    }
+
+    /// The fuzzy law's learned output offset, m/s^2 (0 unless algorithm 0 has learned one).
+    pub fn output_offset(&self) -> f64 {
+        self.fuzzy.bias()
     }
 
     pub fn pid_integral(&self) -> f64 {

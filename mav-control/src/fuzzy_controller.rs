@@ -1,42 +1,55 @@
 //! The fuzzy altitude law: adaptive (algorithm 0) or fixed (algorithm 2, same rule base with
 //! the adaptation off).
 //!
-//! Inputs x_e = clip(error_scale e), x_r = clip(rate_scale de/dt) in [-1, 1]; the 5 x 5 rule
-//! base of [`crate::rule_base`] with sets placed by FCM ([`crate::partition`]); output the
-//! collective increment over the hover trim, deg. The initial consequents are the PD-like
-//! surface theta_ab = output_scale clip(c_0a + c_1b, -1, 1), so near the origin the fixed
-//! controller acts as a PD with kp ~ output_scale error_scale, kd ~ output_scale rate_scale,
-//! and the adaptation learns what the trim and this surface get wrong (payload, gain changes).
+//! Inputs x_e = clip(rate_scale f(e)), x_r = clip(rate_scale de/dt) in [-1, 1], with f the
+//! closing-speed demand of [`crate::closing`]; the 5 x 5 rule base of [`crate::rule_base`]
+//! with sets placed by FCM ([`crate::partition`]); output the net vertical acceleration,
+//! m/s^2, turned into a collective by the lift law ([`crate::lift`]). The initial consequents
+//! are the PD-like surface theta_ab = output_scale (c_0a + c_1b) (within +/-consequent_limit),
+//! so near the origin the fixed controller drives the closing speed to f(e) with gain
+//! output_scale rate_scale (1/s), and far from it commands full climb or full braking. The adaptation learns what the trim and this surface get wrong
+//! (payload, lift gain, the identified plant's offsets).
 
 use serde::{Deserialize, Serialize};
 
 use crate::adaptation::{adapt, frozen, learning_weight, teaching_signal};
+use crate::closing::ClosingCurve;
+use crate::lift::LiftLaw;
 use crate::partition::{place, PartitionSpec};
 use crate::rule_base::{RuleBase, RULES, SETS};
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct FuzzyConfig {
-    /// 1/m: e = 1 / error_scale maps to the edge of the input range.
-    pub error_scale: f64,
-    /// s/m.
+    /// 1/s: slope of the closing-speed demand f(e) near the target, the decay rate the
+    /// sliding error s = de/dt + f(e) asks for.
+    pub closing_gain: f64,
+    /// Fraction of the actuator's braking authority the demand f(e) plans with, in (0, 1].
+    pub braking_fraction: f64,
+    /// s/m: a closing speed (demanded or flown) of 1 / rate_scale maps to the edge of the
+    /// input range.
     pub rate_scale: f64,
-    /// deg: the largest initial consequent.
+    /// m/s^2 per unit of scaled input: slope of the initial surface.
     pub output_scale: f64,
-    /// s, time constant of the error-rate filter.
+    /// s, time constant of the reference-rate filter.
     pub derivative_time_constant: f64,
-    /// 1/s: slope of the sliding error s = de/dt + lambda e (the decay rate the learning
-    /// asks for), also the decay rate of the FCM data trajectories.
-    pub lambda: f64,
-    /// deg / (m/s) / s: consequent learning rate.
+    /// rad/s, bandwidth of the climb-rate observer ([`crate::observer`]).
+    pub observer_bandwidth: f64,
+    /// (m/s^2) / (m/s) / s: consequent learning rate.
     pub rate_consequent: f64,
     /// 1 / (m/s) / s: centre learning rate (scaled units per s per unit of s).
     pub rate_centre: f64,
     /// 1 / (m/s) / s: width learning rate.
     pub rate_width: f64,
-    /// 1/s: leakage toward the initial rule base.
+    /// (m/s^2) / (m/s) / s: learning rate of the output offset, the one parameter every
+    /// rule shares (the trim error the lift law does not know).
+    pub rate_bias: f64,
+    /// m/s^2: bound on the learned output offset.
+    pub bias_limit: f64,
+    /// 1/s: leakage toward the initial rule base (and the offset toward 0).
     pub leakage: f64,
-    /// m/s: |s| used for learning is bounded by this.
+    /// m/s: the law learns only near the sliding surface, |s| below this (fading out over
+    /// its outer fifth), where the rule base rather than the plant's limits decides the error.
     pub teach_limit: f64,
     /// m/s: no learning while |s| is below this (noise alone does not teach).
     pub dead_zone: f64,
@@ -47,7 +60,7 @@ pub struct FuzzyConfig {
     pub width_min: f64,
     /// Largest Gaussian sigma, scaled units.
     pub width_max: f64,
-    /// deg: bound on every consequent.
+    /// m/s^2: bound on every consequent.
     pub consequent_limit: f64,
     /// FCM weighting exponent m.
     pub fcm_exponent: f64,
@@ -56,28 +69,32 @@ pub struct FuzzyConfig {
 }
 
 impl Default for FuzzyConfig {
-    /// Scaling gains, rate filter, set overlap, lambda, learning rates and leakage tuned by
-    /// `cargo run --release -p mav-control --example tune -- 200 2024` (see `tuning`: 200
-    /// closed-loop evaluations of the training set on the cycle-averaged physics plant,
-    /// never the paper's references; training cost 0.5451 m). The limits, dead zone and FCM
-    /// settings are design choices, not tuned.
+    /// Closing curve, scaling gains, set overlap, observer bandwidth, consequent bound,
+    /// learning rates, offset bound and learning zone tuned by `cargo run --release -p
+    /// mav-control --example tune -- 3000 2024` (see `tuning`: 3000 closed-loop evaluations
+    /// of the training set on the cycle-averaged physics plant and the identified model, never
+    /// the paper's references; training cost 0.5227 m). The reference-rate filter, leakage,
+    /// dead zone, width bounds and FCM settings are design choices, not tuned.
     fn default() -> Self {
         Self {
-            error_scale: 2.683_335_046_090_866_7,
-            rate_scale: 0.020_400_469_235_504_905,
-            output_scale: 59.040_283_750_404_72,
-            derivative_time_constant: 0.038_942_204_733_888_56,
-            lambda: 1.331_929_021_637_129_6,
-            rate_consequent: 55.328_070_926_062_18,
-            rate_centre: 0.094_196_583_495_842_09,
-            rate_width: 0.103_722_266_300_543_57,
-            leakage: 1e-4,
-            teach_limit: 2.0,
+            closing_gain: 3.2204811736112235,
+            braking_fraction: 1.0,
+            rate_scale: 0.037413730256724814,
+            output_scale: 149.15455381384714,
+            derivative_time_constant: 0.001,
+            observer_bandwidth: 13.378841933998068,
+            rate_consequent: 10.146056515825459,
+            rate_centre: 0.34044179912358175,
+            rate_width: 0.2769062741853909,
+            rate_bias: 16.034870030185985,
+            bias_limit: 6.29661880452878,
+            leakage: 0.0001,
+            teach_limit: 4.509229151303953,
             dead_zone: 0.01,
-            width_scale: 4.0,
+            width_scale: 3.244730257086543,
             width_min: 0.05,
             width_max: 1.0,
-            consequent_limit: 90.0,
+            consequent_limit: 198.9814067690401,
             fcm_exponent: 2.0,
             fcm_seed: 1,
         }
@@ -87,15 +104,15 @@ impl Default for FuzzyConfig {
 impl FuzzyConfig {
     pub fn validate(&self) -> Result<(), String> {
         let positive = [
-            ("fuzzy.error_scale", self.error_scale),
+            ("fuzzy.closing_gain", self.closing_gain),
             ("fuzzy.rate_scale", self.rate_scale),
             ("fuzzy.output_scale", self.output_scale),
-            ("fuzzy.lambda", self.lambda),
             ("fuzzy.teach_limit", self.teach_limit),
             ("fuzzy.width_scale", self.width_scale),
             ("fuzzy.width_min", self.width_min),
             ("fuzzy.width_max", self.width_max),
             ("fuzzy.consequent_limit", self.consequent_limit),
+            ("fuzzy.bias_limit", self.bias_limit),
         ];
         for (name, v) in positive {
             if !(v.is_finite() && v > 0.0) {
@@ -106,6 +123,7 @@ impl FuzzyConfig {
             ("fuzzy.rate_consequent", self.rate_consequent),
             ("fuzzy.rate_centre", self.rate_centre),
             ("fuzzy.rate_width", self.rate_width),
+            ("fuzzy.rate_bias", self.rate_bias),
             ("fuzzy.leakage", self.leakage),
             ("fuzzy.dead_zone", self.dead_zone),
             (
@@ -117,6 +135,16 @@ impl FuzzyConfig {
             if !(v.is_finite() && v >= 0.0) {
                 return Err(format!("{name} must be finite and >= 0, got {v}"));
             }
+        }
+        let w = self.observer_bandwidth;
+        if !(w.is_finite() && w > 0.0 && w <= 1000.0) {
+            return Err(format!(
+                "fuzzy.observer_bandwidth must be in (0, 1000] rad/s, got {w}"
+            ));
+        }
+        let b = self.braking_fraction;
+        if !(b.is_finite() && b > 0.0 && b <= 1.0) {
+            return Err(format!("fuzzy.braking_fraction must be in (0, 1], got {b}"));
         }
         // Below about 0.02 a set is narrower than the change of a scaled input over one step
         // and exp(-d^2/2) underflows across most of the input range.
@@ -147,11 +175,24 @@ impl FuzzyConfig {
         Ok(())
     }
 
-    fn partition_spec(&self) -> PartitionSpec {
+    /// The demand f(e) for a vehicle with lift law `lift`, planned on its level-attitude
+    /// authority.
+    pub fn closing_curve(&self, lift: &LiftLaw) -> ClosingCurve {
+        let (lo, hi) = lift.acceleration_range(1.0);
+        ClosingCurve {
+            gain: self.closing_gain,
+            brake_climbing: self.braking_fraction * -lo,
+            brake_descending: self.braking_fraction * hi,
+        }
+    }
+
+    /// What FCM places the sets from, for a vehicle with lift law `lift`.
+    pub fn partition_spec(&self, lift: &LiftLaw) -> PartitionSpec {
         PartitionSpec {
-            error_scale: self.error_scale,
+            curve: self.closing_curve(lift),
             rate_scale: self.rate_scale,
-            lambda: self.lambda,
+            loop_gain: self.output_scale * self.rate_scale,
+            acceleration_range: lift.acceleration_range(1.0),
             fcm_exponent: self.fcm_exponent,
             fcm_seed: self.fcm_seed,
             width_scale: self.width_scale,
@@ -161,17 +202,19 @@ impl FuzzyConfig {
     }
 
     /// The rule base before any learning: FCM-placed sets and the PD-like surface.
-    pub fn initial_rule_base(&self) -> RuleBase {
-        let p = place(&self.partition_spec());
+    pub fn initial_rule_base(&self, lift: &LiftLaw) -> RuleBase {
+        let p = place(&self.partition_spec(lift));
         self.rule_base_on(p.centres, p.widths)
     }
 
-    /// The PD-like consequent surface on given sets.
+    /// The PD-like consequent surface on given sets. It is not clipped to the actuator's
+    /// authority: a weighted average only reaches full climb or full braking where the rules
+    /// around it ask for more.
     pub fn rule_base_on(&self, centres: [[f64; SETS]; 2], widths: [[f64; SETS]; 2]) -> RuleBase {
         let mut consequents = [0.0; RULES];
         for a in 0..SETS {
             for b in 0..SETS {
-                let v = self.output_scale * (centres[0][a] + centres[1][b]).clamp(-1.0, 1.0);
+                let v = self.output_scale * (centres[0][a] + centres[1][b]);
                 consequents[a * SETS + b] = v.clamp(-self.consequent_limit, self.consequent_limit);
             }
         }
@@ -188,26 +231,38 @@ pub struct FuzzyController {
     pub config: FuzzyConfig,
     /// Adaptation on (algorithm 0) or off (algorithm 2).
     pub learning: bool,
+    pub reference_rate: f64,
+    curve: ClosingCurve,
     rules: RuleBase,
     initial: RuleBase,
+    /// Learned output offset, m/s^2, added to the rule base's output.
+    bias: f64,
     /// Steps in which the law was frozen by saturation (diagnostic).
     frozen_steps: u64,
 }
 
 impl FuzzyController {
     /// Runs the FCM placement; the config must be valid.
-    pub fn new(config: FuzzyConfig, learning: bool) -> Self {
-        let initial = config.initial_rule_base();
-        Self::with_rule_base(config, learning, initial)
+    pub fn new(config: FuzzyConfig, learning: bool, lift: &LiftLaw) -> Self {
+        let initial = config.initial_rule_base(lift);
+        Self::with_rule_base(config, learning, lift, initial)
     }
 
     /// A controller starting from (and leaking toward) a given rule base.
-    pub fn with_rule_base(config: FuzzyConfig, learning: bool, rules: RuleBase) -> Self {
+    pub fn with_rule_base(
+        config: FuzzyConfig,
+        learning: bool,
+        lift: &LiftLaw,
+        rules: RuleBase,
+    ) -> Self {
         Self {
+            curve: config.closing_curve(lift),
             config,
             learning,
+            reference_rate: 0.0,
             rules,
             initial: rules,
+            bias: 0.0,
             frozen_steps: 0,
         }
     }
@@ -218,25 +273,34 @@ impl FuzzyController {
     }
 
     fn unclipped_inputs(&self, e: f64, de: f64) -> [f64; 2] {
-        [self.config.error_scale * e, self.config.rate_scale * de]
+        let k = self.config.rate_scale;
+        [k * self.curve.demand(e), k * de]
     }
 
-    /// Output increment over trim (deg, unclamped) for error `e` and filtered rate `de`;
-    /// learns afterwards when enabled. `lo..hi` is the increment the actuator can realise.
+    /// Net vertical acceleration command (m/s^2, unclamped) for error `e` and filtered rate
+    /// `de`; learns afterwards when enabled. `lo..hi` is the acceleration the actuator can
+    /// realise now.
     pub fn update(&mut self, e: f64, de: f64, dt: f64, lo: f64, hi: f64) -> f64 {
         let x = self.scaled_inputs(e, de);
         let inf = self.rules.infer(x);
         if !self.learning {
             return inf.u;
         }
-        let beta = learning_weight(self.unclipped_inputs(e, de));
-        let u = self.blend(inf.u, beta, x);
+        let sliding = de + self.curve.demand(e);
+        let beta = learning_weight(self.unclipped_inputs(e, de), sliding, &self.config)
+            * (1.0 - self.reference_rate.abs() / self.config.teach_limit).clamp(0.0, 1.0);
+        // The offset corrects the trim everywhere, the supervisor's region included; it
+        // learns only inside the zone, like the rules.
+        let u = self.blend(inf.u, beta, x) + self.bias;
         if dt > 0.0 && beta > 0.0 {
             let law = &self.config;
-            let s = teaching_signal(e, de, law);
+            let s = teaching_signal(sliding, law);
             if frozen(u, s, lo, hi) {
                 self.frozen_steps += 1;
             } else if s != 0.0 || law.leakage > 0.0 {
+                // The offset's regressor is 1: the same gradient step as a consequent's.
+                self.bias += dt * (law.rate_bias * beta * s - law.leakage * self.bias);
+                self.bias = self.bias.clamp(-law.bias_limit, law.bias_limit);
                 adapt(
                     &mut self.rules,
                     &self.initial,
@@ -267,10 +331,16 @@ impl FuzzyController {
         let x = self.scaled_inputs(e, de);
         let u = self.rules.infer(x).u;
         if self.learning {
-            self.blend(u, learning_weight(self.unclipped_inputs(e, de)), x)
+            let sliding = de + self.curve.demand(e);
+            let beta = learning_weight(self.unclipped_inputs(e, de), sliding, &self.config);
+            self.blend(u, beta, x) + self.bias
         } else {
             u
         }
+    }
+
+    pub fn closing_curve(&self) -> &ClosingCurve {
+        &self.curve
     }
 
     pub fn rule_base(&self) -> &RuleBase {
@@ -285,9 +355,15 @@ impl FuzzyController {
         self.frozen_steps
     }
 
-    /// Back to the rule base it was built with.
+    /// The learned output offset, m/s^2.
+    pub fn bias(&self) -> f64 {
+        self.bias
+    }
+
+    /// Back to the rule base it was built with, with no offset.
     pub fn reset(&mut self) {
         self.rules = self.initial;
+        self.bias = 0.0;
         self.frozen_steps = 0;
     }
 }

@@ -1,13 +1,15 @@
 //! Placement of the membership functions by FCM clustering of (e, de/dt) data.
 //!
 //! Where the data comes from: it is produced deterministically at construction, not
-//! recorded. It is the error trajectory the altitude loop is meant to follow, the critically
-//! damped response e(t) = e0 (1 + lambda t) exp(-lambda t), de/dt = -e0 lambda^2 t
-//! exp(-lambda t), from the initial errors in [`DATA_INITIAL_ERRORS`] (both signs), sampled
-//! over 6 / lambda seconds and scaled and clipped exactly like the controller's inputs. So
-//! the sets sit where the closed loop spends its time (dense near the origin, sparse at
-//! large errors), which is what the paper's FCM over the controller's own (e, de/dt) data
-//! achieves, without needing a recorded run or a plant at construction.
+//! recorded. It is the error trajectory the altitude loop is meant to follow: the nominal
+//! loop, a double integrator whose acceleration K (f(e) + de/dt) is clipped to the
+//! actuator's level-attitude range (K = output_scale rate_scale, f the closing-speed
+//! demand), flown from rest at the initial errors in [`DATA_INITIAL_ERRORS`] (both signs)
+//! until six time constants 1 / k after the shortest possible transfer, sampled and scaled
+//! and clipped exactly like the controller's inputs. So the sets sit where the closed loop
+//! spends its time (dense near the origin, sparse at large errors), which is what the
+//! paper's FCM over the controller's own (e, de/dt) data achieves, without needing a
+//! recorded run or a plant at construction.
 //!
 //! FCM (the workspace's `fuzzy` crate, m = `fcm_exponent`, fixed seed and restarts) finds
 //! five clusters in the 2-D scaled space; each cluster gives one set per input, as MATLAB's
@@ -20,6 +22,7 @@
 
 use nalgebra::DMatrix;
 
+use crate::closing::ClosingCurve;
 use crate::rule_base::SETS;
 
 /// Initial altitude errors (m) of the synthetic trajectories; each is used with both signs.
@@ -32,9 +35,12 @@ pub const MIN_SEPARATION: f64 = 0.05;
 /// Inputs of the placement (a subset of the fuzzy configuration).
 #[derive(Clone, Copy, Debug)]
 pub struct PartitionSpec {
-    pub error_scale: f64,
+    pub curve: ClosingCurve,
     pub rate_scale: f64,
-    pub lambda: f64,
+    /// 1/s, gain K of the nominal loop.
+    pub loop_gain: f64,
+    /// Net vertical acceleration range (lo, hi), m/s^2.
+    pub acceleration_range: (f64, f64),
     pub fcm_exponent: f64,
     pub fcm_seed: u64,
     pub width_scale: f64,
@@ -51,22 +57,39 @@ pub struct Partition {
     pub from_fcm: bool,
 }
 
+/// Integration steps of the nominal loop per recorded sample.
+const DATA_SUBSTEPS: usize = 10;
+
 /// The scaled (x_e, x_r) samples FCM clusters.
 pub fn synthetic_data(spec: &PartitionSpec) -> Vec<[f64; 2]> {
     let n = DATA_SAMPLES_PER_TRAJECTORY;
-    let horizon = 6.0 / spec.lambda;
+    let (lo, hi) = spec.acceleration_range;
+    let weakest = hi.min(-lo);
+    let k = spec.rate_scale;
     let mut out = Vec::with_capacity(2 * DATA_INITIAL_ERRORS.len() * n);
     for &e0 in &DATA_INITIAL_ERRORS {
+        // Bang-bang transfer time on the weaker authority, then six closing time constants.
+        let horizon = 2.0 * (e0 / weakest).sqrt() + 6.0 / spec.curve.gain;
+        let h = horizon / (n * DATA_SUBSTEPS) as f64;
         for sign in [1.0, -1.0] {
-            for k in 0..n {
-                let t = horizon * k as f64 / n as f64;
-                let decay = (-spec.lambda * t).exp();
-                let e = sign * e0 * (1.0 + spec.lambda * t) * decay;
-                let de = -sign * e0 * spec.lambda * spec.lambda * t * decay;
+            let target = sign * e0;
+            let (mut z, mut v) = (0.0f64, 0.0f64);
+            for _ in 0..n {
+                let e = target - z;
                 out.push([
-                    (spec.error_scale * e).clamp(-1.0, 1.0),
-                    (spec.rate_scale * de).clamp(-1.0, 1.0),
+                    (k * spec.curve.demand(e)).clamp(-1.0, 1.0),
+                    (-k * v).clamp(-1.0, 1.0),
                 ]);
+                for _ in 0..DATA_SUBSTEPS {
+                    let e = target - z;
+                    // Implicit in v for the linear part: stable for every loop gain the tuner
+                    // may try.
+                    let kh = spec.loop_gain * h;
+                    let a =
+                        (spec.loop_gain * (spec.curve.demand(e) - v) / (1.0 + kh)).clamp(lo, hi);
+                    v += h * a;
+                    z += h * v;
+                }
             }
         }
     }
@@ -111,12 +134,13 @@ pub fn place(spec: &PartitionSpec) -> Partition {
                 den += um;
             }
             let sigma = if den > 0.0 { (num / den).sqrt() } else { 0.0 };
-            *set = (
-                v,
-                (spec.width_scale * sigma).clamp(spec.width_min, spec.width_max),
-            );
+            *set = (v, spec.width_scale * sigma);
         }
         sets.sort_by(|a, b| a.0.total_cmp(&b.0));
+        symmetrise_and_normalise(&mut sets);
+        for set in sets.iter_mut() {
+            set.1 = set.1.clamp(spec.width_min, spec.width_max);
+        }
         spread(&mut sets);
         for (i, (c, s)) in sets.into_iter().enumerate() {
             centres[k][i] = c;
@@ -127,6 +151,32 @@ pub fn place(spec: &PartitionSpec) -> Partition {
         centres,
         widths,
         from_fcm: true,
+    }
+}
+
+/// Mirrors the sorted sets about zero (set i and set 4 - i get the mean of their distances
+/// and widths, the middle set sits at 0) and stretches them so the outer centres are at
+/// +/-1, widths stretched alike. FCM decides the relative spacing (dense where the loop
+/// spends its time); the symmetry makes the PD-like surface exactly 0 at zero error and
+/// rate, so the fixed controller holds the trim, and the stretch lets the surface reach its
+/// full value at the edge of the input range, which data clustered near the origin would
+/// otherwise never place a set at.
+fn symmetrise_and_normalise(sets: &mut [(f64, f64); SETS]) {
+    for i in 0..SETS / 2 {
+        let j = SETS - 1 - i;
+        let c = 0.5 * (sets[j].0 - sets[i].0);
+        let w = 0.5 * (sets[i].1 + sets[j].1);
+        sets[i] = (-c, w);
+        sets[j] = (c, w);
+    }
+    if SETS % 2 == 1 {
+        sets[SETS / 2].0 = 0.0;
+    }
+    let outer = sets[SETS - 1].0;
+    if outer > 0.0 {
+        for set in sets.iter_mut() {
+            *set = (set.0 / outer, set.1 / outer);
+        }
     }
 }
 

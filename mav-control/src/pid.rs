@@ -20,16 +20,17 @@ pub struct PidConfig {
 }
 
 impl Default for PidConfig {
-    /// Tuned by `cargo run --release -p mav-control --example tune -- 200 2024` (see
-    /// `tuning`: 200 closed-loop evaluations of the training set on the cycle-averaged
-    /// physics plant, never the paper's references); training cost 0.5208 m.
+    /// Tuned by `cargo run --release -p mav-control --example tune -- 3000 2024` (see
+    /// `tuning`: 3000 closed-loop evaluations of the training set on the cycle-averaged
+    /// physics plant and the identified model, never the paper's references); training cost
+    /// 0.5339 m.
     fn default() -> Self {
         Self {
-            kp: 50.324_858_135_248_13,
-            ki: 174.552_324_660_372_28,
-            kd: 12.832_888_895_267_98,
-            integral_limit_deg: 9.388_474_704_025_555,
-            derivative_time_constant: 0.157_544_827_749_830_53,
+            kp: 44.43387494935677,
+            ki: 161.32427494470926,
+            kd: 16.755511256843878,
+            integral_limit_deg: 4.849224693307443,
+            derivative_time_constant: 0.2887569797241944,
         }
     }
 }

@@ -2,16 +2,19 @@
 //!
 //! Procedure (the same for every algorithm, with the same budget): a seeded random search
 //! over a box (log-uniform for the positive gains) for the first third of the budget, the
-//! starting configuration being the first sample, then a compass search (each coordinate
-//! +/- step, step halved after a sweep without improvement) from the best point for the
-//! rest. Every evaluation flies the whole training set from rest. Cost = the mean over the
+//! starting configuration being the first sample, then compass searches (each coordinate
+//! +/- step, step halved after a sweep without improvement, stopping below 1e-4) from the
+//! best random samples in turn, best first, until the budget is spent. Every evaluation flies the whole training set from rest. Cost = the mean over the
 //! training cases of each case's RMSE, with a penalty only for candidates whose actuator
 //! activity exceeds [`SLEW_LIMIT_DEG_PER_S`]; a non-finite run costs infinity.
 //!
 //! The training set must not contain the paper's six test references; [`training_set`]
 //! builds the one used for the shipped defaults: steps of other sizes and directions, a
-//! ramp, a chirp, and a step flown with an unmodelled payload, all with seeded sensor noise
-//! ([`TRAINING_NOISE`]).
+//! ramp, a chirp, a 1.5 Hz sine too fast to follow, a 0.2 Hz square wave (repeated
+//! transients, where a learning law that accumulates shows it), and a step flown with an
+//! unmodelled payload, all with seeded sensor noise ([`TRAINING_NOISE`]). The `tune`
+//! example flies it on the physics plant and again (without the payload case) on the
+//! identified model.
 
 use serde::{Deserialize, Serialize};
 
@@ -75,6 +78,34 @@ macro_rules! param {
     };
 }
 
+/// The adaptation bandwidth of a rate on the fuzzy output (the consequents, the shared
+/// offset), 1/s per unit of the rate: with the loop closed, an output error da leaves a
+/// sliding error of about da / K, K = `output_scale` `rate_scale` (1/s), which the law
+/// integrates at the rate, so the error decays at rate / K.
+fn adaptation_bandwidth_per_rate(c: &ControllerConfig) -> f64 {
+    1.0 / (c.fuzzy.output_scale * c.fuzzy.rate_scale)
+}
+
+/// A learning rate on the fuzzy output searched as the ratio of its adaptation bandwidth to
+/// the closing gain, in [1e-3, 1]: the stability argument of `adaptation` needs the learning
+/// slower than the loop it corrects (time-scale separation), and a ratio keeps every
+/// candidate on the right side of that whatever the gains it is paired with. Set after the
+/// gains it depends on (the space is applied in order).
+macro_rules! relative_rate {
+    ($name:literal, $field:ident) => {
+        TunedParam {
+            name: $name,
+            get: |c| c.fuzzy.$field * adaptation_bandwidth_per_rate(c) / c.fuzzy.closing_gain,
+            set: |c, v| {
+                c.fuzzy.$field = v * c.fuzzy.closing_gain / adaptation_bandwidth_per_rate(c)
+            },
+            lo: 1e-3,
+            hi: 1.0,
+            log: true,
+        }
+    };
+}
+
 /// PID gains and derivative filter (5 parameters).
 pub fn pid_space() -> Vec<TunedParam> {
     vec![
@@ -98,33 +129,43 @@ pub fn pid_space() -> Vec<TunedParam> {
     ]
 }
 
-/// Fuzzy scaling gains, derivative filter, set overlap, lambda and learning rates
-/// (10 parameters). The fixed fuzzy controller is the same controller with the learning
-/// off; tuning it alone would search the first five.
+/// Fuzzy closing curve, scaling gains, set overlap, observer bandwidth, consequent bound and
+/// learning rates (13 parameters; the reference-rate filter and the leakage are design
+/// choices, see `FuzzyConfig`). The fixed fuzzy controller is the same controller with the learning
+/// off; tuning it alone would search the first seven.
 pub fn fuzzy_space() -> Vec<TunedParam> {
     vec![
-        param!("fuzzy.error_scale", fuzzy.error_scale, 0.02, 5.0, true),
-        param!("fuzzy.rate_scale", fuzzy.rate_scale, 0.01, 3.0, true),
-        param!("fuzzy.output_scale", fuzzy.output_scale, 5.0, 90.0, true),
+        param!("fuzzy.closing_gain", fuzzy.closing_gain, 0.3, 30.0, true),
         param!(
-            "fuzzy.derivative_time_constant",
-            fuzzy.derivative_time_constant,
-            0.01,
-            0.3,
-            true
+            "fuzzy.braking_fraction",
+            fuzzy.braking_fraction,
+            0.05,
+            1.0,
+            false
         ),
+        param!("fuzzy.rate_scale", fuzzy.rate_scale, 0.005, 3.0, true),
+        param!("fuzzy.output_scale", fuzzy.output_scale, 2.0, 300.0, true),
         param!("fuzzy.width_scale", fuzzy.width_scale, 0.5, 4.0, true),
-        param!("fuzzy.lambda", fuzzy.lambda, 0.2, 5.0, true),
         param!(
-            "fuzzy.rate_consequent",
-            fuzzy.rate_consequent,
-            0.5,
-            200.0,
+            "fuzzy.observer_bandwidth",
+            fuzzy.observer_bandwidth,
+            2.0,
+            40.0,
             true
         ),
+        param!(
+            "fuzzy.consequent_limit",
+            fuzzy.consequent_limit,
+            20.0,
+            300.0,
+            true
+        ),
+        relative_rate!("fuzzy.rate_consequent, relative", rate_consequent),
         param!("fuzzy.rate_centre", fuzzy.rate_centre, 0.005, 2.0, true),
         param!("fuzzy.rate_width", fuzzy.rate_width, 0.005, 2.0, true),
-        param!("fuzzy.leakage", fuzzy.leakage, 1e-4, 0.5, true),
+        relative_rate!("fuzzy.rate_bias, relative", rate_bias),
+        param!("fuzzy.bias_limit", fuzzy.bias_limit, 0.1, 20.0, true),
+        param!("fuzzy.teach_limit", fuzzy.teach_limit, 0.05, 5.0, true),
     ]
 }
 
@@ -135,7 +176,7 @@ pub fn space_for(algorithm: Algorithm) -> Vec<TunedParam> {
         Algorithm::AdaptiveFuzzy | Algorithm::FixedFuzzy => {
             let mut s = fuzzy_space();
             if algorithm == Algorithm::FixedFuzzy {
-                s.truncate(5);
+                s.truncate(7);
             }
             s
         }
@@ -184,6 +225,26 @@ pub fn training_references() -> Vec<(&'static str, Reference, f64, bool)> {
                 f0: 0.05,
                 f1: 0.5,
                 duration: 30.0,
+                offset: 1.0,
+            },
+            30.0,
+            false,
+        ),
+        (
+            "sine 0.7 m at 1.5 Hz, 0.5 m offset",
+            Reference::Sine {
+                amplitude: 0.7,
+                frequency: 1.5,
+                offset: 0.5,
+            },
+            15.0,
+            false,
+        ),
+        (
+            "square 0.6 m at 0.2 Hz, 1 m offset",
+            Reference::Square {
+                amplitude: 0.6,
+                frequency: 0.2,
                 offset: 1.0,
             },
             30.0,
@@ -343,37 +404,49 @@ pub fn tune<P: ControlledPlant + Clone>(
     evals += 1;
     let mut best = initial_cost;
     history.push((0, best));
-    let mut consider = |x: Vec<f64>, evals: &mut usize, best: &mut f64, best_x: &mut Vec<f64>| {
-        let c = cost(&make(&x), cases, dt);
-        *evals += 1;
-        if c < *best {
-            *best = c;
-            *best_x = x;
-            history.push((*evals - 1, c));
-            true
-        } else {
-            false
-        }
-    };
     let random_budget = budget / 3;
+    let mut samples: Vec<(f64, Vec<f64>)> = Vec::new();
     while evals < random_budget.max(1) && evals < budget {
         let x: Vec<f64> = space.iter().map(|_| rng.uniform()).collect();
-        consider(x, &mut evals, &mut best, &mut best_x);
+        let c = cost(&make(&x), cases, dt);
+        evals += 1;
+        if c < best {
+            best = c;
+            best_x = x.clone();
+            history.push((evals - 1, c));
+        }
+        samples.push((c, x));
     }
+    // Local searches from the best random samples in turn, best first: one compass search
+    // stops in the first local minimum, and the cost surface of a closed loop with
+    // saturation has many.
+    samples.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut starts = samples.into_iter().map(|(_, x)| x);
+    let mut here = best_x.clone();
+    let mut here_cost = best;
     let mut step = 0.125;
-    'outer: while evals < budget && step > 1e-4 {
+    while evals < budget {
         let mut improved = false;
         for i in 0..space.len() {
             for dir in [1.0, -1.0] {
                 if evals >= budget {
-                    break 'outer;
+                    break;
                 }
-                let mut x = best_x.clone();
+                let mut x = here.clone();
                 x[i] = (x[i] + dir * step).clamp(0.0, 1.0);
-                if x[i] == best_x[i] {
+                if x[i] == here[i] {
                     continue;
                 }
-                if consider(x, &mut evals, &mut best, &mut best_x) {
+                let c = cost(&make(&x), cases, dt);
+                evals += 1;
+                if c < best {
+                    best = c;
+                    best_x = x.clone();
+                    history.push((evals - 1, c));
+                }
+                if c < here_cost {
+                    here = x;
+                    here_cost = c;
                     improved = true;
                     break;
                 }
@@ -381,6 +454,18 @@ pub fn tune<P: ControlledPlant + Clone>(
         }
         if !improved {
             step *= 0.5;
+        }
+        if step < 1e-4 && evals < budget {
+            // Converged: the next start is the best random sample not yet searched from.
+            match starts.find(|x| *x != here) {
+                Some(x) => {
+                    here_cost = cost(&make(&x), cases, dt);
+                    evals += 1;
+                    here = x;
+                    step = 0.125;
+                }
+                None => break,
+            }
         }
     }
     let config = make(&best_x);

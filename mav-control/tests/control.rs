@@ -1,7 +1,7 @@
 //! Controller tests on the vertical surrogate plant (no physics dependency needed).
 
 use mav_control::fuzzy_controller::FuzzyConfig;
-use mav_control::partition::{place, synthetic_data, PartitionSpec};
+use mav_control::partition::{place, synthetic_data};
 use mav_control::tuning::{self, TrainingCase};
 use mav_control::{
     run, Algorithm, AltitudeController, AttitudeCommand, ControlledPlant, ControllerConfig,
@@ -50,13 +50,15 @@ fn inference_matches_hand_computed_example() {
     assert!((inf.u - 25.682_005_489_517_916).abs() < 1e-12);
     let sum: f64 = inf.wbar.iter().sum();
     assert!((sum - 1.0).abs() < 1e-12);
-    // The same rule base through the controller's scaling: error_scale 0.5, rate_scale 0.25.
+    // The same rule base through the controller's scaling: rate_scale 0.25 and a closing
+    // gain of 2 (1/s), so x_e = 0.5 e on the linear part of the closing curve.
     let cfg = FuzzyConfig {
-        error_scale: 0.5,
+        closing_gain: 2.0,
         rate_scale: 0.25,
         ..FuzzyConfig::default()
     };
-    let fc = mav_control::FuzzyController::with_rule_base(cfg, false, rb);
+    let lift = ControllerConfig::default().lift_law();
+    let fc = mav_control::FuzzyController::with_rule_base(cfg, false, &lift, rb);
     assert!((fc.evaluate(0.5, -2.0) - 25.682_005_489_517_916).abs() < 1e-12);
     // Inputs beyond the range are clipped to its edge.
     assert_eq!(fc.evaluate(100.0, 0.0), fc.evaluate(2.0, 0.0));
@@ -65,19 +67,11 @@ fn inference_matches_hand_computed_example() {
 #[test]
 fn fcm_placement_is_deterministic_sorted_and_bounded() {
     let cfg = FuzzyConfig::default();
-    let a = cfg.initial_rule_base();
-    let b = cfg.initial_rule_base();
+    let lift = ControllerConfig::default().lift_law();
+    let a = cfg.initial_rule_base(&lift);
+    let b = cfg.initial_rule_base(&lift);
     assert_eq!(a, b);
-    let spec = PartitionSpec {
-        error_scale: cfg.error_scale,
-        rate_scale: cfg.rate_scale,
-        lambda: cfg.lambda,
-        fcm_exponent: cfg.fcm_exponent,
-        fcm_seed: cfg.fcm_seed,
-        width_scale: cfg.width_scale,
-        width_min: cfg.width_min,
-        width_max: cfg.width_max,
-    };
+    let spec = cfg.partition_spec(&lift);
     assert!(
         place(&spec).from_fcm,
         "FCM should succeed on the synthetic data"
@@ -94,7 +88,7 @@ fn fcm_placement_is_deterministic_sorted_and_bounded() {
     }
     // The PD-like initial surface: zero output at the origin for symmetric data, and
     // monotone in the error along the middle rate set.
-    let fc = mav_control::FuzzyController::new(cfg, false);
+    let fc = mav_control::FuzzyController::new(cfg, false, &lift);
     assert!(fc.evaluate(0.0, 0.0).abs() < 0.05 * fc.config.output_scale);
     assert!(fc.evaluate(1.0, 0.0) > fc.evaluate(0.2, 0.0));
     assert!(fc.evaluate(-1.0, 0.0) < fc.evaluate(-0.2, 0.0));
@@ -244,7 +238,7 @@ fn learned_parameters_stay_bounded_over_one_hour_with_sensor_noise() {
     let rmse_tail = (sum_tail / n_tail as f64).sqrt();
     let rmse_head = (sum_head / n_head as f64).sqrt();
     println!(
-        "RMSE first 10 min {rmse_head:.4} m, last 10 min {rmse_tail:.4} m, largest consequent change {drift:.2} deg"
+        "RMSE first 10 min {rmse_head:.4} m, last 10 min {rmse_tail:.4} m, largest consequent change {drift:.2} m/s^2"
     );
     println!("centres {:?}\nwidths {:?}", rb.centres, rb.widths);
     // Still tracking after an hour (the gain follows the same 10 min cycle in both
@@ -296,15 +290,17 @@ fn long_saturation(alg: Algorithm, weak_gain: f64, first_ref: f64) -> (f64, f64,
     )
 }
 
-/// Peak and time to 2 m +/- 0.1 of a 2 m step from rest on the floor (the reference a
-/// recovery is compared with).
-fn fresh_step(alg: Algorithm) -> (f64, f64) {
+/// Peak and time to 2 m +/- 0.1 of a 2 m step from rest on the floor, after one step of
+/// `first_ref`: the recovery is compared with this, which sees the same reference jump (and
+/// so the same derivative kick) without the saturated history.
+fn fresh_step(alg: Algorithm, first_ref: f64) -> (f64, f64) {
     let mut c = controller(alg);
     let mut plant = VerticalSurrogate {
         ground: Some(0.0),
         ..VerticalSurrogate::default()
     };
     let (mut peak, mut reached) = (f64::MIN, None);
+    c.step(&plant.measure(), first_ref, DT);
     for k in 0..(30.0 / DT) as usize {
         let cmd = c.step(&plant.measure(), 2.0, DT);
         plant.actuate(cmd.amp_deg, DT);
@@ -319,7 +315,7 @@ fn fresh_step(alg: Algorithm) -> (f64, f64) {
 #[test]
 fn saturates_cleanly_and_recovers_after_a_long_saturation() {
     for alg in Algorithm::ALL {
-        let (fresh_peak, fresh_reach) = fresh_step(alg);
+        let (fresh_peak, fresh_reach) = fresh_step(alg, 20.0);
         println!(
             "{} fresh 2 m step: peak {fresh_peak:.2} m, 2 m +/- 0.1 after {fresh_reach:.2} s",
             alg.name()
@@ -348,6 +344,7 @@ fn saturates_cleanly_and_recovers_after_a_long_saturation() {
         assert!((fin - 2.0).abs() < 0.05, "{}: final {fin}", alg.name());
 
         // On the floor and asked for -5 m (below it) for 60 s, then 2 m.
+        let (fresh_peak, fresh_reach) = fresh_step(alg, -5.0);
         let (sat, reached, peak, fin) = long_saturation(alg, 1.0, -5.0);
         println!(
             "{} (below the floor): saturated {:.0} % of 60 s, 2 m +/- 0.1 after {reached:.2} s, peak {peak:.2} m, final {fin:.3} m",
@@ -435,8 +432,22 @@ fn config_validation_names_the_bad_field() {
             "pid.integral_limit_deg",
             Box::new(|c| c.pid.integral_limit_deg = f64::INFINITY),
         ),
-        ("fuzzy.error_scale", Box::new(|c| c.fuzzy.error_scale = 0.0)),
-        ("fuzzy.lambda", Box::new(|c| c.fuzzy.lambda = -2.0)),
+        (
+            "fuzzy.closing_gain",
+            Box::new(|c| c.fuzzy.closing_gain = 0.0),
+        ),
+        (
+            "fuzzy.braking_fraction",
+            Box::new(|c| c.fuzzy.braking_fraction = 1.5),
+        ),
+        (
+            "fuzzy.observer_bandwidth",
+            Box::new(|c| c.fuzzy.observer_bandwidth = f64::NAN),
+        ),
+        (
+            "fuzzy.teach_limit",
+            Box::new(|c| c.fuzzy.teach_limit = -1.0),
+        ),
         (
             "fuzzy.rate_consequent",
             Box::new(|c| c.fuzzy.rate_consequent = -1.0),

@@ -14,7 +14,7 @@
  * Lines: version,<v> | config,<alg>,<json> | step,<alg>,<k>,<reference>,<altitude>,<roll>,
  * <pitch>,<w_bx>,<w_by>,<w_bz>,<dt>,<status>,<amp1..4>,<collective>,<error>,<error_rate>,
  * <saturated> | reset,<alg>,<k> | learned,<alg>,<10 centres>,<10 widths>,<25 consequents>,
- * <pid_integral> | error,<case>,<message> | status,<case>,<code>
+ * <output offset>,<pid_integral> | error,<case>,<message> | status,<case>,<code>
  */
 #include <math.h>
 #include <stdio.h>
@@ -155,7 +155,7 @@ static void fly(int algorithm, const char *config) {
     for (int j = 0; j < FWMAV_RULES; j++) {
         printf(",%.17g", l.consequents[j]);
     }
-    printf(",%.17g\n", l.pid_integral);
+    printf(",%.17g,%.17g\n", l.output_offset, l.pid_integral);
     fwmav_controller_free(ctl);
 }
 

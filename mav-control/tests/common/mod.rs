@@ -60,3 +60,64 @@ impl ControlledPlant for PhysicsPlant {
         self.plant.step(&inputs, dt).expect("finite plant inputs");
     }
 }
+
+/// The identified TS model shipped in the plant FMU's resources, at rest at altitude 0 with
+/// the wings at `hover_deg` (as the paper's experiment starts it).
+#[derive(Clone, Debug)]
+pub struct IdentifiedPlant(fmu_plant::identified::IdentifiedPlant);
+
+impl IdentifiedPlant {
+    pub fn shipped(hover_deg: f64) -> Self {
+        let path = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../fmu-plant/resources/identified_model.json"
+        );
+        let text = std::fs::read_to_string(path).expect("the shipped identified model");
+        let model = fmu_plant::identified::PlantModel::from_json(&text).expect("a valid model");
+        let pose = mav_physics::Pose::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+        Self(
+            fmu_plant::identified::IdentifiedPlant::new(model, pose, hover_deg)
+                .expect("a valid start"),
+        )
+    }
+}
+
+impl ControlledPlant for IdentifiedPlant {
+    fn measure(&self) -> Measurement {
+        let pose = self.0.pose();
+        let (roll, pitch, _) = pose.euler();
+        Measurement {
+            altitude: pose.altitude(),
+            roll,
+            pitch,
+            w_b: self.0.w_b(),
+        }
+    }
+
+    fn actuate(&mut self, amp_deg: [f64; 4], dt: f64) {
+        self.0.step(amp_deg, dt).expect("a step of the sample time");
+    }
+}
+
+/// Either plant, so one training set can hold cases on both.
+#[derive(Clone, Debug)]
+pub enum EitherPlant {
+    Physics(Box<PhysicsPlant>),
+    Identified(IdentifiedPlant),
+}
+
+impl ControlledPlant for EitherPlant {
+    fn measure(&self) -> Measurement {
+        match self {
+            EitherPlant::Physics(p) => p.measure(),
+            EitherPlant::Identified(p) => p.measure(),
+        }
+    }
+
+    fn actuate(&mut self, amp_deg: [f64; 4], dt: f64) {
+        match self {
+            EitherPlant::Physics(p) => p.actuate(amp_deg, dt),
+            EitherPlant::Identified(p) => p.actuate(amp_deg, dt),
+        }
+    }
+}
