@@ -366,7 +366,10 @@ pub fn run(setup: &Setup, opts: &Options) -> Result<(), String> {
     );
     let mut failures = Vec::new();
     let mut simulated = 0usize;
+    let mut summary = String::new();
     for &plant in &opts.plants {
+        // (references with all three runs, adaptive below PID, adaptive below fixed fuzzy)
+        let mut wins = (0, 0, 0);
         for reference in &opts.references {
             let mut runs = Vec::new();
             for &algorithm in &opts.algorithms {
@@ -388,6 +391,15 @@ pub fn run(setup: &Setup, opts: &Options) -> Result<(), String> {
                 continue;
             }
             let rmse = |a: Algorithm| runs.iter().find(|r| r.algorithm == a).map(|r| r.rmse);
+            if let (Some(p), Some(a), Some(f)) = (
+                rmse(Algorithm::Pid),
+                rmse(Algorithm::Fuzzy),
+                rmse(Algorithm::Fixed),
+            ) {
+                wins.0 += 1;
+                wins.1 += usize::from(a < p);
+                wins.2 += usize::from(a < f);
+            }
             let fmt = |x: Option<f64>| x.map_or(String::new(), |x| format!("{x:.4}"));
             let paper = match reference {
                 ReferenceSource::Paper(k) => Some(PAPER[k - 1]),
@@ -412,11 +424,24 @@ pub fn run(setup: &Setup, opts: &Options) -> Result<(), String> {
                 plot_runs(&opts.out, plant, reference, &runs)?;
             }
         }
+        if wins.0 > 0 {
+            let _ = writeln!(
+                summary,
+                "{} plant: adaptive fuzzy below PID on {}/{n}, below fixed fuzzy on {}/{n} (full precision)",
+                plant.name(),
+                wins.1,
+                wins.2,
+                n = wins.0
+            );
+        }
     }
     let elapsed = started.elapsed().as_secs_f64();
     let path = opts.out.join("rmse.csv");
     std::fs::write(&path, csv).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
     print!("{table}");
+    if !summary.is_empty() {
+        print!("\n{summary}");
+    }
     println!(
         "\n{} communication steps of two FMUs in {elapsed:.2} s (including CSV{}); wrote {} and runs/",
         simulated,
