@@ -2,7 +2,7 @@
 #ifndef FWMAVCONTROLLER_VALUE_REFERENCES_H
 #define FWMAVCONTROLLER_VALUE_REFERENCES_H
 
-#define FWMAVCONTROLLER_GUID "{88b61c08-6093-52bc-9f5e-f9e16406195e}"
+#define FWMAVCONTROLLER_GUID "{fcb0c4bf-32e5-549f-9333-9362bdb19135}"
 
 /* Real input [m]: Altitude reference, used when reference = 0 */
 #define FWMAVCONTROLLER_VR_ALTITUDE_REF 1u
@@ -52,45 +52,47 @@
 #define FWMAVCONTROLLER_VR_HOVER_AMPLITUDE 400u
 /* Real parameter [deg]: Actuator range [-limit, limit] of every output amplitude (at most 90) */
 #define FWMAVCONTROLLER_VR_AMPLITUDE_LIMIT 401u
+/* Real parameter [s]: Wing-amplitude lag the fuzzy law's climb-rate observer assumes (the plant's actuator_time_constant) */
+#define FWMAVCONTROLLER_VR_ACTUATOR_TIME_CONSTANT 402u
 /* Real parameter: PID proportional gain, deg per m of error */
-#define FWMAVCONTROLLER_VR_PID_KP 402u
+#define FWMAVCONTROLLER_VR_PID_KP 403u
 /* Real parameter: PID integral gain, deg per m.s of error */
-#define FWMAVCONTROLLER_VR_PID_KI 403u
+#define FWMAVCONTROLLER_VR_PID_KI 404u
 /* Real parameter: PID derivative gain, deg per m/s of error rate */
-#define FWMAVCONTROLLER_VR_PID_KD 404u
+#define FWMAVCONTROLLER_VR_PID_KD 405u
 /* Real parameter [deg]: PID anti-windup: bound on the integral term */
-#define FWMAVCONTROLLER_VR_PID_INTEGRAL_LIMIT 405u
+#define FWMAVCONTROLLER_VR_PID_INTEGRAL_LIMIT 406u
 /* Real parameter [s]: PID error-rate filter time constant */
-#define FWMAVCONTROLLER_VR_PID_DERIVATIVE_TIME_CONSTANT 406u
+#define FWMAVCONTROLLER_VR_PID_DERIVATIVE_TIME_CONSTANT 407u
 /* Real parameter [1/s]: Slope of the closing-speed demand f(e) near the target */
-#define FWMAVCONTROLLER_VR_FUZZY_CLOSING_GAIN 407u
+#define FWMAVCONTROLLER_VR_FUZZY_CLOSING_GAIN 408u
 /* Real parameter: Fraction of the braking authority the demand f(e) plans with */
-#define FWMAVCONTROLLER_VR_FUZZY_BRAKING_FRACTION 408u
+#define FWMAVCONTROLLER_VR_FUZZY_BRAKING_FRACTION 409u
 /* Real parameter [s/m]: Fuzzy input scaling of the closing speeds f(e) and de/dt */
-#define FWMAVCONTROLLER_VR_FUZZY_RATE_SCALE 409u
+#define FWMAVCONTROLLER_VR_FUZZY_RATE_SCALE 410u
 /* Real parameter [m/s2]: Slope of the initial fuzzy surface per unit of scaled input */
-#define FWMAVCONTROLLER_VR_FUZZY_OUTPUT_SCALE 410u
+#define FWMAVCONTROLLER_VR_FUZZY_OUTPUT_SCALE 411u
 /* Real parameter [m/s2]: Bound on every rule consequent */
-#define FWMAVCONTROLLER_VR_FUZZY_CONSEQUENT_LIMIT 411u
+#define FWMAVCONTROLLER_VR_FUZZY_CONSEQUENT_LIMIT 412u
 /* Real parameter: Multiplier on the FCM-derived MF widths */
-#define FWMAVCONTROLLER_VR_FUZZY_WIDTH_SCALE 412u
+#define FWMAVCONTROLLER_VR_FUZZY_WIDTH_SCALE 413u
 /* Real parameter [s]: Time constant of the reference-rate filter */
-#define FWMAVCONTROLLER_VR_FUZZY_DERIVATIVE_TIME_CONSTANT 413u
+#define FWMAVCONTROLLER_VR_FUZZY_DERIVATIVE_TIME_CONSTANT 414u
 /* Real parameter [1/s]: Bandwidth of the climb-rate observer */
-#define FWMAVCONTROLLER_VR_FUZZY_OBSERVER_BANDWIDTH 414u
+#define FWMAVCONTROLLER_VR_FUZZY_OBSERVER_BANDWIDTH 415u
 /* Real parameter: Consequent learning rate, (m/s2) per (m/s) per s */
-#define FWMAVCONTROLLER_VR_FUZZY_RATE_CONSEQUENT 415u
+#define FWMAVCONTROLLER_VR_FUZZY_RATE_CONSEQUENT 416u
 /* Real parameter: MF centre learning rate */
-#define FWMAVCONTROLLER_VR_FUZZY_RATE_CENTRE 416u
+#define FWMAVCONTROLLER_VR_FUZZY_RATE_CENTRE 417u
 /* Real parameter: MF width learning rate */
-#define FWMAVCONTROLLER_VR_FUZZY_RATE_WIDTH 417u
+#define FWMAVCONTROLLER_VR_FUZZY_RATE_WIDTH 418u
 /* Real parameter: Learning rate of the shared output offset, (m/s2) per (m/s) per s */
-#define FWMAVCONTROLLER_VR_FUZZY_RATE_BIAS 418u
+#define FWMAVCONTROLLER_VR_FUZZY_RATE_BIAS 419u
 /* Real parameter [m/s2]: Bound on the learned output offset */
-#define FWMAVCONTROLLER_VR_FUZZY_BIAS_LIMIT 419u
+#define FWMAVCONTROLLER_VR_FUZZY_BIAS_LIMIT 420u
 /* Real parameter [m/s]: The law learns only while the sliding error is below this */
-#define FWMAVCONTROLLER_VR_FUZZY_TEACH_LIMIT 420u
+#define FWMAVCONTROLLER_VR_FUZZY_TEACH_LIMIT 421u
 /* Real parameter [1/s]: Leakage of the learned parameters toward the initial rule base */
-#define FWMAVCONTROLLER_VR_FUZZY_LEAKAGE 421u
+#define FWMAVCONTROLLER_VR_FUZZY_LEAKAGE 422u
 
 #endif /* FWMAVCONTROLLER_VALUE_REFERENCES_H */

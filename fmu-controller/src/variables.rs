@@ -53,6 +53,7 @@ macro_rules! config_params {
 config_params! {
     "hover_amplitude", "deg", "Hover-trim feedforward: the collective amplitude that holds the default vehicle at rest", hover_amplitude_deg;
     "amplitude_limit", "deg", "Actuator range [-limit, limit] of every output amplitude (at most 90)", amplitude_limit_deg;
+    "actuator_time_constant", "s", "Wing-amplitude lag the fuzzy law's climb-rate observer assumes (the plant's actuator_time_constant)", actuator_time_constant;
     "pid_kp", "", "PID proportional gain, deg per m of error", pid.kp;
     "pid_ki", "", "PID integral gain, deg per m.s of error", pid.ki;
     "pid_kd", "", "PID derivative gain, deg per m/s of error rate", pid.kd;
