@@ -2,7 +2,7 @@
 #ifndef FWMAVCONTROLLER_VALUE_REFERENCES_H
 #define FWMAVCONTROLLER_VALUE_REFERENCES_H
 
-#define FWMAVCONTROLLER_GUID "{fcb0c4bf-32e5-549f-9333-9362bdb19135}"
+#define FWMAVCONTROLLER_GUID "{c6c7689e-2dc0-5142-a695-27e9bf0a68af}"
 
 /* Real input [m]: Altitude reference, used when reference = 0 */
 #define FWMAVCONTROLLER_VR_ALTITUDE_REF 1u

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="FWMAVController" guid="{fcb0c4bf-32e5-549f-9333-9362bdb19135}" description="Altitude controller of the four-wing flapping MAV: FCM-based adaptive fuzzy, PID or fixed fuzzy, with attitude hold and mixer" author="fwmav" version="0.1.0" generationTool="fwmav fmi2-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="FWMAVController" guid="{c6c7689e-2dc0-5142-a695-27e9bf0a68af}" description="Altitude controller of the four-wing flapping MAV: FCM-based adaptive fuzzy, PID or fixed fuzzy, with attitude hold and mixer" author="fwmav" version="0.1.0" generationTool="fwmav fmi2-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="FWMAVController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1/s">
@@ -145,27 +145,27 @@
     </ScalarVariable>
     <!-- Index 26 -->
     <ScalarVariable name="pid_kp" valueReference="403" description="PID proportional gain, deg per m of error" causality="parameter" variability="fixed" initial="exact">
-      <Real start="44.43387494935677"/>
+      <Real start="43.21344300374304"/>
     </ScalarVariable>
     <!-- Index 27 -->
     <ScalarVariable name="pid_ki" valueReference="404" description="PID integral gain, deg per m.s of error" causality="parameter" variability="fixed" initial="exact">
-      <Real start="161.32427494470926"/>
+      <Real start="144.73894675970092"/>
     </ScalarVariable>
     <!-- Index 28 -->
     <ScalarVariable name="pid_kd" valueReference="405" description="PID derivative gain, deg per m/s of error rate" causality="parameter" variability="fixed" initial="exact">
-      <Real start="16.755511256843878"/>
+      <Real start="17.617320181192426"/>
     </ScalarVariable>
     <!-- Index 29 -->
     <ScalarVariable name="pid_integral_limit" valueReference="406" description="PID anti-windup: bound on the integral term" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="deg" start="4.849224693307443"/>
+      <Real unit="deg" start="4.621213573097689"/>
     </ScalarVariable>
     <!-- Index 30 -->
     <ScalarVariable name="pid_derivative_time_constant" valueReference="407" description="PID error-rate filter time constant" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" start="0.2887569797241944"/>
+      <Real unit="s" start="0.29801371562101686"/>
     </ScalarVariable>
     <!-- Index 31 -->
     <ScalarVariable name="fuzzy_closing_gain" valueReference="408" description="Slope of the closing-speed demand f(e) near the target" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" start="3.2204811736112235"/>
+      <Real unit="1/s" start="4.003162194196948"/>
     </ScalarVariable>
     <!-- Index 32 -->
     <ScalarVariable name="fuzzy_braking_fraction" valueReference="409" description="Fraction of the braking authority the demand f(e) plans with" causality="parameter" variability="fixed" initial="exact">
@@ -173,19 +173,19 @@
     </ScalarVariable>
     <!-- Index 33 -->
     <ScalarVariable name="fuzzy_rate_scale" valueReference="410" description="Fuzzy input scaling of the closing speeds f(e) and de/dt" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s/m" start="0.037413730256724814"/>
+      <Real unit="s/m" start="0.03738452620639438"/>
     </ScalarVariable>
     <!-- Index 34 -->
     <ScalarVariable name="fuzzy_output_scale" valueReference="411" description="Slope of the initial fuzzy surface per unit of scaled input" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s2" start="149.15455381384714"/>
+      <Real unit="m/s2" start="150.6214053894521"/>
     </ScalarVariable>
     <!-- Index 35 -->
     <ScalarVariable name="fuzzy_consequent_limit" valueReference="412" description="Bound on every rule consequent" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s2" start="198.9814067690401"/>
+      <Real unit="m/s2" start="278.58806659845806"/>
     </ScalarVariable>
     <!-- Index 36 -->
     <ScalarVariable name="fuzzy_width_scale" valueReference="413" description="Multiplier on the FCM-derived MF widths" causality="parameter" variability="fixed" initial="exact">
-      <Real start="3.244730257086543"/>
+      <Real start="3.06693952661244"/>
     </ScalarVariable>
     <!-- Index 37 -->
     <ScalarVariable name="fuzzy_derivative_time_constant" valueReference="414" description="Time constant of the reference-rate filter" causality="parameter" variability="fixed" initial="exact">
@@ -193,31 +193,31 @@
     </ScalarVariable>
     <!-- Index 38 -->
     <ScalarVariable name="fuzzy_observer_bandwidth" valueReference="415" description="Bandwidth of the climb-rate observer" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" start="13.378841933998068"/>
+      <Real unit="1/s" start="9.974436292734572"/>
     </ScalarVariable>
     <!-- Index 39 -->
     <ScalarVariable name="fuzzy_rate_consequent" valueReference="416" description="Consequent learning rate, (m/s2) per (m/s) per s" causality="parameter" variability="fixed" initial="exact">
-      <Real start="10.146056515825459"/>
+      <Real start="0.030536390486781802"/>
     </ScalarVariable>
     <!-- Index 40 -->
     <ScalarVariable name="fuzzy_rate_centre" valueReference="417" description="MF centre learning rate" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.34044179912358175"/>
+      <Real start="0.024092904686507516"/>
     </ScalarVariable>
     <!-- Index 41 -->
     <ScalarVariable name="fuzzy_rate_width" valueReference="418" description="MF width learning rate" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.2769062741853909"/>
+      <Real start="0.0290022073926816"/>
     </ScalarVariable>
     <!-- Index 42 -->
     <ScalarVariable name="fuzzy_rate_bias" valueReference="419" description="Learning rate of the shared output offset, (m/s2) per (m/s) per s" causality="parameter" variability="fixed" initial="exact">
-      <Real start="16.034870030185985"/>
+      <Real start="22.541445538640364"/>
     </ScalarVariable>
     <!-- Index 43 -->
     <ScalarVariable name="fuzzy_bias_limit" valueReference="420" description="Bound on the learned output offset" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s2" start="6.29661880452878"/>
+      <Real unit="m/s2" start="14.672637480341987"/>
     </ScalarVariable>
     <!-- Index 44 -->
     <ScalarVariable name="fuzzy_teach_limit" valueReference="421" description="The law learns only while the sliding error is below this" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s" start="4.509229151303953"/>
+      <Real unit="m/s" start="3.9048315708844084"/>
     </ScalarVariable>
     <!-- Index 45 -->
     <ScalarVariable name="fuzzy_leakage" valueReference="422" description="Leakage of the learned parameters toward the initial rule base" causality="parameter" variability="fixed" initial="exact">

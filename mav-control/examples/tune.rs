@@ -1,6 +1,8 @@
 //! Tunes PID and adaptive fuzzy over the training set (never the paper's references) on the
-//! physics plant (cycle-averaged) and on the identified model, with the same budget, then reports the training costs of
-//! PID, adaptive fuzzy and fixed fuzzy, and the six paper references as a held-out check.
+//! physics plant (cycle-averaged) and on the identified model, both coupled as the FMUs are
+//! in `fwmav paper` (hover-trim start, commands one step late), with the same budget. Then
+//! reports the training costs of PID, adaptive fuzzy and fixed fuzzy, and the six paper
+//! references as a held-out check.
 //!
 //! cargo run --release -p mav-control --example tune [budget] [seed] [fuzzy]
 //! (`fuzzy` tunes the fuzzy law alone, keeping the stored PID defaults)
@@ -8,7 +10,7 @@
 #[path = "../tests/common/mod.rs"]
 mod common;
 
-use common::{EitherPlant, IdentifiedPlant, PhysicsPlant, TRAINING_PAYLOAD};
+use common::{EitherPlant, IdentifiedPlant, OneStepDelay, PhysicsPlant, TRAINING_PAYLOAD};
 use mav_control::tuning::{case_stats, space_for, training_set, tune, TrainingCase};
 use mav_control::{
     run, Algorithm, AltitudeController, ControllerConfig, Reference, PAPER_REFERENCE_NAMES,
@@ -42,17 +44,24 @@ fn start_config() -> ControllerConfig {
     c
 }
 
+/// The plant coupled as in the paper's experiment: starting in hover trim, the commands
+/// one communication step late (the Jacobi coupling of two FMUs).
+fn as_in_experiment(plant: EitherPlant, hover: f64) -> OneStepDelay<EitherPlant> {
+    OneStepDelay::new(plant, hover)
+}
+
 /// The training set on the physics plant (cycle-averaged), then again on the identified
 /// model the paper flies, without the payload case (that model has no payload input).
-fn training_cases() -> Vec<TrainingCase<EitherPlant>> {
+fn training_cases() -> Vec<TrainingCase<OneStepDelay<EitherPlant>>> {
     let hover = ControllerConfig::default().hover_amplitude_deg;
     let mut cases = training_set(|payload| {
-        let p = PhysicsPlant::cycle_averaged();
-        EitherPlant::Physics(Box::new(if payload {
+        let p = PhysicsPlant::cycle_averaged_in_trim(hover);
+        let p = if payload {
             p.with_payload(TRAINING_PAYLOAD)
         } else {
             p
-        }))
+        };
+        as_in_experiment(EitherPlant::Physics(Box::new(p)), hover)
     });
     let identified = training_set(|payload| {
         (!payload).then(|| EitherPlant::Identified(IdentifiedPlant::shipped(hover)))
@@ -61,7 +70,7 @@ fn training_cases() -> Vec<TrainingCase<EitherPlant>> {
         if let Some(plant) = case.plant {
             cases.push(TrainingCase {
                 name: format!("{} (identified)", case.name),
-                plant,
+                plant: as_in_experiment(plant, hover),
                 reference: case.reference,
                 duration: case.duration,
                 noise: case.noise,
@@ -123,12 +132,12 @@ fn main() {
             list.join(", ")
         );
     }
-    println!("\npaper references (held out), RMSE over 40 s, in-process (no FMUs):");
+    println!("\npaper references (held out), RMSE over 40 s, in-process as the FMUs are coupled:");
     let hover = combined.hover_amplitude_deg;
     for (plant_name, proto) in [
         (
             "physics",
-            EitherPlant::Physics(Box::new(PhysicsPlant::cycle_averaged())),
+            EitherPlant::Physics(Box::new(PhysicsPlant::cycle_averaged_in_trim(hover))),
         ),
         (
             "identified",
@@ -142,7 +151,7 @@ fn main() {
                 let mut c = combined.clone();
                 c.algorithm = alg;
                 let mut ctl = AltitudeController::new(c).expect("valid");
-                let mut plant = proto.clone();
+                let mut plant = as_in_experiment(proto.clone(), hover);
                 let s = run(&mut ctl, &mut plant, &r, 40.0, DT, None, |_, _, _, _| {});
                 line += &format!("  {}: {:.4}", alg.name(), s.rmse);
             }

@@ -72,29 +72,30 @@ impl Default for FuzzyConfig {
     /// Closing curve, scaling gains, set overlap, observer bandwidth, consequent bound,
     /// learning rates, offset bound and learning zone tuned by `cargo run --release -p
     /// mav-control --example tune -- 3000 2024` (see `tuning`: 3000 closed-loop evaluations
-    /// of the training set on the cycle-averaged physics plant and the identified model, never
-    /// the paper's references; training cost 0.5227 m). The reference-rate filter, leakage,
-    /// dead zone, width bounds and FCM settings are design choices, not tuned.
+    /// of the training set on the cycle-averaged physics plant and the identified model,
+    /// coupled as the FMUs are, never the paper's references; training cost 0.5220 m). The
+    /// reference-rate filter, leakage, dead zone, width bounds and FCM settings are design
+    /// choices, not tuned.
     fn default() -> Self {
         Self {
-            closing_gain: 3.2204811736112235,
+            closing_gain: 4.003162194196948,
             braking_fraction: 1.0,
-            rate_scale: 0.037413730256724814,
-            output_scale: 149.15455381384714,
+            rate_scale: 0.03738452620639438,
+            output_scale: 150.6214053894521,
             derivative_time_constant: 0.001,
-            observer_bandwidth: 13.378841933998068,
-            rate_consequent: 10.146056515825459,
-            rate_centre: 0.34044179912358175,
-            rate_width: 0.2769062741853909,
-            rate_bias: 16.034870030185985,
-            bias_limit: 6.29661880452878,
+            observer_bandwidth: 9.974436292734572,
+            rate_consequent: 0.030536390486781802,
+            rate_centre: 0.024092904686507516,
+            rate_width: 0.0290022073926816,
+            rate_bias: 22.541445538640364,
+            bias_limit: 14.672637480341987,
             leakage: 0.0001,
-            teach_limit: 4.509229151303953,
+            teach_limit: 3.9048315708844084,
             dead_zone: 0.01,
-            width_scale: 3.244730257086543,
+            width_scale: 3.06693952661244,
             width_min: 0.05,
             width_max: 1.0,
-            consequent_limit: 198.9814067690401,
+            consequent_limit: 278.58806659845806,
             fcm_exponent: 2.0,
             fcm_seed: 1,
         }

@@ -22,15 +22,15 @@ pub struct PidConfig {
 impl Default for PidConfig {
     /// Tuned by `cargo run --release -p mav-control --example tune -- 3000 2024` (see
     /// `tuning`: 3000 closed-loop evaluations of the training set on the cycle-averaged
-    /// physics plant and the identified model, never the paper's references); training cost
-    /// 0.5339 m.
+    /// physics plant and the identified model, coupled as the FMUs are, never the paper's
+    /// references); training cost 0.5327 m.
     fn default() -> Self {
         Self {
-            kp: 44.43387494935677,
-            ki: 161.32427494470926,
-            kd: 16.755511256843878,
-            integral_limit_deg: 4.849224693307443,
-            derivative_time_constant: 0.2887569797241944,
+            kp: 43.21344300374304,
+            ki: 144.73894675970092,
+            kd: 17.617320181192426,
+            integral_limit_deg: 4.621213573097689,
+            derivative_time_constant: 0.29801371562101686,
         }
     }
 }

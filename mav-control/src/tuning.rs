@@ -14,7 +14,8 @@
 //! transients, where a learning law that accumulates shows it), and a step flown with an
 //! unmodelled payload, all with seeded sensor noise ([`TRAINING_NOISE`]). The `tune`
 //! example flies it on the physics plant and again (without the payload case) on the
-//! identified model.
+//! identified model, each starting in hover trim with the commands one step late, as the
+//! FMUs are coupled in the paper's experiment.
 
 use serde::{Deserialize, Serialize};
 

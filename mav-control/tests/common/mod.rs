@@ -29,6 +29,16 @@ impl PhysicsPlant {
         Self::new(PlantParams::default(), AeroMode::CycleAveraged)
     }
 
+    /// Cycle-averaged, with the wings starting at `hover_deg` (as the paper's experiment
+    /// starts the plant FMU: `amplitude_0` = the controller's hover trim).
+    pub fn cycle_averaged_in_trim(hover_deg: f64) -> Self {
+        let params = PlantParams {
+            amplitude_0: hover_deg,
+            ..PlantParams::default()
+        };
+        Self::new(params, AeroMode::CycleAveraged)
+    }
+
     pub fn with_payload(mut self, payload: f64) -> Self {
         self.payload = payload;
         self
@@ -119,5 +129,36 @@ impl ControlledPlant for EitherPlant {
             EitherPlant::Physics(p) => p.actuate(amp_deg, dt),
             EitherPlant::Identified(p) => p.actuate(amp_deg, dt),
         }
+    }
+}
+
+/// A plant coupled to the controller as the FMUs are by a Jacobi master at one
+/// communication step: the command computed from the measurement at t_k reaches the plant
+/// one step later (a controller FMU's outputs after fmi2DoStep(t_k) are read at t_k+1).
+/// Before the first command the wings hold `initial` (the hover trim the experiment starts
+/// in).
+#[derive(Clone, Debug)]
+pub struct OneStepDelay<P> {
+    pub plant: P,
+    pending: [f64; 4],
+}
+
+impl<P> OneStepDelay<P> {
+    pub fn new(plant: P, initial: f64) -> Self {
+        Self {
+            plant,
+            pending: [initial; 4],
+        }
+    }
+}
+
+impl<P: ControlledPlant> ControlledPlant for OneStepDelay<P> {
+    fn measure(&self) -> Measurement {
+        self.plant.measure()
+    }
+
+    fn actuate(&mut self, amp_deg: [f64; 4], dt: f64) {
+        let applied = std::mem::replace(&mut self.pending, amp_deg);
+        self.plant.actuate(applied, dt);
     }
 }
