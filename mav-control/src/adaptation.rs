@@ -56,20 +56,21 @@
 //! update would push (the plant did not see the commanded input, so the gradient is wrong;
 //! updates that move the output back into range are still allowed).
 //!
-//! Learning zone and supervisor: the argument above holds on a compact set of inputs where
-//! the rule base is asked to approximate u*; here that is the box where neither scaled
-//! input is clipped and the state is near the sliding surface, |s| < `teach_limit`. Outside
-//! it (large errors, the vehicle climbing or descending as fast as it can, or a reference
-//! moving faster than the vehicle can follow) the error reflects the plant's rate and
-//! acceleration limits rather than a wrong rule, so the law is off, and, as in L.-X. Wang's supervisory scheme, a controller known to bring the state
-//! back into the set takes over: the initial (FCM, PD-like) rule base, which the fixed fuzzy
-//! controller shows to be stabilising. The hand-over is blended over the outer
-//! [`ZONE_BLEND_START`]..1 of each scaled input, u = beta u_learned + (1 - beta) u_initial,
-//! and the gradients carry the factor beta (it is part of du/dtheta). Without the
-//! supervisor a rule at the edge could learn the wrong sign (over-braking) and then, with
-//! learning off out there, hold the vehicle on a runaway; without the zone a long
-//! unreachable request (a reference below the floor, a payload too heavy to climb) drags
-//! the rule base to its bounds, the fuzzy equivalent of integrator windup.
+//! Learning zone and supervisor: the argument above holds on a compact set of inputs where the
+//! rule base is asked to approximate u*; here that is the box where neither scaled input is
+//! clipped and the state is near the sliding surface, |s| < `teach_limit`. Outside it (large
+//! errors, the vehicle climbing or descending as fast as it can, or a reference moving faster
+//! than the vehicle can follow) the error reflects the plant's rate and acceleration limits
+//! rather than a wrong rule, so the law is off, and, as in L.-X. Wang's supervisory scheme, a
+//! controller known to bring the state back into the set takes over: the initial (FCM, PD-like)
+//! rule base, which the fixed fuzzy controller shows to be stabilising. The hand-over is
+//! blended over the outer [`ZONE_BLEND_START`]..1 of each scaled input,
+//! u = beta u_learned + (1 - beta) u_initial, and the gradients carry the factor beta (it is
+//! part of du/dtheta).
+//! Without the supervisor a rule at the edge could learn the wrong sign (over-braking) and
+//! then, with learning off out there, hold the vehicle on a runaway; without the zone a long
+//! unreachable request (a reference below the floor, a payload too heavy to climb) drags the
+//! rule base to its bounds, the fuzzy equivalent of integrator windup.
 //!
 //! The consequent projection box is the intersection of [-consequent_limit,
 //! consequent_limit] with the acceleration the actuator can realise now, [lo, hi] (a

@@ -2,13 +2,14 @@
 //! the adaptation off).
 //!
 //! Inputs x_e = clip(rate_scale f(e)), x_r = clip(rate_scale de/dt) in [-1, 1], with f the
-//! closing-speed demand of [`crate::closing`]; the 5 x 5 rule base of [`crate::rule_base`]
-//! with sets placed by FCM ([`crate::partition`]); output the net vertical acceleration,
-//! m/s^2, turned into a collective by the lift law ([`crate::lift`]). The initial consequents
-//! are the PD-like surface theta_ab = output_scale (c_0a + c_1b) (within +/-consequent_limit),
-//! so near the origin the fixed controller drives the closing speed to f(e) with gain
-//! output_scale rate_scale (1/s), and far from it commands full climb or full braking. The adaptation learns what the trim and this surface get wrong
-//! (payload, lift gain, the identified plant's offsets).
+//! closing-speed demand of [`crate::closing`]; the 5 x 5 rule base of [`crate::rule_base`] with
+//! sets placed by FCM ([`crate::partition`]); output the net vertical acceleration, m/s^2,
+//! turned into a collective by the lift law ([`crate::lift`]). The initial consequents are the
+//! PD-like surface theta_ab = output_scale (c_0a + c_1b) (within +/-consequent_limit), so near
+//! the origin the fixed controller drives the closing speed to f(e) with gain output_scale
+//! rate_scale (1/s), and far from it commands full climb or full braking. The adaptation learns
+//! what the trim and this surface get wrong (payload, lift gain, the identified plant's
+//! offsets).
 
 use serde::{Deserialize, Serialize};
 

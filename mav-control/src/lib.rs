@@ -6,10 +6,11 @@
 //!   altitude_ref, altitude, roll, pitch, w_bx, w_by, w_bz; outputs amp_1..amp_4 (deg,
 //!   within [-90, 90]), error, error_rate.
 //! * The fuzzy law follows the paper: inputs e (as the closing-speed demand of [`closing`])
-//!   and de/dt from a climb-rate observer ([`observer`]), scaled; 5 Gaussian sets per input placed by FCM ([`partition`]);
-//!   25 product rules; weighted-average output (eq. 7), a vertical acceleration turned into
-//!   a collective by the lift law ([`lift`]); online adaptation of centres, widths,
-//!   consequents and one shared output offset ([`adaptation`]).
+//!   and de/dt from a climb-rate observer ([`observer`]), scaled; 5 Gaussian sets per input
+//!   placed by FCM ([`partition`]); 25 product rules; weighted-average output (eq. 7), a
+//!   vertical acceleration turned into a collective by the lift law ([`lift`]); online
+//!   adaptation of centres, widths, consequents and one shared output offset
+//!   ([`adaptation`]).
 //! * [`tuning::tune`]: the seeded search that produced the default gains.
 //!
 //! Every controller is `Clone + Debug + Serialize + Deserialize`; its serialized form holds

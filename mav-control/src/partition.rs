@@ -11,14 +11,14 @@
 //! paper's FCM over the controller's own (e, de/dt) data achieves, without needing a
 //! recorded run or a plant at construction.
 //!
-//! FCM (the workspace's `fuzzy` crate, m = `fcm_exponent`, fixed seed and restarts) finds
-//! five clusters in the 2-D scaled space; each cluster gives one set per input, as MATLAB's
-//! genfis3 does: the centre is the cluster centre's coordinate, and sigma is the
-//! membership-weighted spread sqrt(sum u^m (x - v)^2 / sum u^m) (the fuzzy covariance
-//! projected on the axis, better conditioned than genfis3's inversion of the Gaussian).
-//! Sigmas are multiplied by `width_scale` (FCM measures how tight the clusters are; a
-//! smooth control surface wants more overlap). The five sets of each input are then sorted, kept at least [`MIN_SEPARATION`] apart and
-//! their widths clamped to the configured range; the 25 rules are the full grid.
+//! FCM (the workspace's `fuzzy` crate, m = `fcm_exponent`, fixed seed and restarts) finds five
+//! clusters in the 2-D scaled space; each cluster gives one set per input, as MATLAB's genfis3
+//! does: the centre is the cluster centre's coordinate, and sigma is the membership-weighted
+//! spread sqrt(sum u^m (x - v)^2 / sum u^m) (the fuzzy covariance projected on the axis, better
+//! conditioned than genfis3's inversion of the Gaussian). Sigmas are multiplied by
+//! `width_scale` (FCM measures how tight the clusters are; a smooth control surface wants more
+//! overlap). The five sets of each input are then sorted, kept at least [`MIN_SEPARATION`]
+//! apart and their widths clamped to the configured range; the 25 rules are the full grid.
 
 use nalgebra::DMatrix;
 

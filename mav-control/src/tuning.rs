@@ -1,12 +1,13 @@
 //! Hyper-parameter tuning by closed-loop simulation.
 //!
-//! Procedure (the same for every algorithm, with the same budget): a seeded random search
-//! over a box (log-uniform for the positive gains) for the first third of the budget, the
-//! starting configuration being the first sample, then compass searches (each coordinate
-//! +/- step, step halved after a sweep without improvement, stopping below 1e-4) from the
-//! best random samples in turn, best first, until the budget is spent. Every evaluation flies the whole training set from rest. Cost = the mean over the
-//! training cases of each case's RMSE, with a penalty only for candidates whose actuator
-//! activity exceeds [`SLEW_LIMIT_DEG_PER_S`]; a non-finite run costs infinity.
+//! Procedure (the same for every algorithm, with the same budget): a seeded random search over
+//! a box (log-uniform for the positive gains) for the first third of the budget, the starting
+//! configuration being the first sample, then compass searches (each coordinate +/- step, step
+//! halved after a sweep without improvement, stopping below 1e-4) from the best random samples
+//! in turn, best first, until the budget is spent. Every evaluation flies the whole training
+//! set from rest. Cost = the mean over the training cases of each case's RMSE, with a penalty
+//! only for candidates whose actuator activity exceeds [`SLEW_LIMIT_DEG_PER_S`]; a non-finite
+//! run costs infinity.
 //!
 //! The training set must not contain the paper's six test references; [`training_set`]
 //! builds the one used for the shipped defaults: steps of other sizes and directions, a
@@ -132,8 +133,8 @@ pub fn pid_space() -> Vec<TunedParam> {
 
 /// Fuzzy closing curve, scaling gains, set overlap, observer bandwidth, consequent bound and
 /// learning rates (13 parameters; the reference-rate filter and the leakage are design
-/// choices, see `FuzzyConfig`). The fixed fuzzy controller is the same controller with the learning
-/// off; tuning it alone would search the first seven.
+/// choices, see `FuzzyConfig`). The fixed fuzzy controller is the same controller with the
+/// learning off; tuning it alone would search the first seven.
 pub fn fuzzy_space() -> Vec<TunedParam> {
     vec![
         param!("fuzzy.closing_gain", fuzzy.closing_gain, 0.3, 30.0, true),
