@@ -307,7 +307,8 @@ impl AltitudeController {
         self.fuzzy.initial_rule_base()
     }
 
-    /// centres[k][i], k = 0 error, 1 error rate (scaled units).
+    /// `centres[k][i]`: set i of input k (0 the closing-speed demand of the error, 1 the error
+    /// rate), scaled units.
     pub fn centres(&self) -> &[[f64; SETS]; 2] {
         &self.fuzzy.rule_base().centres
     }
@@ -316,7 +317,7 @@ impl AltitudeController {
         &self.fuzzy.rule_base().widths
     }
 
-    /// consequents[5 a + b], deg.
+    /// `consequents[5 a + b]`: net vertical acceleration of the rule for sets a and b, m/s^2.
     pub fn consequents(&self) -> &[f64; RULES] {
         &self.fuzzy.rule_base().consequents
     }

@@ -12,14 +12,17 @@ pub const SETS: usize = 5;
 /// Rules (full grid of the two inputs' sets).
 pub const RULES: usize = SETS * SETS;
 
-/// Antecedent and consequent parameters. The whole learned state of a fuzzy controller.
+/// Antecedent and consequent parameters: with the shared output offset, the whole learned
+/// state of a fuzzy controller.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct RuleBase {
-    /// centres[k][i]: set i of input k (0 = error, 1 = error rate), scaled units.
+    /// `centres[k][i]`: set i of input k (0 the error's closing-speed demand, 1 the error
+    /// rate), scaled units.
     pub centres: [[f64; SETS]; 2],
-    /// widths[k][i]: Gaussian sigma, scaled units.
+    /// `widths[k][i]`: Gaussian sigma, scaled units.
     pub widths: [[f64; SETS]; 2],
-    /// consequents[5 a + b]: output of the rule (error set a, rate set b), deg.
+    /// `consequents[5 a + b]`: output of the rule (error set a, rate set b), a net vertical
+    /// acceleration, m/s^2.
     pub consequents: [f64; RULES],
 }
 
