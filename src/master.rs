@@ -24,8 +24,13 @@ pub fn output_vrs(import: &Fmi2Import) -> Vec<u32> {
         .collect()
 }
 
-/// A loaded .fmu: unpacked once, instantiated as often as needed.
+/// A loaded .fmu: unpacked once, its binary loaded once, instantiated as often as needed.
 pub struct Fmu {
+    /// Keeps the binary loaded between instances (the `fmi` crate loads it per instance, and
+    /// the last instance's unload would drop what the binary caches for the next one, such as
+    /// the controller's fuzzy-set placement). Declared before `import` so it is unloaded
+    /// before the unpacked files are removed.
+    _binary: fmi::fmi2::binding::Fmi2Binding,
     pub import: Fmi2Import,
     pub id: String,
     vrs: HashMap<String, u32>,
@@ -42,6 +47,9 @@ impl Fmu {
             .as_ref()
             .map(|cs| cs.model_identifier.clone())
             .ok_or_else(|| format!("{} has no CoSimulation interface", path.display()))?;
+        let binary = import
+            .binding(&id)
+            .map_err(|e| format!("cannot load the binary of {}: {e}", path.display()))?;
         let vars = &md.model_variables.variables;
         let vrs = vars
             .iter()
@@ -52,6 +60,7 @@ impl Fmu {
             .map(|v| (v.name.clone(), v.causality.clone()))
             .collect();
         Ok(Fmu {
+            _binary: binary,
             import,
             id,
             vrs,

@@ -20,6 +20,8 @@
 //! overlap). The five sets of each input are then sorted, kept at least [`MIN_SEPARATION`]
 //! apart and their widths clamped to the configured range; the 25 rules are the full grid.
 
+use std::sync::Mutex;
+
 use nalgebra::DMatrix;
 
 use crate::closing::ClosingCurve;
@@ -46,6 +48,48 @@ pub struct PartitionSpec {
     pub width_scale: f64,
     pub width_min: f64,
     pub width_max: f64,
+}
+
+impl PartitionSpec {
+    /// Every input of the placement, bit for bit.
+    fn key(&self) -> SpecKey {
+        let b = f64::to_bits;
+        let (lo, hi) = self.acceleration_range;
+        [
+            b(self.curve.gain),
+            b(self.curve.brake_climbing),
+            b(self.curve.brake_descending),
+            b(self.rate_scale),
+            b(self.loop_gain),
+            b(lo),
+            b(hi),
+            b(self.fcm_exponent),
+            self.fcm_seed,
+            b(self.width_scale),
+            b(self.width_min),
+            b(self.width_max),
+        ]
+    }
+}
+
+type SpecKey = [u64; 12];
+
+/// Placements already made in this process: a ring of the last [`PLACED_CAPACITY`]
+/// specs. The placement is deterministic and takes about 20 ms (FCM with restarts), while
+/// every controller of one configuration places the same sets: `fwmav paper` instantiates
+/// 36, and the tuner's compass steps on a learning rate leave the placement unchanged. A
+/// fixed array, not a heap allocation, so a binary unloaded and loaded again (as FMI masters
+/// do per instance) leaks nothing.
+static PLACED: Mutex<Placed> = Mutex::new(Placed {
+    entries: [None; PLACED_CAPACITY],
+    next: 0,
+});
+const PLACED_CAPACITY: usize = 16;
+
+struct Placed {
+    entries: [Option<(SpecKey, Partition)>; PLACED_CAPACITY],
+    /// Slot the next new placement overwrites.
+    next: usize,
 }
 
 /// Result of the placement: centres and widths per input, and how they were obtained.
@@ -107,7 +151,30 @@ pub fn uniform_partition(spec: &PartitionSpec) -> Partition {
     }
 }
 
+/// The FCM placement for `spec`, computed once per process while the spec is among the
+/// last few placed.
 pub fn place(spec: &PartitionSpec) -> Partition {
+    let key = spec.key();
+    // Entries are written whole, so a cache whose lock a panic poisoned is still valid.
+    let placed = || PLACED.lock().unwrap_or_else(|e| e.into_inner());
+    let hit = placed()
+        .entries
+        .iter()
+        .flatten()
+        .find(|(k, _)| *k == key)
+        .map(|(_, p)| *p);
+    if let Some(p) = hit {
+        return p;
+    }
+    let p = compute(spec);
+    let mut cache = placed();
+    let slot = cache.next;
+    cache.entries[slot] = Some((key, p));
+    cache.next = (slot + 1) % PLACED_CAPACITY;
+    p
+}
+
+fn compute(spec: &PartitionSpec) -> Partition {
     let data = synthetic_data(spec);
     let n = data.len();
     let mat = DMatrix::from_fn(n, 2, |r, c| data[r][c]);
@@ -201,5 +268,27 @@ fn spread(sets: &mut [(f64, f64); SETS]) {
         if !moved {
             break;
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::controller::ControllerConfig;
+
+    #[test]
+    fn a_cached_placement_is_the_computed_one_and_specs_do_not_share_entries() {
+        let config = ControllerConfig::default();
+        let spec = config.fuzzy.partition_spec(&config.lift_law());
+        let first = place(&spec);
+        assert!(first.from_fcm);
+        assert_eq!(place(&spec), first);
+        assert_eq!(compute(&spec), first);
+        let mut narrower = spec;
+        narrower.width_scale *= 0.5;
+        let other = place(&narrower);
+        assert_ne!(other.widths, first.widths);
+        assert_eq!(other, compute(&narrower));
+        assert_eq!(place(&spec), first);
     }
 }
