@@ -4,8 +4,8 @@
 //! reports the training costs of PID, adaptive fuzzy and fixed fuzzy, and the six paper
 //! references as a held-out check.
 //!
-//! cargo run --release -p mav-control --example tune [budget] [seed] [fuzzy]
-//! (`fuzzy` tunes the fuzzy law alone, keeping the stored PID defaults)
+//! cargo run --release -p mav-control --example tune [budget] [seed] [fuzzy|pid]
+//! (`fuzzy` or `pid` tunes that law alone, keeping the other's stored defaults)
 
 #[path = "../tests/common/mod.rs"]
 mod common;
@@ -86,9 +86,11 @@ fn main() {
     let seed: u64 = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(2024);
     let cases = training_cases();
     let base = start_config();
-    let mut tuned = Vec::new();
+    // Each law's tuned part over the stored defaults of the other.
+    let mut combined = ControllerConfig::default();
     let algs: Vec<Algorithm> = match args.get(3).map(String::as_str) {
         Some("fuzzy") => vec![Algorithm::AdaptiveFuzzy],
+        Some("pid") => vec![Algorithm::Pid],
         _ => vec![Algorithm::Pid, Algorithm::AdaptiveFuzzy],
     };
     for alg in algs {
@@ -107,13 +109,11 @@ fn main() {
         for (n, v) in &r.values {
             println!("    {n} = {v:.6}");
         }
-        tuned.push(r.config);
-    }
-    let mut combined = tuned.last().cloned().unwrap_or(base);
-    if tuned.len() == 2 {
-        combined.pid = tuned[0].pid.clone();
-    } else {
-        combined.pid = ControllerConfig::default().pid;
+        if alg == Algorithm::Pid {
+            combined.pid = r.config.pid;
+        } else {
+            combined.fuzzy = r.config.fuzzy;
+        }
     }
     println!("\ntraining set RMSE per case (tuned defaults):");
     for alg in Algorithm::ALL {
