@@ -4,14 +4,15 @@
 //! reports the training costs of PID, adaptive fuzzy and fixed fuzzy, and the six paper
 //! references as a held-out check.
 //!
-//! cargo run --release -p mav-control --example tune [budget] [seed] [fuzzy|pid]
-//! (`fuzzy` or `pid` tunes that law alone, keeping the other's stored defaults)
+//! cargo run --release -p mav-control --example tune [budget] [seeds] [fuzzy|pid]
+//! (`seeds` is a comma-separated list, one search per seed and the lowest training cost kept;
+//! `fuzzy` or `pid` tunes that law alone, keeping the other's stored defaults)
 
 #[path = "../tests/common/mod.rs"]
 mod common;
 
 use common::{EitherPlant, IdentifiedPlant, OneStepDelay, PhysicsPlant, TRAINING_PAYLOAD};
-use mav_control::tuning::{case_stats, space_for, training_set, tune, TrainingCase};
+use mav_control::tuning::{case_stats, space_for, training_set, tune_best_of, TrainingCase};
 use mav_control::{
     run, Algorithm, AltitudeController, ControllerConfig, Reference, PAPER_REFERENCE_NAMES,
 };
@@ -83,7 +84,16 @@ fn training_cases() -> Vec<TrainingCase<OneStepDelay<EitherPlant>>> {
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let budget: usize = args.get(1).and_then(|s| s.parse().ok()).unwrap_or(200);
-    let seed: u64 = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(2024);
+    let seeds: Vec<u64> = match args.get(2) {
+        Some(list) => match list.split(',').map(str::parse).collect() {
+            Ok(seeds) => seeds,
+            Err(e) => {
+                eprintln!("seeds must be a comma-separated list of integers, got {list:?}: {e}");
+                std::process::exit(2);
+            }
+        },
+        None => vec![2024],
+    };
     let cases = training_cases();
     let base = start_config();
     // Each law's tuned part over the stored defaults of the other.
@@ -97,22 +107,31 @@ fn main() {
         let mut start = base.clone();
         start.algorithm = alg;
         let t0 = std::time::Instant::now();
-        let r = tune(&start, &space_for(alg), &cases, budget, seed, DT);
+        let runs = tune_best_of(&start, &space_for(alg), &cases, budget, &seeds, DT);
+        for (seed, r) in &runs {
+            println!(
+                "{} seed {seed}: cost {:.4} -> {:.6} in {} evaluations",
+                alg.name(),
+                r.initial_cost,
+                r.cost,
+                r.evaluations
+            );
+        }
+        let (seed, r) = &runs[0];
         println!(
-            "{}: cost {:.4} -> {:.4} in {} evaluations ({:.1} s)",
+            "{}: kept seed {seed}, cost {:.6} ({:.1} s for {} searches)",
             alg.name(),
-            r.initial_cost,
             r.cost,
-            r.evaluations,
-            t0.elapsed().as_secs_f64()
+            t0.elapsed().as_secs_f64(),
+            runs.len()
         );
         for (n, v) in &r.values {
             println!("    {n} = {v:.6}");
         }
         if alg == Algorithm::Pid {
-            combined.pid = r.config.pid;
+            combined.pid = r.config.pid.clone();
         } else {
-            combined.fuzzy = r.config.fuzzy;
+            combined.fuzzy = r.config.fuzzy.clone();
         }
     }
     println!("\ntraining set RMSE per case (tuned defaults):");

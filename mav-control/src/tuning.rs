@@ -4,8 +4,9 @@
 //! a box (log-uniform for the positive gains) for the first third of the budget, the starting
 //! configuration being the first sample, then compass searches (each coordinate +/- step, step
 //! halved after a sweep without improvement, stopping below 1e-4) from the best random samples
-//! in turn, best first, until the budget is spent. Every evaluation flies the whole training
-//! set from rest. Cost = the mean over the training cases of each case's RMSE, with a penalty
+//! in turn, best first, until the budget is spent. The shipped defaults take the best of four
+//! such searches with seeds 1, 2, 3 and 2024 ([`tune_best_of`]), for each law. Every
+//! evaluation flies the whole training set from rest. Cost = the mean over the training cases of each case's RMSE, with a penalty
 //! only for candidates whose actuator activity exceeds [`SLEW_LIMIT_DEG_PER_S`]; a non-finite
 //! run costs infinity.
 //!
@@ -379,6 +380,31 @@ pub struct TuneResult {
     pub history: Vec<(usize, f64)>,
     /// (name, tuned value).
     pub values: Vec<(String, f64)>,
+}
+
+/// [`tune`] once per seed, each run on its own thread; the runs sorted by training cost, best
+/// first (equal costs keep the order of `seeds`). The cost surface of a closed loop has many
+/// basins and one seeded search settles in one of them.
+pub fn tune_best_of<P: ControlledPlant + Clone + Sync>(
+    base: &ControllerConfig,
+    space: &[TunedParam],
+    cases: &[TrainingCase<P>],
+    budget: usize,
+    seeds: &[u64],
+    dt: f64,
+) -> Vec<(u64, TuneResult)> {
+    let mut runs: Vec<(u64, TuneResult)> = std::thread::scope(|scope| {
+        let handles: Vec<_> = seeds
+            .iter()
+            .map(|&seed| scope.spawn(move || (seed, tune(base, space, cases, budget, seed, dt))))
+            .collect();
+        handles
+            .into_iter()
+            .map(|h| h.join().unwrap_or_else(|e| std::panic::resume_unwind(e)))
+            .collect()
+    });
+    runs.sort_by(|a, b| a.1.cost.total_cmp(&b.1.cost));
+    runs
 }
 
 /// Tunes the parameters of `space` in `base` (its `algorithm` selects the controller) with
