@@ -2,7 +2,7 @@
 #ifndef FWMAVCONTROLLER_VALUE_REFERENCES_H
 #define FWMAVCONTROLLER_VALUE_REFERENCES_H
 
-#define FWMAVCONTROLLER_GUID "{c6c7689e-2dc0-5142-a695-27e9bf0a68af}"
+#define FWMAVCONTROLLER_GUID "{10292a28-2aae-5ef8-8828-813e455ebe66}"
 
 /* Real input [m]: Altitude reference, used when reference = 0 */
 #define FWMAVCONTROLLER_VR_ALTITUDE_REF 1u

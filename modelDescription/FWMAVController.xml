@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="FWMAVController" guid="{c6c7689e-2dc0-5142-a695-27e9bf0a68af}" description="Altitude controller of the four-wing flapping MAV: FCM-based adaptive fuzzy, PID or fixed fuzzy, with attitude hold and mixer" author="fwmav" version="0.1.0" generationTool="fwmav fmi2-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="FWMAVController" guid="{10292a28-2aae-5ef8-8828-813e455ebe66}" description="Altitude controller of the four-wing flapping MAV: FCM-based adaptive fuzzy, PID or fixed fuzzy, with attitude hold and mixer" author="fwmav" version="0.1.0" generationTool="fwmav fmi2-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="FWMAVController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1/s">
@@ -165,27 +165,27 @@
     </ScalarVariable>
     <!-- Index 31 -->
     <ScalarVariable name="fuzzy_closing_gain" valueReference="408" description="Slope of the closing-speed demand f(e) near the target" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" start="4.003162194196948"/>
+      <Real unit="1/s" start="2.3488057434731022"/>
     </ScalarVariable>
     <!-- Index 32 -->
     <ScalarVariable name="fuzzy_braking_fraction" valueReference="409" description="Fraction of the braking authority the demand f(e) plans with" causality="parameter" variability="fixed" initial="exact">
-      <Real start="1.0"/>
+      <Real start="0.999884033203125"/>
     </ScalarVariable>
     <!-- Index 33 -->
     <ScalarVariable name="fuzzy_rate_scale" valueReference="410" description="Fuzzy input scaling of the closing speeds f(e) and de/dt" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s/m" start="0.03738452620639438"/>
+      <Real unit="s/m" start="0.09109258677617653"/>
     </ScalarVariable>
     <!-- Index 34 -->
     <ScalarVariable name="fuzzy_output_scale" valueReference="411" description="Slope of the initial fuzzy surface per unit of scaled input" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s2" start="150.6214053894521"/>
+      <Real unit="m/s2" start="34.62684574176557"/>
     </ScalarVariable>
     <!-- Index 35 -->
     <ScalarVariable name="fuzzy_consequent_limit" valueReference="412" description="Bound on every rule consequent" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s2" start="278.58806659845806"/>
+      <Real unit="m/s2" start="191.3307616912529"/>
     </ScalarVariable>
     <!-- Index 36 -->
     <ScalarVariable name="fuzzy_width_scale" valueReference="413" description="Multiplier on the FCM-derived MF widths" causality="parameter" variability="fixed" initial="exact">
-      <Real start="3.06693952661244"/>
+      <Real start="2.089798579343066"/>
     </ScalarVariable>
     <!-- Index 37 -->
     <ScalarVariable name="fuzzy_derivative_time_constant" valueReference="414" description="Time constant of the reference-rate filter" causality="parameter" variability="fixed" initial="exact">
@@ -193,31 +193,31 @@
     </ScalarVariable>
     <!-- Index 38 -->
     <ScalarVariable name="fuzzy_observer_bandwidth" valueReference="415" description="Bandwidth of the climb-rate observer" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" start="9.974436292734572"/>
+      <Real unit="1/s" start="17.736374533806597"/>
     </ScalarVariable>
     <!-- Index 39 -->
     <ScalarVariable name="fuzzy_rate_consequent" valueReference="416" description="Consequent learning rate, (m/s2) per (m/s) per s" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.030536390486781802"/>
+      <Real start="6.832612913629242"/>
     </ScalarVariable>
     <!-- Index 40 -->
     <ScalarVariable name="fuzzy_rate_centre" valueReference="417" description="MF centre learning rate" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.024092904686507516"/>
+      <Real start="2.0"/>
     </ScalarVariable>
     <!-- Index 41 -->
     <ScalarVariable name="fuzzy_rate_width" valueReference="418" description="MF width learning rate" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.0290022073926816"/>
+      <Real start="0.39669385029243603"/>
     </ScalarVariable>
     <!-- Index 42 -->
     <ScalarVariable name="fuzzy_rate_bias" valueReference="419" description="Learning rate of the shared output offset, (m/s2) per (m/s) per s" causality="parameter" variability="fixed" initial="exact">
-      <Real start="22.541445538640364"/>
+      <Real start="5.8506484722529075"/>
     </ScalarVariable>
     <!-- Index 43 -->
     <ScalarVariable name="fuzzy_bias_limit" valueReference="420" description="Bound on the learned output offset" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s2" start="14.672637480341987"/>
+      <Real unit="m/s2" start="0.4358166990497973"/>
     </ScalarVariable>
     <!-- Index 44 -->
     <ScalarVariable name="fuzzy_teach_limit" valueReference="421" description="The law learns only while the sliding error is below this" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s" start="3.9048315708844084"/>
+      <Real unit="m/s" start="4.408415333877851"/>
     </ScalarVariable>
     <!-- Index 45 -->
     <ScalarVariable name="fuzzy_leakage" valueReference="422" description="Leakage of the learned parameters toward the initial rule base" causality="parameter" variability="fixed" initial="exact">

@@ -72,31 +72,32 @@ pub struct FuzzyConfig {
 impl Default for FuzzyConfig {
     /// Closing curve, scaling gains, set overlap, observer bandwidth, consequent bound,
     /// learning rates, offset bound and learning zone tuned by `cargo run --release -p
-    /// mav-control --example tune -- 3000 2024` (see `tuning`: 3000 closed-loop evaluations
-    /// of the training set on the cycle-averaged physics plant and the identified model,
-    /// coupled as the FMUs are, never the paper's references; training cost 0.5220 m). The
+    /// mav-control --example tune -- 3000 1,2,3,2024` (see `tuning`: per seed 3000
+    /// closed-loop evaluations of the training set on the cycle-averaged physics plant and
+    /// the identified model, coupled as the FMUs are, never the paper's references; seed 2
+    /// kept, training cost 0.5203 m). The
     /// reference-rate filter, leakage, dead zone, width bounds and FCM settings are design
     /// choices, not tuned.
     fn default() -> Self {
         Self {
-            closing_gain: 4.003162194196948,
-            braking_fraction: 1.0,
-            rate_scale: 0.03738452620639438,
-            output_scale: 150.6214053894521,
+            closing_gain: 2.3488057434731022,
+            braking_fraction: 0.999884033203125,
+            rate_scale: 0.09109258677617653,
+            output_scale: 34.62684574176557,
             derivative_time_constant: 0.001,
-            observer_bandwidth: 9.974436292734572,
-            rate_consequent: 0.030536390486781802,
-            rate_centre: 0.024092904686507516,
-            rate_width: 0.0290022073926816,
-            rate_bias: 22.541445538640364,
-            bias_limit: 14.672637480341987,
+            observer_bandwidth: 17.736374533806597,
+            rate_consequent: 6.832612913629242,
+            rate_centre: 2.0,
+            rate_width: 0.39669385029243603,
+            rate_bias: 5.8506484722529075,
+            bias_limit: 0.4358166990497973,
             leakage: 0.0001,
-            teach_limit: 3.9048315708844084,
+            teach_limit: 4.408415333877851,
             dead_zone: 0.01,
-            width_scale: 3.06693952661244,
+            width_scale: 2.089798579343066,
             width_min: 0.05,
             width_max: 1.0,
-            consequent_limit: 278.58806659845806,
+            consequent_limit: 191.3307616912529,
             fcm_exponent: 2.0,
             fcm_seed: 1,
         }

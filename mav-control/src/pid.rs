@@ -20,10 +20,10 @@ pub struct PidConfig {
 }
 
 impl Default for PidConfig {
-    /// Tuned by `cargo run --release -p mav-control --example tune -- 3000 2024` (see
-    /// `tuning`: 3000 closed-loop evaluations of the training set on the cycle-averaged
-    /// physics plant and the identified model, coupled as the FMUs are, never the paper's
-    /// references); training cost 0.5327 m.
+    /// Tuned by `cargo run --release -p mav-control --example tune -- 3000 1,2,3,2024` (see
+    /// `tuning`: per seed 3000 closed-loop evaluations of the training set on the
+    /// cycle-averaged physics plant and the identified model, coupled as the FMUs are, never
+    /// the paper's references); seed 2024 kept, training cost 0.5327 m.
     fn default() -> Self {
         Self {
             kp: 43.21344300374304,
