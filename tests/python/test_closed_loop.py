@@ -2,7 +2,7 @@
 
 The FMPy loop of scripts/paper_masters.py (the Rust master's protocol) runs the plant and the
 controller for 30 s from rest at 0 m in hover trim, controller reference 1 (constant) with
-ref_level = 3 m. Measured on the FMUs of 2026-12-12 22:35:
+ref_level = 3 m. Measured on the FMUs of 2026-12-12 22:17:
 
 plant       algorithm        max |z - 3 m| (last 10 s)   peak     max |roll|, |pitch| (whole run)
 physics     adaptive fuzzy   0.0011 m                    3.06 m   0 (the physics plant stays level)
