@@ -608,6 +608,21 @@ fn tuner_spends_its_budget_and_does_not_get_worse() {
     // Deterministic for a seed.
     let r2 = tuning::tune(&base, &tuning::pid_space(), &cases, 12, 1, DT);
     assert_eq!(r.cost, r2.cost);
+    // One search per seed on its own thread, each the one `tune` gives, best first.
+    let seeds = [3, 1, 2];
+    let runs = tuning::tune_best_of(&base, &tuning::pid_space(), &cases, 12, &seeds, DT);
+    assert_eq!(runs.len(), seeds.len());
+    assert!(runs.windows(2).all(|w| w[0].1.cost <= w[1].1.cost));
+    for (seed, run) in &runs {
+        let alone = tuning::tune(&base, &tuning::pid_space(), &cases, 12, *seed, DT);
+        assert_eq!(run.cost, alone.cost, "seed {seed}");
+        assert_eq!(run.config, alone.config, "seed {seed}");
+    }
+    let costs: Vec<f64> = runs.iter().map(|(_, r)| r.cost).collect();
+    assert!(
+        costs[0] < costs[2],
+        "the seeds should not all land alike: {costs:?}"
+    );
     // The training references are not the paper's.
     for (_, tr, _, _) in tuning::training_references() {
         for i in 0..6 {
