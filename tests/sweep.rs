@@ -15,6 +15,23 @@ fn parse(text: &str) -> Result<Spec, String> {
 }
 
 #[test]
+fn every_example_spec_passes_the_checks() {
+    let shipped = fwmav::fmus::shipped();
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("examples");
+    let mut n = 0;
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "toml") {
+            let spec = Spec::load(&path, &shipped[0].description, &shipped[1].description)
+                .unwrap_or_else(|e| panic!("{e}"));
+            assert!(!spec.runs.is_empty(), "{} has no runs", path.display());
+            n += 1;
+        }
+    }
+    assert!(n >= 4, "found {n} example specs in {}", dir.display());
+}
+
+#[test]
 fn grids_and_zips_expand_into_runs() {
     let s = parse("[grid]\nalgorithm = [\"pid\", \"fuzzy\"]\nreference = [1, 2, 3]\n[zip]\n\"plant.mass\" = [0.03, 0.04]\n\"plant.flap_frequency\" = [21.0, 23.0]\n").unwrap();
     assert_eq!(s.runs.len(), 2 * 3 * 2);
