@@ -2,7 +2,7 @@
 #ifndef FWMAVCONTROLLER_VALUE_REFERENCES_H
 #define FWMAVCONTROLLER_VALUE_REFERENCES_H
 
-#define FWMAVCONTROLLER_GUID "{10292a28-2aae-5ef8-8828-813e455ebe66}"
+#define FWMAVCONTROLLER_GUID "{abe991f7-83ff-5fe8-8e84-9cd8d3fad5a1}"
 
 /* Real input [m]: Altitude reference, used when reference = 0 */
 #define FWMAVCONTROLLER_VR_ALTITUDE_REF 1u
@@ -28,7 +28,7 @@
 #define FWMAVCONTROLLER_VR_AMP_4 103u
 /* Real output [m]: e = z_ref - z */
 #define FWMAVCONTROLLER_VR_ERROR 104u
-/* Real output [m/s]: Filtered de/dt */
+/* Real output [m/s]: de/dt as the active law sees it: filtered derivative of the error (PID), reference rate minus the observer climb rate (fuzzy) */
 #define FWMAVCONTROLLER_VR_ERROR_RATE 105u
 /* Real output [m]: The altitude reference in use */
 #define FWMAVCONTROLLER_VR_REFERENCE_VALUE 106u

@@ -118,7 +118,7 @@ pub fn info() -> ModelInfo {
     v.push(
         Variable::output("error_rate", vr::ERROR_RATE, VarType::Real)
             .unit("m/s")
-            .describe("Filtered de/dt"),
+            .describe("de/dt as the active law sees it: filtered derivative of the error (PID), reference rate minus the observer climb rate (fuzzy)"),
     );
     v.push(
         Variable::output("reference_value", vr::REFERENCE_VALUE, VarType::Real)
