@@ -6,9 +6,9 @@
 //! halved after a sweep without improvement, stopping below 1e-4) from the best random samples
 //! in turn, best first, until the budget is spent. The shipped defaults take the best of four
 //! such searches with seeds 1, 2, 3 and 2024 ([`tune_best_of`]), for each law. Every
-//! evaluation flies the whole training set from rest. Cost = the mean over the training cases of each case's RMSE, with a penalty
-//! only for candidates whose actuator activity exceeds [`SLEW_LIMIT_DEG_PER_S`]; a non-finite
-//! run costs infinity.
+//! evaluation flies the whole training set from rest. Cost = the mean over the training cases
+//! of each case's RMSE, with a penalty only for candidates whose actuator activity exceeds
+//! [`SLEW_LIMIT_DEG_PER_S`]; a non-finite run costs infinity.
 //!
 //! The training set must not contain the paper's six test references; [`training_set`]
 //! builds the one used for the shipped defaults: steps of other sizes and directions, a
