@@ -425,24 +425,20 @@ pub fn tune<P: ControlledPlant + Clone>(
         }
         c
     };
-    let mut evals = 0usize;
-    let mut history = Vec::new();
-    let mut best_x: Vec<f64> = space.iter().map(|p| p.unit_of((p.get)(base))).collect();
     let initial_cost = cost(base, cases, dt);
-    evals += 1;
-    let mut best = initial_cost;
-    history.push((0, best));
+    let mut evals = 1usize;
+    let mut best = Incumbent {
+        cost: initial_cost,
+        x: space.iter().map(|p| p.unit_of((p.get)(base))).collect(),
+        history: vec![(0, initial_cost)],
+    };
     let random_budget = budget / 3;
     let mut samples: Vec<(f64, Vec<f64>)> = Vec::new();
     while evals < random_budget.max(1) && evals < budget {
         let x: Vec<f64> = space.iter().map(|_| rng.uniform()).collect();
         let c = cost(&make(&x), cases, dt);
         evals += 1;
-        if c < best {
-            best = c;
-            best_x = x.clone();
-            history.push((evals - 1, c));
-        }
+        best.offer(evals - 1, c, &x);
         samples.push((c, x));
     }
     // Local searches from the best random samples in turn, best first: one compass search
@@ -450,8 +446,8 @@ pub fn tune<P: ControlledPlant + Clone>(
     // saturation has many.
     samples.sort_by(|a, b| a.0.total_cmp(&b.0));
     let mut starts = samples.into_iter().map(|(_, x)| x);
-    let mut here = best_x.clone();
-    let mut here_cost = best;
+    let mut here = best.x.clone();
+    let mut here_cost = best.cost;
     let mut step = 0.125;
     while evals < budget {
         let mut improved = false;
@@ -467,11 +463,7 @@ pub fn tune<P: ControlledPlant + Clone>(
                 }
                 let c = cost(&make(&x), cases, dt);
                 evals += 1;
-                if c < best {
-                    best = c;
-                    best_x = x.clone();
-                    history.push((evals - 1, c));
-                }
+                best.offer(evals - 1, c, &x);
                 if c < here_cost {
                     here = x;
                     here_cost = c;
@@ -496,17 +488,35 @@ pub fn tune<P: ControlledPlant + Clone>(
             }
         }
     }
-    let config = make(&best_x);
+    let config = make(&best.x);
     let values = space
         .iter()
         .map(|p| (p.name.to_string(), (p.get)(&config)))
         .collect();
     TuneResult {
         config,
-        cost: best,
+        cost: best.cost,
         initial_cost,
         evaluations: evals,
-        history,
+        history: best.history,
         values,
+    }
+}
+
+/// The best point a search has evaluated so far, in unit coordinates.
+struct Incumbent {
+    cost: f64,
+    x: Vec<f64>,
+    /// (evaluation index, cost) each time it improved.
+    history: Vec<(usize, f64)>,
+}
+
+impl Incumbent {
+    fn offer(&mut self, evaluation: usize, cost: f64, x: &[f64]) {
+        if cost < self.cost {
+            self.cost = cost;
+            self.x = x.to_vec();
+            self.history.push((evaluation, cost));
+        }
     }
 }
