@@ -11,11 +11,9 @@
 #[path = "../tests/common/mod.rs"]
 mod common;
 
-use common::{EitherPlant, IdentifiedPlant, OneStepDelay, PhysicsPlant, TRAINING_PAYLOAD};
-use mav_control::tuning::{case_stats, space_for, training_set, tune_best_of, TrainingCase};
-use mav_control::{
-    run, Algorithm, AltitudeController, ControllerConfig, Reference, PAPER_REFERENCE_NAMES,
-};
+use common::{print_paper_table, training_cases};
+use mav_control::tuning::{case_stats, space_for, tune_best_of};
+use mav_control::{Algorithm, ControllerConfig};
 
 const DT: f64 = 0.01;
 
@@ -43,42 +41,6 @@ fn start_config() -> ControllerConfig {
     c.fuzzy.leakage = 1e-4;
     c.fuzzy.teach_limit = 1.0;
     c
-}
-
-/// The plant coupled as in the paper's experiment: starting in hover trim, the commands
-/// one communication step late (the Jacobi coupling of two FMUs).
-fn as_in_experiment(plant: EitherPlant, hover: f64) -> OneStepDelay<EitherPlant> {
-    OneStepDelay::new(plant, hover)
-}
-
-/// The training set on the physics plant (cycle-averaged), then again on the identified
-/// model the paper flies, without the payload case (that model has no payload input).
-fn training_cases() -> Vec<TrainingCase<OneStepDelay<EitherPlant>>> {
-    let hover = ControllerConfig::default().hover_amplitude_deg;
-    let mut cases = training_set(|payload| {
-        let p = PhysicsPlant::cycle_averaged_in_trim(hover);
-        let p = if payload {
-            p.with_payload(TRAINING_PAYLOAD)
-        } else {
-            p
-        };
-        as_in_experiment(EitherPlant::Physics(Box::new(p)), hover)
-    });
-    let identified = training_set(|payload| {
-        (!payload).then(|| EitherPlant::Identified(IdentifiedPlant::shipped(hover)))
-    });
-    for case in identified {
-        if let Some(plant) = case.plant {
-            cases.push(TrainingCase {
-                name: format!("{} (identified)", case.name),
-                plant: as_in_experiment(plant, hover),
-                reference: case.reference,
-                duration: case.duration,
-                noise: case.noise,
-            });
-        }
-    }
-    cases
 }
 
 fn main() {
@@ -151,32 +113,7 @@ fn main() {
             list.join(", ")
         );
     }
-    println!("\npaper references (held out), RMSE over 40 s, in-process as the FMUs are coupled:");
-    let hover = combined.hover_amplitude_deg;
-    for (plant_name, proto) in [
-        (
-            "physics",
-            EitherPlant::Physics(Box::new(PhysicsPlant::cycle_averaged_in_trim(hover))),
-        ),
-        (
-            "identified",
-            EitherPlant::Identified(IdentifiedPlant::shipped(hover)),
-        ),
-    ] {
-        for (i, name) in PAPER_REFERENCE_NAMES.iter().enumerate() {
-            let r = Reference::paper(i).expect("six references");
-            let mut line = format!("  {name:20} {plant_name:10}");
-            for alg in Algorithm::ALL {
-                let mut c = combined.clone();
-                c.algorithm = alg;
-                let mut ctl = AltitudeController::new(c).expect("valid");
-                let mut plant = as_in_experiment(proto.clone(), hover);
-                let s = run(&mut ctl, &mut plant, &r, 40.0, DT, None, |_, _, _, _| {});
-                line += &format!("  {}: {:.4}", alg.name(), s.rmse);
-            }
-            println!("{line}");
-        }
-    }
+    print_paper_table(&combined);
     println!(
         "\nconfig (JSON):\n{}",
         serde_json::to_string_pretty(&combined).unwrap_or_default()

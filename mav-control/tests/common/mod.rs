@@ -3,7 +3,11 @@
 
 #![allow(dead_code)]
 
-use mav_control::{ControlledPlant, Measurement};
+use mav_control::tuning::{training_set, TrainingCase};
+use mav_control::{
+    run, Algorithm, AltitudeController, ControlledPlant, ControllerConfig, Measurement, Reference,
+    PAPER_REFERENCE_NAMES,
+};
 use mav_physics::{AeroMode, Plant, PlantInputs, PlantParams};
 
 /// Extra mass of the training set's "with payload" case, kg (15 % of the 40 g vehicle).
@@ -160,5 +164,92 @@ impl<P: ControlledPlant> ControlledPlant for OneStepDelay<P> {
     fn actuate(&mut self, amp_deg: [f64; 4], dt: f64) {
         let applied = std::mem::replace(&mut self.pending, amp_deg);
         self.plant.actuate(applied, dt);
+    }
+}
+
+/// The plant coupled as in the paper's experiment: starting in hover trim, the commands
+/// one communication step late (the Jacobi coupling of two FMUs).
+pub fn as_in_experiment(plant: EitherPlant, hover: f64) -> OneStepDelay<EitherPlant> {
+    OneStepDelay::new(plant, hover)
+}
+
+/// The training set on the physics plant (cycle-averaged), then again on the identified
+/// model the paper flies, without the payload case (that model has no payload input).
+pub fn training_cases() -> Vec<TrainingCase<OneStepDelay<EitherPlant>>> {
+    let hover = ControllerConfig::default().hover_amplitude_deg;
+    let mut cases = training_set(|payload| {
+        let p = PhysicsPlant::cycle_averaged_in_trim(hover);
+        let p = if payload {
+            p.with_payload(TRAINING_PAYLOAD)
+        } else {
+            p
+        };
+        as_in_experiment(EitherPlant::Physics(Box::new(p)), hover)
+    });
+    let identified = training_set(|payload| {
+        (!payload).then(|| EitherPlant::Identified(IdentifiedPlant::shipped(hover)))
+    });
+    for case in identified {
+        if let Some(plant) = case.plant {
+            cases.push(TrainingCase {
+                name: format!("{} (identified)", case.name),
+                plant: as_in_experiment(plant, hover),
+                reference: case.reference,
+                duration: case.duration,
+                noise: case.noise,
+            });
+        }
+    }
+    cases
+}
+
+/// RMSE of the paper's six references (40 s each, coupled as in the experiment) flown with
+/// `config`, on the physics plant then the identified model: (plant name, six RMSEs).
+pub fn paper_rmse(config: &ControllerConfig) -> Vec<(&'static str, [f64; 6])> {
+    let hover = config.hover_amplitude_deg;
+    let plants = [
+        (
+            "physics",
+            EitherPlant::Physics(Box::new(PhysicsPlant::cycle_averaged_in_trim(hover))),
+        ),
+        (
+            "identified",
+            EitherPlant::Identified(IdentifiedPlant::shipped(hover)),
+        ),
+    ];
+    plants
+        .into_iter()
+        .map(|(name, proto)| {
+            let mut out = [0.0; 6];
+            for (i, v) in out.iter_mut().enumerate() {
+                let r = Reference::paper(i).expect("six references");
+                let mut ctl = AltitudeController::new(config.clone()).expect("valid");
+                let mut plant = as_in_experiment(proto.clone(), hover);
+                *v = run(&mut ctl, &mut plant, &r, 40.0, 0.01, None, |_, _, _, _| {}).rmse;
+            }
+            (name, out)
+        })
+        .collect()
+}
+
+/// Prints [`paper_rmse`] for each law of `config` (its `algorithm` is ignored).
+pub fn print_paper_table(config: &ControllerConfig) {
+    println!("\npaper references, RMSE over 40 s (held out; in-process, coupled as the FMUs are):");
+    let per_law: Vec<_> = Algorithm::ALL
+        .iter()
+        .map(|&alg| {
+            let mut c = config.clone();
+            c.algorithm = alg;
+            (alg, paper_rmse(&c))
+        })
+        .collect();
+    for p in 0..2 {
+        for (i, name) in PAPER_REFERENCE_NAMES.iter().enumerate() {
+            let mut line = format!("  {name:20} {:10}", per_law[0].1[p].0);
+            for (alg, plants) in &per_law {
+                line += &format!("  {}: {:.4}", alg.name(), plants[p].1[i]);
+            }
+            println!("{line}");
+        }
     }
 }
