@@ -2,7 +2,7 @@
 #ifndef FWMAVCONTROLLER_VALUE_REFERENCES_H
 #define FWMAVCONTROLLER_VALUE_REFERENCES_H
 
-#define FWMAVCONTROLLER_GUID "{abe991f7-83ff-5fe8-8e84-9cd8d3fad5a1}"
+#define FWMAVCONTROLLER_GUID "{cc185223-eb7e-5e7c-b646-aef882963fe7}"
 
 /* Real input [m]: Altitude reference, used when reference = 0 */
 #define FWMAVCONTROLLER_VR_ALTITUDE_REF 1u
@@ -94,5 +94,7 @@
 #define FWMAVCONTROLLER_VR_FUZZY_TEACH_LIMIT 421u
 /* Real parameter [1/s]: Leakage of the learned parameters toward the initial rule base */
 #define FWMAVCONTROLLER_VR_FUZZY_LEAKAGE 422u
+/* Real parameter: Extra loop gain where the sliding error exceeds the learning zone, as a multiple of the surface's gain */
+#define FWMAVCONTROLLER_VR_FUZZY_FAR_GAIN 423u
 
 #endif /* FWMAVCONTROLLER_VALUE_REFERENCES_H */

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="FWMAVController" guid="{abe991f7-83ff-5fe8-8e84-9cd8d3fad5a1}" description="Altitude controller of the four-wing flapping MAV: FCM-based adaptive fuzzy, PID or fixed fuzzy, with attitude hold and mixer" author="fwmav" version="0.1.0" generationTool="fwmav fmi2-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="FWMAVController" guid="{cc185223-eb7e-5e7c-b646-aef882963fe7}" description="Altitude controller of the four-wing flapping MAV: FCM-based adaptive fuzzy, PID or fixed fuzzy, with attitude hold and mixer" author="fwmav" version="0.1.0" generationTool="fwmav fmi2-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="FWMAVController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1/s">
@@ -165,11 +165,11 @@
     </ScalarVariable>
     <!-- Index 31 -->
     <ScalarVariable name="fuzzy_closing_gain" valueReference="408" description="Slope of the closing-speed demand f(e) near the target" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" start="2.3488057434731022"/>
+      <Real unit="1/s" start="2.434849376187806"/>
     </ScalarVariable>
     <!-- Index 32 -->
     <ScalarVariable name="fuzzy_braking_fraction" valueReference="409" description="Fraction of the braking authority the demand f(e) plans with" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.999884033203125"/>
+      <Real start="0.998724365234375"/>
     </ScalarVariable>
     <!-- Index 33 -->
     <ScalarVariable name="fuzzy_rate_scale" valueReference="410" description="Fuzzy input scaling of the closing speeds f(e) and de/dt" causality="parameter" variability="fixed" initial="exact">
@@ -193,11 +193,11 @@
     </ScalarVariable>
     <!-- Index 38 -->
     <ScalarVariable name="fuzzy_observer_bandwidth" valueReference="415" description="Bandwidth of the climb-rate observer" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" start="17.736374533806597"/>
+      <Real unit="1/s" start="15.777688113587745"/>
     </ScalarVariable>
     <!-- Index 39 -->
     <ScalarVariable name="fuzzy_rate_consequent" valueReference="416" description="Consequent learning rate, (m/s2) per (m/s) per s" causality="parameter" variability="fixed" initial="exact">
-      <Real start="6.832612913629242"/>
+      <Real start="6.554210889175222"/>
     </ScalarVariable>
     <!-- Index 40 -->
     <ScalarVariable name="fuzzy_rate_centre" valueReference="417" description="MF centre learning rate" causality="parameter" variability="fixed" initial="exact">
@@ -205,15 +205,15 @@
     </ScalarVariable>
     <!-- Index 41 -->
     <ScalarVariable name="fuzzy_rate_width" valueReference="418" description="MF width learning rate" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.39669385029243603"/>
+      <Real start="0.3943795559828162"/>
     </ScalarVariable>
     <!-- Index 42 -->
     <ScalarVariable name="fuzzy_rate_bias" valueReference="419" description="Learning rate of the shared output offset, (m/s2) per (m/s) per s" causality="parameter" variability="fixed" initial="exact">
-      <Real start="5.8506484722529075"/>
+      <Real start="6.847994138525895"/>
     </ScalarVariable>
     <!-- Index 43 -->
     <ScalarVariable name="fuzzy_bias_limit" valueReference="420" description="Bound on the learned output offset" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s2" start="0.4358166990497973"/>
+      <Real unit="m/s2" start="0.5586819598784815"/>
     </ScalarVariable>
     <!-- Index 44 -->
     <ScalarVariable name="fuzzy_teach_limit" valueReference="421" description="The law learns only while the sliding error is below this" causality="parameter" variability="fixed" initial="exact">
@@ -222,6 +222,10 @@
     <!-- Index 45 -->
     <ScalarVariable name="fuzzy_leakage" valueReference="422" description="Leakage of the learned parameters toward the initial rule base" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1/s" start="0.0001"/>
+    </ScalarVariable>
+    <!-- Index 46 -->
+    <ScalarVariable name="fuzzy_far_gain" valueReference="423" description="Extra loop gain where the sliding error exceeds the learning zone, as a multiple of the surface&apos;s gain" causality="parameter" variability="fixed" initial="exact">
+      <Real start="20.0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

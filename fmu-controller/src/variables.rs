@@ -74,6 +74,7 @@ config_params! {
     "fuzzy_bias_limit", "m/s2", "Bound on the learned output offset", fuzzy.bias_limit;
     "fuzzy_teach_limit", "m/s", "The law learns only while the sliding error is below this", fuzzy.teach_limit;
     "fuzzy_leakage", "1/s", "Leakage of the learned parameters toward the initial rule base", fuzzy.leakage;
+    "fuzzy_far_gain", "", "Extra loop gain where the sliding error exceeds the learning zone, as a multiple of the surface's gain", fuzzy.far_gain;
 }
 
 pub fn info() -> ModelInfo {

@@ -1,18 +1,20 @@
 //! Tunes PID and adaptive fuzzy over the training set (never the paper's references) on the
 //! physics plant (cycle-averaged) and on the identified model, both coupled as the FMUs are
-//! in `fwmav paper` (hover-trim start, commands one step late), with the same budget. Then
-//! reports the training costs of PID, adaptive fuzzy and fixed fuzzy, and the six paper
-//! references as a held-out check.
+//! in `fwmav paper` (hover-trim start, commands one step late), with the same budget, in two
+//! stages: one search per seed over `space_for`, the lowest training cost kept, then a
+//! compass refinement of that result over `space_for` plus `refinement_params` with a third of
+//! the budget. Then reports the training costs of PID, adaptive fuzzy and fixed fuzzy, and the
+//! six paper references as a held-out check.
 //!
 //! cargo run --release -p mav-control --example tune [budget] [seeds] [fuzzy|pid]
-//! (`seeds` is a comma-separated list, one search per seed and the lowest training cost kept;
-//! `fuzzy` or `pid` tunes that law alone, keeping the other's stored defaults)
+//! (`seeds` is a comma-separated list; `fuzzy` or `pid` tunes that law alone, keeping the
+//! other's stored defaults)
 
 #[path = "../tests/common/mod.rs"]
 mod common;
 
 use common::{print_paper_table, training_cases};
-use mav_control::tuning::{case_stats, space_for, tune_best_of};
+use mav_control::tuning::{case_stats, refine, refinement_params, space_for, tune_best_of};
 use mav_control::{Algorithm, ControllerConfig};
 
 const DT: f64 = 0.01;
@@ -40,6 +42,7 @@ fn start_config() -> ControllerConfig {
     c.fuzzy.bias_limit = 5.0;
     c.fuzzy.leakage = 1e-4;
     c.fuzzy.teach_limit = 1.0;
+    c.fuzzy.far_gain = 0.0;
     c
 }
 
@@ -79,13 +82,24 @@ fn main() {
                 r.evaluations
             );
         }
-        let (seed, r) = &runs[0];
+        let (seed, first) = &runs[0];
         println!(
             "{}: kept seed {seed}, cost {:.6} ({:.1} s for {} searches)",
             alg.name(),
-            r.cost,
+            first.cost,
             t0.elapsed().as_secs_f64(),
             runs.len()
+        );
+        let mut space = space_for(alg);
+        space.extend(refinement_params(alg));
+        let t1 = std::time::Instant::now();
+        let r = refine(&first.config, &space, &cases, budget / 3, DT);
+        println!(
+            "{}: refined to cost {:.6} in {} evaluations ({:.1} s)",
+            alg.name(),
+            r.cost,
+            r.evaluations,
+            t1.elapsed().as_secs_f64()
         );
         for (n, v) in &r.values {
             println!("    {n} = {v:.6}");

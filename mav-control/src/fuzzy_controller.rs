@@ -52,6 +52,11 @@ pub struct FuzzyConfig {
     /// m/s: the law learns only near the sliding surface, |s| below this (fading out over
     /// its outer fifth), where the rule base rather than the plant's limits decides the error.
     pub teach_limit: f64,
+    /// Extra loop gain beyond the learning zone, as a multiple of the surface's gain
+    /// output_scale rate_scale: the output gains gain * output_scale * rate_scale * (|s| -
+    /// teach_limit) toward s = 0 wherever |s| exceeds teach_limit, so a state far from the
+    /// sliding surface is driven back at full authority instead of exponentially.
+    pub far_gain: f64,
     /// m/s: no learning while |s| is below this (noise alone does not teach).
     pub dead_zone: f64,
     /// Multiplier on the FCM-derived sigmas: FCM measures how tight the data clusters are,
@@ -71,28 +76,29 @@ pub struct FuzzyConfig {
 
 impl Default for FuzzyConfig {
     /// Closing curve, scaling gains, set overlap, observer bandwidth, consequent bound,
-    /// learning rates, offset bound and learning zone tuned by `cargo run --release -p
-    /// mav-control --example tune -- 3000 1,2,3,2024` (see `tuning`: per seed 3000
-    /// closed-loop evaluations of the training set on the cycle-averaged physics plant and
-    /// the identified model, coupled as the FMUs are, never the paper's references; seed 2
-    /// kept, training cost 0.5203 m). The
-    /// reference-rate filter, leakage, dead zone, width bounds and FCM settings are design
-    /// choices, not tuned.
+    /// learning rates, offset bound, learning zone and far-field gain tuned by `cargo run
+    /// --release -p mav-control --example tune -- 3000 1,2,3,2024` (see `tuning`: per seed
+    /// 3000 closed-loop evaluations of the training set on the cycle-averaged physics plant
+    /// and the identified model, coupled as the FMUs are, never the paper's references; seed
+    /// 2 kept at training cost 0.5203 m, then refined with the far-field gain to 0.5184 m).
+    /// The reference-rate filter, leakage, dead zone, width bounds and FCM settings are
+    /// design choices, not tuned.
     fn default() -> Self {
         Self {
-            closing_gain: 2.3488057434731022,
-            braking_fraction: 0.999884033203125,
+            closing_gain: 2.434849376187806,
+            braking_fraction: 0.998724365234375,
             rate_scale: 0.09109258677617653,
             output_scale: 34.62684574176557,
             derivative_time_constant: 0.001,
-            observer_bandwidth: 17.736374533806597,
-            rate_consequent: 6.832612913629242,
+            observer_bandwidth: 15.777688113587745,
+            rate_consequent: 6.554210889175222,
             rate_centre: 2.0,
-            rate_width: 0.39669385029243603,
-            rate_bias: 5.8506484722529075,
-            bias_limit: 0.4358166990497973,
+            rate_width: 0.3943795559828162,
+            rate_bias: 6.847994138525895,
+            bias_limit: 0.5586819598784815,
             leakage: 0.0001,
             teach_limit: 4.408415333877851,
+            far_gain: 20.0,
             dead_zone: 0.01,
             width_scale: 2.089798579343066,
             width_min: 0.05,
@@ -127,6 +133,7 @@ impl FuzzyConfig {
             ("fuzzy.rate_centre", self.rate_centre),
             ("fuzzy.rate_width", self.rate_width),
             ("fuzzy.rate_bias", self.rate_bias),
+            ("fuzzy.far_gain", self.far_gain),
             ("fuzzy.leakage", self.leakage),
             ("fuzzy.dead_zone", self.dead_zone),
             (
@@ -286,15 +293,15 @@ impl FuzzyController {
     pub fn update(&mut self, e: f64, de: f64, dt: f64, lo: f64, hi: f64) -> f64 {
         let x = self.scaled_inputs(e, de);
         let inf = self.rules.infer(x);
-        if !self.learning {
-            return inf.u;
-        }
         let sliding = de + self.curve.demand(e);
+        if !self.learning {
+            return inf.u + self.far_field(sliding);
+        }
         let beta = learning_weight(self.unclipped_inputs(e, de), sliding, &self.config)
             * (1.0 - self.reference_rate.abs() / self.config.teach_limit).clamp(0.0, 1.0);
         // The offset corrects the trim everywhere, the supervisor's region included; it
         // learns only inside the zone, like the rules.
-        let u = self.blend(inf.u, beta, x) + self.bias;
+        let u = self.blend(inf.u, beta, x) + self.bias + self.far_field(sliding);
         if dt > 0.0 && beta > 0.0 {
             let law = &self.config;
             let s = teaching_signal(sliding, law);
@@ -329,16 +336,25 @@ impl FuzzyController {
         }
     }
 
+    /// The extra output beyond the learning zone (see `FuzzyConfig::far_gain`).
+    fn far_field(&self, sliding: f64) -> f64 {
+        let c = &self.config;
+        let excess = (sliding.abs() - c.teach_limit).max(0.0);
+        let still = (1.0 - self.reference_rate.abs() / c.teach_limit).clamp(0.0, 1.0);
+        (c.far_gain * c.output_scale * c.rate_scale * excess * still).copysign(sliding)
+    }
+
     /// The output for given inputs without learning.
     pub fn evaluate(&self, e: f64, de: f64) -> f64 {
         let x = self.scaled_inputs(e, de);
         let u = self.rules.infer(x).u;
+        let sliding = de + self.curve.demand(e);
+        let far = self.far_field(sliding);
         if self.learning {
-            let sliding = de + self.curve.demand(e);
             let beta = learning_weight(self.unclipped_inputs(e, de), sliding, &self.config);
-            self.blend(u, beta, x) + self.bias
+            self.blend(u, beta, x) + self.bias + far
         } else {
-            u
+            u + far
         }
     }
 

@@ -5,7 +5,9 @@
 //! configuration being the first sample, then compass searches (each coordinate +/- step, step
 //! halved after a sweep without improvement, stopping below 1e-4) from the best random samples
 //! in turn, best first, until the budget is spent. The shipped defaults take the best of four
-//! such searches with seeds 1, 2, 3 and 2024 ([`tune_best_of`]), for each law. Every
+//! such searches with seeds 1, 2, 3 and 2024 ([`tune_best_of`]), for each law, then a compass
+//! search from that result with a third of the budget ([`refine`]) over the same space plus
+//! the law's [`refinement_params`]. Every
 //! evaluation flies the whole training set from rest. Cost = the mean over the training cases
 //! of each case's RMSE, with a penalty only for candidates whose actuator activity exceeds
 //! [`SLEW_LIMIT_DEG_PER_S`]; a non-finite run costs infinity.
@@ -170,6 +172,19 @@ pub fn fuzzy_space() -> Vec<TunedParam> {
         param!("fuzzy.bias_limit", fuzzy.bias_limit, 0.1, 20.0, true),
         param!("fuzzy.teach_limit", fuzzy.teach_limit, 0.05, 5.0, true),
     ]
+}
+
+/// Parameters the refinement ([`refine`]) adds to [`space_for`], each starting off (0) at the
+/// first search's result: terms added to a law after its first search was settled. Adding a
+/// dimension to the random phase reshuffles which basins the seeds find, so an extension is
+/// judged by what it adds to the settled tune.
+pub fn refinement_params(algorithm: Algorithm) -> Vec<TunedParam> {
+    match algorithm {
+        Algorithm::Pid => Vec::new(),
+        Algorithm::AdaptiveFuzzy | Algorithm::FixedFuzzy => {
+            vec![param!("fuzzy.far_gain", fuzzy.far_gain, 0.0, 20.0, false)]
+        }
+    }
 }
 
 /// The search space for an algorithm.
@@ -417,6 +432,31 @@ pub fn tune<P: ControlledPlant + Clone>(
     seed: u64,
     dt: f64,
 ) -> TuneResult {
+    search(base, space, cases, budget, budget / 3, seed, dt)
+}
+
+/// The compass search alone, from `base` (a previous tune), over `space` with at most
+/// `budget` evaluations: the second stage of the shipped procedure, for every law alike,
+/// over [`space_for`] plus [`refinement_params`].
+pub fn refine<P: ControlledPlant + Clone>(
+    base: &ControllerConfig,
+    space: &[TunedParam],
+    cases: &[TrainingCase<P>],
+    budget: usize,
+    dt: f64,
+) -> TuneResult {
+    search(base, space, cases, budget, 0, 0, dt)
+}
+
+fn search<P: ControlledPlant + Clone>(
+    base: &ControllerConfig,
+    space: &[TunedParam],
+    cases: &[TrainingCase<P>],
+    budget: usize,
+    random_budget: usize,
+    seed: u64,
+    dt: f64,
+) -> TuneResult {
     let mut rng = SplitMix64::new(seed);
     let make = |x: &[f64]| {
         let mut c = base.clone();
@@ -432,7 +472,6 @@ pub fn tune<P: ControlledPlant + Clone>(
         x: space.iter().map(|p| p.unit_of((p.get)(base))).collect(),
         history: vec![(0, initial_cost)],
     };
-    let random_budget = budget / 3;
     let mut samples: Vec<(f64, Vec<f64>)> = Vec::new();
     while evals < random_budget.max(1) && evals < budget {
         let x: Vec<f64> = space.iter().map(|_| rng.uniform()).collect();

@@ -55,6 +55,7 @@ fn inference_matches_hand_computed_example() {
     let cfg = FuzzyConfig {
         closing_gain: 2.0,
         rate_scale: 0.25,
+        far_gain: 0.0,
         ..FuzzyConfig::default()
     };
     let lift = ControllerConfig::default().lift_law();
@@ -62,6 +63,46 @@ fn inference_matches_hand_computed_example() {
     assert!((fc.evaluate(0.5, -2.0) - 25.682_005_489_517_916).abs() < 1e-12);
     // Inputs beyond the range are clipped to its edge.
     assert_eq!(fc.evaluate(100.0, 0.0), fc.evaluate(2.0, 0.0));
+}
+
+#[test]
+fn far_gain_acts_only_beyond_the_learning_zone_and_only_for_a_still_reference() {
+    let lift = ControllerConfig::default().lift_law();
+    let base = FuzzyConfig {
+        far_gain: 0.0,
+        ..FuzzyConfig::default()
+    };
+    let boosted = FuzzyConfig {
+        far_gain: 3.0,
+        ..base.clone()
+    };
+    let k = base.output_scale * base.rate_scale;
+    let rules = base.initial_rule_base(&lift);
+    for learning in [false, true] {
+        let plain =
+            mav_control::FuzzyController::with_rule_base(base.clone(), learning, &lift, rules);
+        let mut far =
+            mav_control::FuzzyController::with_rule_base(boosted.clone(), learning, &lift, rules);
+        let curve = *far.closing_curve();
+        // Inside the zone (|s| below teach_limit) nothing changes.
+        let (e, de) = (0.3, -0.2);
+        assert!((de + curve.demand(e)).abs() < base.teach_limit);
+        assert_eq!(far.evaluate(e, de), plain.evaluate(e, de));
+        // 5 m below the target and still: |s| beyond the zone, the excess times 3 K added.
+        for (e, de) in [(5.0, 0.0), (-5.0, 0.0), (2.0, 6.0)] {
+            let s: f64 = de + curve.demand(e);
+            let excess = s.abs() - base.teach_limit;
+            assert!(excess > 0.0, "s = {s}");
+            let extra = far.evaluate(e, de) - plain.evaluate(e, de);
+            assert!(
+                (extra - (3.0 * k * excess).copysign(s)).abs() < 1e-9,
+                "learning {learning}, e {e}, de {de}: extra {extra}"
+            );
+        }
+        // A reference moving at teach_limit or faster (the sine no law can follow) gets none.
+        far.reference_rate = base.teach_limit;
+        assert_eq!(far.evaluate(5.0, 0.0), plain.evaluate(5.0, 0.0));
+    }
 }
 
 #[test]
@@ -629,6 +670,39 @@ fn tuner_spends_its_budget_and_does_not_get_worse() {
             assert_ne!(Some(tr.clone()), Reference::paper(i));
         }
     }
+}
+
+#[test]
+fn refinement_starts_from_its_base_and_searches_the_added_term() {
+    let cases: Vec<TrainingCase<VerticalSurrogate>> = vec![TrainingCase {
+        name: "step 0->-3".into(),
+        plant: VerticalSurrogate::default(),
+        reference: Reference::Step {
+            time: 0.5,
+            before: 0.0,
+            after: -3.0,
+        },
+        duration: 8.0,
+        noise: None,
+    }];
+    let mut base = ControllerConfig {
+        algorithm: Algorithm::AdaptiveFuzzy,
+        ..ControllerConfig::default()
+    };
+    base.fuzzy.far_gain = 0.0;
+    let mut space = tuning::space_for(Algorithm::AdaptiveFuzzy);
+    let added = tuning::refinement_params(Algorithm::AdaptiveFuzzy);
+    assert_eq!(added.len(), 1);
+    assert_eq!(added[0].name, "fuzzy.far_gain");
+    assert!(tuning::refinement_params(Algorithm::Pid).is_empty());
+    space.extend(added);
+    let r = tuning::refine(&base, &space, &cases, 40, DT);
+    assert_eq!(r.initial_cost, tuning::cost(&base, &cases, DT));
+    assert!(r.evaluations <= 40);
+    assert!(r.cost <= r.initial_cost);
+    // Fields outside the space keep the base's values.
+    assert_eq!(r.config.pid, base.pid);
+    assert_eq!(r.config.fuzzy.leakage, base.fuzzy.leakage);
 }
 
 #[test]

@@ -2,15 +2,15 @@
 
 The FMPy loop of scripts/paper_masters.py (the Rust master's protocol) runs the plant and the
 controller for 30 s from rest at 0 m in hover trim, controller reference 1 (constant) with
-ref_level = 3 m. Measured on the FMUs of 2026-12-12 22:17:
+ref_level = 3 m. Measured on the FMUs of 2026-12-12 23:52:
 
 plant       algorithm        max |z - 3 m| (last 10 s)   peak     max |roll|, |pitch| (whole run)
-physics     adaptive fuzzy   0.0011 m                    3.06 m   0 (the physics plant stays level)
+physics     adaptive fuzzy   0.0008 m                    3.06 m   0 (the physics plant stays level)
 physics     PID              0.0003 m                    3.06 m   0
-physics     fixed fuzzy      < 1e-4 m                    3.02 m   0
-identified  adaptive fuzzy   0.0023 m                    3.08 m   3.1e-4, 1.3e-4 rad
+physics     fixed fuzzy      < 1e-4 m                    3.04 m   0
+identified  adaptive fuzzy   0.0022 m                    3.08 m   3.1e-4, 1.3e-4 rad
 identified  PID              0.026 m                     3.16 m   3.1e-4, 1.0e-4 rad
-identified  fixed fuzzy      0.397 m                     3.61 m   3.0e-4, 9.6e-5 rad
+identified  fixed fuzzy      0.393 m                     3.63 m   3.0e-4, 9.7e-5 rad
 
 The identified model hovers at about 54.2 deg, not at the controller's hover_amplitude 59.94
 deg. The adaptive law learns that trim error; PID's integral clamp (4.6 deg) covers all but
@@ -34,7 +34,7 @@ import paper_masters as pm  # noqa: E402
 
 LEVEL, DURATION, HOLD = 3.0, 30.0, 10.0  # m, s, s: the last HOLD seconds must stay near LEVEL
 ALTITUDE_TOL = 0.2  # m
-# Fixed fuzzy on the identified model: a steady error of 0.40 m from the trim mismatch (above).
+# Fixed fuzzy on the identified model: a steady error of 0.39 m from the trim mismatch (above).
 FIXED_ON_IDENTIFIED_TOL = 0.5  # m
 ATTITUDE_TOL = 0.01  # rad, |roll| and |pitch| over the whole run
 
