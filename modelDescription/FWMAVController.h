@@ -2,7 +2,7 @@
 #ifndef FWMAVCONTROLLER_VALUE_REFERENCES_H
 #define FWMAVCONTROLLER_VALUE_REFERENCES_H
 
-#define FWMAVCONTROLLER_GUID "{cc185223-eb7e-5e7c-b646-aef882963fe7}"
+#define FWMAVCONTROLLER_GUID "{0e6ed99f-1e51-55b8-9126-1b475a395c8d}"
 
 /* Real input [m]: Altitude reference, used when reference = 0 */
 #define FWMAVCONTROLLER_VR_ALTITUDE_REF 1u
@@ -90,11 +90,11 @@
 #define FWMAVCONTROLLER_VR_FUZZY_RATE_BIAS 419u
 /* Real parameter [m/s2]: Bound on the learned output offset */
 #define FWMAVCONTROLLER_VR_FUZZY_BIAS_LIMIT 420u
-/* Real parameter [m/s]: The law learns only while the sliding error is below this */
+/* Real parameter [m/s]: Width of the zone around the sliding surface: the law learns only while the sliding error is below this, the far-field term acts beyond it, and a reference moving this fast turns both off */
 #define FWMAVCONTROLLER_VR_FUZZY_TEACH_LIMIT 421u
 /* Real parameter [1/s]: Leakage of the learned parameters toward the initial rule base */
 #define FWMAVCONTROLLER_VR_FUZZY_LEAKAGE 422u
-/* Real parameter: Extra loop gain where the sliding error exceeds the learning zone, as a multiple of the surface's gain */
+/* Real parameter: Extra loop gain on the sliding error's excess over fuzzy_teach_limit, as a multiple of fuzzy_output_scale * fuzzy_rate_scale, faded out as the reference rate approaches fuzzy_teach_limit */
 #define FWMAVCONTROLLER_VR_FUZZY_FAR_GAIN 423u
 
 #endif /* FWMAVCONTROLLER_VALUE_REFERENCES_H */

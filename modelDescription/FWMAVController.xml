@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="FWMAVController" guid="{cc185223-eb7e-5e7c-b646-aef882963fe7}" description="Altitude controller of the four-wing flapping MAV: FCM-based adaptive fuzzy, PID or fixed fuzzy, with attitude hold and mixer" author="fwmav" version="0.1.0" generationTool="fwmav fmi2-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="FWMAVController" guid="{0e6ed99f-1e51-55b8-9126-1b475a395c8d}" description="Altitude controller of the four-wing flapping MAV: FCM-based adaptive fuzzy, PID or fixed fuzzy, with attitude hold and mixer" author="fwmav" version="0.1.0" generationTool="fwmav fmi2-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="FWMAVController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1/s">
@@ -216,7 +216,7 @@
       <Real unit="m/s2" start="0.5586819598784815"/>
     </ScalarVariable>
     <!-- Index 44 -->
-    <ScalarVariable name="fuzzy_teach_limit" valueReference="421" description="The law learns only while the sliding error is below this" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="fuzzy_teach_limit" valueReference="421" description="Width of the zone around the sliding surface: the law learns only while the sliding error is below this, the far-field term acts beyond it, and a reference moving this fast turns both off" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m/s" start="4.408415333877851"/>
     </ScalarVariable>
     <!-- Index 45 -->
@@ -224,7 +224,7 @@
       <Real unit="1/s" start="0.0001"/>
     </ScalarVariable>
     <!-- Index 46 -->
-    <ScalarVariable name="fuzzy_far_gain" valueReference="423" description="Extra loop gain where the sliding error exceeds the learning zone, as a multiple of the surface&apos;s gain" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="fuzzy_far_gain" valueReference="423" description="Extra loop gain on the sliding error&apos;s excess over fuzzy_teach_limit, as a multiple of fuzzy_output_scale * fuzzy_rate_scale, faded out as the reference rate approaches fuzzy_teach_limit" causality="parameter" variability="fixed" initial="exact">
       <Real start="20.0"/>
     </ScalarVariable>
   </ModelVariables>

@@ -72,9 +72,9 @@ config_params! {
     "fuzzy_rate_width", "", "MF width learning rate", fuzzy.rate_width;
     "fuzzy_rate_bias", "", "Learning rate of the shared output offset, (m/s2) per (m/s) per s", fuzzy.rate_bias;
     "fuzzy_bias_limit", "m/s2", "Bound on the learned output offset", fuzzy.bias_limit;
-    "fuzzy_teach_limit", "m/s", "The law learns only while the sliding error is below this", fuzzy.teach_limit;
+    "fuzzy_teach_limit", "m/s", "Width of the zone around the sliding surface: the law learns only while the sliding error is below this, the far-field term acts beyond it, and a reference moving this fast turns both off", fuzzy.teach_limit;
     "fuzzy_leakage", "1/s", "Leakage of the learned parameters toward the initial rule base", fuzzy.leakage;
-    "fuzzy_far_gain", "", "Extra loop gain where the sliding error exceeds the learning zone, as a multiple of the surface's gain", fuzzy.far_gain;
+    "fuzzy_far_gain", "", "Extra loop gain on the sliding error's excess over fuzzy_teach_limit, as a multiple of fuzzy_output_scale * fuzzy_rate_scale, faded out as the reference rate approaches fuzzy_teach_limit", fuzzy.far_gain;
 }
 
 pub fn info() -> ModelInfo {

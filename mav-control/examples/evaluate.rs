@@ -13,7 +13,7 @@
 mod common;
 
 use common::{print_paper_table, training_cases};
-use mav_control::tuning::{case_stats, cost, SLEW_LIMIT_DEG_PER_S};
+use mav_control::tuning::{case_stats, cost_of, SLEW_LIMIT_DEG_PER_S};
 use mav_control::{Algorithm, AltitudeController, ControllerConfig};
 use serde_json::Value;
 
@@ -35,17 +35,59 @@ fn apply(config: &ControllerConfig, changes: &[String]) -> Result<ControllerConf
             .parse()
             .map_err(|e| format!("{change:?}: {value:?} is not a number ({e})"))?;
         let pointer = format!("/{}", key.replace('.', "/"));
-        let slot = json.pointer_mut(&pointer).ok_or_else(|| {
-            format!("{change:?}: no field {key:?} in the controller configuration (see the tune example's JSON output for the names)")
-        })?;
+        let Some(slot) = json.pointer_mut(&pointer) else {
+            return Err(format!(
+                "{change:?}: no field {key:?}; the number fields are: {}",
+                number_fields(
+                    &serde_json::to_value(config).map_err(|e| e.to_string())?,
+                    ""
+                )
+                .join(", ")
+            ));
+        };
         let old = slot
             .as_f64()
             .ok_or_else(|| format!("{change:?}: {key:?} is not a number field"))?;
-        *slot = Value::from(if scale { old * x } else { x });
+        let new = if scale { old * x } else { x };
+        if !new.is_finite() {
+            return Err(format!(
+                "{change:?}: {key:?} would be {new}, not a finite number"
+            ));
+        }
+        *slot = if slot.is_u64() {
+            if new < 0.0 || new.fract() != 0.0 {
+                return Err(format!(
+                    "{change:?}: {key:?} takes a whole number >= 0, got {new}"
+                ));
+            }
+            Value::from(new as u64)
+        } else {
+            Value::from(new)
+        };
     }
-    let c: ControllerConfig = serde_json::from_value(json).map_err(|e| e.to_string())?;
+    let c: ControllerConfig =
+        serde_json::from_value(json).map_err(|e| format!("the changed configuration: {e}"))?;
     AltitudeController::new(c.clone())?;
     Ok(c)
+}
+
+/// The dotted paths of every number in `value`.
+fn number_fields(value: &Value, prefix: &str) -> Vec<String> {
+    match value {
+        Value::Object(map) => map
+            .iter()
+            .flat_map(|(k, v)| {
+                let path = if prefix.is_empty() {
+                    k.clone()
+                } else {
+                    format!("{prefix}.{k}")
+                };
+                number_fields(v, &path)
+            })
+            .collect(),
+        Value::Number(_) => vec![prefix.to_string()],
+        _ => Vec::new(),
+    }
 }
 
 fn main() {
@@ -59,7 +101,7 @@ fn main() {
             std::process::exit(2);
         }
     };
-    let cases = training_cases();
+    let cases = training_cases(config.hover_amplitude_deg);
     let mut quiet = cases.clone();
     for case in &mut quiet {
         case.noise = None;
@@ -70,8 +112,11 @@ fn main() {
     for alg in Algorithm::ALL {
         let mut c = config.clone();
         c.algorithm = alg;
-        let noisy = case_stats(&c, &cases, DT).unwrap_or_default();
-        let clean = case_stats(&c, &quiet, DT).unwrap_or_default();
+        let (Some(noisy), Some(clean)) = (case_stats(&c, &cases, DT), case_stats(&c, &quiet, DT))
+        else {
+            println!("{:15} failed: a training run went non-finite", alg.name());
+            continue;
+        };
         let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len().max(1) as f64;
         let rmse: Vec<f64> = noisy.iter().map(|s| s.rmse).collect();
         let slew: Vec<f64> = noisy.iter().map(|s| s.mean_abs_slew).collect();
@@ -79,19 +124,16 @@ fn main() {
         println!(
             "{:15} cost {:.4}  mean RMSE {:.4}  slew {:.0} ({:.0} without noise)",
             alg.name(),
-            cost(&c, &cases, DT),
+            cost_of(&noisy),
             mean(&rmse),
             mean(&slew),
             mean(&clean_slew)
         );
         if per_case {
-            for (i, case) in cases.iter().enumerate() {
+            for ((case, n), q) in cases.iter().zip(&noisy).zip(&clean) {
                 println!(
                     "    {:52} RMSE {:.4}  slew {:4.0} ({:4.0})",
-                    case.name,
-                    rmse.get(i).copied().unwrap_or(f64::NAN),
-                    slew.get(i).copied().unwrap_or(f64::NAN),
-                    clean_slew.get(i).copied().unwrap_or(f64::NAN)
+                    case.name, n.rmse, n.mean_abs_slew, q.mean_abs_slew
                 );
             }
         }

@@ -48,7 +48,15 @@ fn start_config() -> ControllerConfig {
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
-    let budget: usize = args.get(1).and_then(|s| s.parse().ok()).unwrap_or(200);
+    let usage = "usage: tune [budget >= 3] [seed,seed,...] [fuzzy|pid]";
+    let budget: usize = match args.get(1).map(|s| s.parse::<usize>()) {
+        None => 200,
+        Some(Ok(b)) if b >= 3 => b,
+        Some(_) => {
+            eprintln!("budget must be an integer >= 3, got {:?}; {usage}", args[1]);
+            std::process::exit(2);
+        }
+    };
     let seeds: Vec<u64> = match args.get(2) {
         Some(list) => match list.split(',').map(str::parse).collect() {
             Ok(seeds) => seeds,
@@ -59,14 +67,18 @@ fn main() {
         },
         None => vec![2024],
     };
-    let cases = training_cases();
+    let cases = training_cases(ControllerConfig::default().hover_amplitude_deg);
     let base = start_config();
     // Each law's tuned part over the stored defaults of the other.
     let mut combined = ControllerConfig::default();
     let algs: Vec<Algorithm> = match args.get(3).map(String::as_str) {
         Some("fuzzy") => vec![Algorithm::AdaptiveFuzzy],
         Some("pid") => vec![Algorithm::Pid],
-        _ => vec![Algorithm::Pid, Algorithm::AdaptiveFuzzy],
+        None => vec![Algorithm::Pid, Algorithm::AdaptiveFuzzy],
+        Some(other) => {
+            eprintln!("unknown law {other:?}: give fuzzy or pid, or nothing for both; {usage}");
+            std::process::exit(2);
+        }
     };
     for alg in algs {
         let mut start = base.clone();

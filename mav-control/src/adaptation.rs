@@ -67,15 +67,16 @@
 //! blended over the outer [`ZONE_BLEND_START`]..1 of each scaled input,
 //! u = beta u_learned + (1 - beta) u_initial, and the gradients carry the factor beta (it is
 //! part of du/dtheta).
-//! Beyond |s| = `teach_limit` the supervisor also gets the far-field term of
-//! [`crate::fuzzy_controller::FuzzyConfig::far_gain`], a gain on the excess of |s| (zero while
-//! the reference moves as fast as the zone is wide): far from the sliding surface the initial
-//! surface alone would return at the loop gain K, exponentially, where the actuator could
-//! return at full authority.
 //! Without the supervisor a rule at the edge could learn the wrong sign (over-braking) and
 //! then, with learning off out there, hold the vehicle on a runaway; without the zone a long
 //! unreachable request (a reference below the floor, a payload too heavy to climb) drags the
 //! rule base to its bounds, the fuzzy equivalent of integrator windup.
+//! Beyond |s| = `teach_limit` the supervisor also gets the far-field term of
+//! [`crate::fuzzy_controller::FuzzyConfig::far_gain`], a gain on the excess of |s| (zero while
+//! the reference moves as fast as the zone is wide): far from the sliding surface the initial
+//! surface alone would return at the loop gain K, exponentially, where the actuator could
+//! return at full authority. It is zero wherever the learning weight is not, so the gradients
+//! above never see it.
 //!
 //! The consequent projection box is the intersection of [-consequent_limit,
 //! consequent_limit] with the acceleration the actuator can realise now, [lo, hi] (a

@@ -6,10 +6,11 @@
 //! sets placed by FCM ([`crate::partition`]); output the net vertical acceleration, m/s^2,
 //! turned into a collective by the lift law ([`crate::lift`]). The initial consequents are the
 //! PD-like surface theta_ab = output_scale (c_0a + c_1b) (within +/-consequent_limit), so near
-//! the origin the fixed controller drives the closing speed to f(e) with gain output_scale
-//! rate_scale (1/s), and far from it commands full climb or full braking. The adaptation learns
-//! what the trim and this surface get wrong (payload, lift gain, the identified plant's
-//! offsets).
+//! the origin the fixed controller drives the closing speed to f(e) with the loop gain
+//! K = output_scale rate_scale (1/s). Far from the sliding surface that gain alone would return
+//! exponentially; the far-field term (`FuzzyConfig::far_gain`) makes it return at full
+//! authority. The adaptation learns what the trim and this surface get wrong (payload, lift
+//! gain, the identified plant's offsets).
 
 use serde::{Deserialize, Serialize};
 
@@ -17,7 +18,7 @@ use crate::adaptation::{adapt, frozen, learning_weight, teaching_signal};
 use crate::closing::ClosingCurve;
 use crate::lift::LiftLaw;
 use crate::partition::{place, PartitionSpec};
-use crate::rule_base::{RuleBase, RULES, SETS};
+use crate::rule_base::{Inference, RuleBase, RULES, SETS};
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
@@ -49,13 +50,16 @@ pub struct FuzzyConfig {
     pub bias_limit: f64,
     /// 1/s: leakage toward the initial rule base (and the offset toward 0).
     pub leakage: f64,
-    /// m/s: the law learns only near the sliding surface, |s| below this (fading out over
-    /// its outer fifth), where the rule base rather than the plant's limits decides the error.
+    /// m/s: the width of the zone around the sliding surface where the rule base acts. The
+    /// law learns only while |s| is below this (fading out over its outer fifth), where the
+    /// rule base rather than the plant's limits decides the error; beyond it the far-field
+    /// term acts. A reference moving at this rate or faster turns both off.
     pub teach_limit: f64,
-    /// Extra loop gain beyond the learning zone, as a multiple of the surface's gain
-    /// output_scale rate_scale: the output gains gain * output_scale * rate_scale * (|s| -
-    /// teach_limit) toward s = 0 wherever |s| exceeds teach_limit, so a state far from the
-    /// sliding surface is driven back at full authority instead of exponentially.
+    /// Extra loop gain beyond the learning zone, as a multiple of the loop gain K: the output
+    /// gains far_gain K (|s| - teach_limit) toward s = 0 wherever |s| exceeds teach_limit,
+    /// scaled by 1 - |r'| / teach_limit, so a state far from the sliding surface is driven
+    /// back at up to full authority instead of exponentially, and a reference too fast to
+    /// follow is not chased.
     pub far_gain: f64,
     /// m/s: no learning while |s| is below this (noise alone does not teach).
     pub dead_zone: f64,
@@ -196,12 +200,18 @@ impl FuzzyConfig {
         }
     }
 
+    /// K = output_scale rate_scale, 1/s: the gain of the initial surface from the closing-speed
+    /// error to the output, per unit of output scaling.
+    pub fn loop_gain(&self) -> f64 {
+        self.output_scale * self.rate_scale
+    }
+
     /// What FCM places the sets from, for a vehicle with lift law `lift`.
     pub fn partition_spec(&self, lift: &LiftLaw) -> PartitionSpec {
         PartitionSpec {
             curve: self.closing_curve(lift),
             rate_scale: self.rate_scale,
-            loop_gain: self.output_scale * self.rate_scale,
+            loop_gain: self.loop_gain(),
             acceleration_range: lift.acceleration_range(1.0),
             fcm_exponent: self.fcm_exponent,
             fcm_seed: self.fcm_seed,
@@ -291,18 +301,13 @@ impl FuzzyController {
     /// `de`; learns afterwards when enabled. `lo..hi` is the acceleration the actuator can
     /// realise now.
     pub fn update(&mut self, e: f64, de: f64, dt: f64, lo: f64, hi: f64) -> f64 {
-        let x = self.scaled_inputs(e, de);
-        let inf = self.rules.infer(x);
-        let sliding = de + self.curve.demand(e);
-        if !self.learning {
-            return inf.u + self.far_field(sliding);
-        }
-        let beta = learning_weight(self.unclipped_inputs(e, de), sliding, &self.config)
-            * (1.0 - self.reference_rate.abs() / self.config.teach_limit).clamp(0.0, 1.0);
-        // The offset corrects the trim everywhere, the supervisor's region included; it
-        // learns only inside the zone, like the rules.
-        let u = self.blend(inf.u, beta, x) + self.bias + self.far_field(sliding);
-        if dt > 0.0 && beta > 0.0 {
+        let Output {
+            inf,
+            sliding,
+            beta,
+            u,
+        } = self.output(e, de);
+        if self.learning && dt > 0.0 && beta > 0.0 {
             let law = &self.config;
             let s = teaching_signal(sliding, law);
             if frozen(u, s, lo, hi) {
@@ -336,26 +341,50 @@ impl FuzzyController {
         }
     }
 
+    /// The output `update` applies, before it learns.
+    fn output(&self, e: f64, de: f64) -> Output {
+        let x = self.scaled_inputs(e, de);
+        let inf = self.rules.infer(x);
+        let sliding = de + self.curve.demand(e);
+        let far = self.far_field(sliding);
+        if !self.learning {
+            return Output {
+                u: inf.u + far,
+                inf,
+                sliding,
+                beta: 0.0,
+            };
+        }
+        let beta = learning_weight(self.unclipped_inputs(e, de), sliding, &self.config)
+            * self.reference_fade();
+        // The offset corrects the trim everywhere, the supervisor's region included; it
+        // learns only inside the zone, like the rules.
+        Output {
+            u: self.blend(inf.u, beta, x) + self.bias + far,
+            inf,
+            sliding,
+            beta,
+        }
+    }
+
+    /// 1 for a still reference, 0 once it moves at `teach_limit` or faster: then the error
+    /// reflects how fast the vehicle can follow, not a wrong rule or a state far off the
+    /// surface, so neither the learning nor the far-field term should act on it.
+    fn reference_fade(&self) -> f64 {
+        (1.0 - self.reference_rate.abs() / self.config.teach_limit).clamp(0.0, 1.0)
+    }
+
     /// The extra output beyond the learning zone (see `FuzzyConfig::far_gain`).
     fn far_field(&self, sliding: f64) -> f64 {
         let c = &self.config;
         let excess = (sliding.abs() - c.teach_limit).max(0.0);
-        let still = (1.0 - self.reference_rate.abs() / c.teach_limit).clamp(0.0, 1.0);
-        (c.far_gain * c.output_scale * c.rate_scale * excess * still).copysign(sliding)
+        (c.far_gain * c.output_scale * c.rate_scale * excess * self.reference_fade())
+            .copysign(sliding)
     }
 
-    /// The output for given inputs without learning.
+    /// The output `update` would apply for these inputs, without learning.
     pub fn evaluate(&self, e: f64, de: f64) -> f64 {
-        let x = self.scaled_inputs(e, de);
-        let u = self.rules.infer(x).u;
-        let sliding = de + self.curve.demand(e);
-        let far = self.far_field(sliding);
-        if self.learning {
-            let beta = learning_weight(self.unclipped_inputs(e, de), sliding, &self.config);
-            self.blend(u, beta, x) + self.bias + far
-        } else {
-            u + far
-        }
+        self.output(e, de).u
     }
 
     pub fn closing_curve(&self) -> &ClosingCurve {
@@ -379,10 +408,20 @@ impl FuzzyController {
         self.bias
     }
 
-    /// Back to the rule base it was built with, with no offset.
+    /// Back to the rule base it was built with, with no offset and a still reference.
     pub fn reset(&mut self) {
         self.rules = self.initial;
         self.bias = 0.0;
         self.frozen_steps = 0;
+        self.reference_rate = 0.0;
     }
+}
+
+/// What one evaluation of the law gives: the learned rule base's inference, the sliding
+/// error, the learned part's weight beta (0 with learning off) and the applied output.
+struct Output {
+    inf: Inference,
+    sliding: f64,
+    beta: f64,
+    u: f64,
 }

@@ -88,7 +88,7 @@ macro_rules! param {
 /// sliding error of about da / K, K = `output_scale` `rate_scale` (1/s), which the law
 /// integrates at the rate, so the error decays at rate / K.
 fn adaptation_bandwidth_per_rate(c: &ControllerConfig) -> f64 {
-    1.0 / (c.fuzzy.output_scale * c.fuzzy.rate_scale)
+    1.0 / c.fuzzy.loop_gain()
 }
 
 /// A learning rate on the fuzzy output searched as the ratio of its adaptation bandwidth to
@@ -174,8 +174,9 @@ pub fn fuzzy_space() -> Vec<TunedParam> {
     ]
 }
 
-/// Parameters the refinement ([`refine`]) adds to [`space_for`], each starting off (0) at the
-/// first search's result: terms added to a law after its first search was settled. Adding a
+/// Parameters the refinement ([`refine`]) adds to [`space_for`]: terms added to a law after its
+/// first search was settled. The first stage leaves them at the start configuration's value,
+/// 0 (off) in the tune example, and the refinement searches them from there. Adding a
 /// dimension to the random phase reshuffles which basins the seeds find, so an extension is
 /// judged by what it adds to the settled tune.
 pub fn refinement_params(algorithm: Algorithm) -> Vec<TunedParam> {
@@ -336,24 +337,18 @@ pub fn cost<P: ControlledPlant + Clone>(
     cases: &[TrainingCase<P>],
     dt: f64,
 ) -> f64 {
-    match case_stats(config, cases, dt) {
-        Some(v) if !v.is_empty() => {
-            let n = v.len() as f64;
-            let rmse = v.iter().map(|s| s.rmse).sum::<f64>() / n;
-            let slew = v.iter().map(|s| s.mean_abs_slew).sum::<f64>() / n;
-            rmse + (slew / SLEW_LIMIT_DEG_PER_S - 1.0).max(0.0)
-        }
-        _ => f64::INFINITY,
-    }
+    case_stats(config, cases, dt).map_or(f64::INFINITY, |v| cost_of(&v))
 }
 
-/// RMSE of each case, or None if the config is invalid or a run is not finite.
-pub fn case_costs<P: ControlledPlant + Clone>(
-    config: &ControllerConfig,
-    cases: &[TrainingCase<P>],
-    dt: f64,
-) -> Option<Vec<f64>> {
-    case_stats(config, cases, dt).map(|v| v.iter().map(|s| s.rmse).collect())
+/// [`cost`] from the cases' statistics (infinity for none).
+pub fn cost_of(stats: &[RunStats]) -> f64 {
+    if stats.is_empty() {
+        return f64::INFINITY;
+    }
+    let n = stats.len() as f64;
+    let rmse = stats.iter().map(|s| s.rmse).sum::<f64>() / n;
+    let slew = stats.iter().map(|s| s.mean_abs_slew).sum::<f64>() / n;
+    rmse + (slew / SLEW_LIMIT_DEG_PER_S - 1.0).max(0.0)
 }
 
 /// Statistics of each case's run, or None if the config is invalid or a run is not finite.
@@ -423,7 +418,8 @@ pub fn tune_best_of<P: ControlledPlant + Clone + Sync>(
 }
 
 /// Tunes the parameters of `space` in `base` (its `algorithm` selects the controller) with
-/// exactly `budget` closed-loop evaluations of the training set.
+/// at most `budget` closed-loop evaluations of the training set (fewer only when every
+/// compass restart has converged).
 pub fn tune<P: ControlledPlant + Clone>(
     base: &ControllerConfig,
     space: &[TunedParam],

@@ -99,9 +99,28 @@ fn far_gain_acts_only_beyond_the_learning_zone_and_only_for_a_still_reference() 
                 "learning {learning}, e {e}, de {de}: extra {extra}"
             );
         }
-        // A reference moving at teach_limit or faster (the sine no law can follow) gets none.
-        far.reference_rate = base.teach_limit;
-        assert_eq!(far.evaluate(5.0, 0.0), plain.evaluate(5.0, 0.0));
+        // Half of it for a reference moving at half the zone's width, none at its width or
+        // faster (the sine no law can follow).
+        let extra = |far: &mav_control::FuzzyController, plain: &mav_control::FuzzyController| {
+            far.evaluate(5.0, 0.0) - plain.evaluate(5.0, 0.0)
+        };
+        let still = extra(&far, &plain);
+        let mut plain_moving = plain.clone();
+        for (rate, fraction) in [(0.5, 0.5), (1.0, 0.0), (2.0, 0.0)] {
+            far.reference_rate = rate * base.teach_limit;
+            plain_moving.reference_rate = far.reference_rate;
+            let got = extra(&far, &plain_moving);
+            assert!(
+                (got - fraction * still).abs() < 1e-9,
+                "rate {rate}: {got} vs {still}"
+            );
+        }
+        // `update` applies what `evaluate` reports (dt = 0: no learning step).
+        let (lo, hi) = lift.acceleration_range(1.0);
+        for (e, de) in [(0.3, -0.2), (5.0, 0.0), (-5.0, 1.0)] {
+            let before = far.evaluate(e, de);
+            assert_eq!(far.update(e, de, 0.0, lo, hi), before);
+        }
     }
 }
 
@@ -700,6 +719,23 @@ fn refinement_starts_from_its_base_and_searches_the_added_term() {
     assert_eq!(r.initial_cost, tuning::cost(&base, &cases, DT));
     assert!(r.evaluations <= 40);
     assert!(r.cost <= r.initial_cost);
+    assert!(r.values.iter().any(|(n, _)| n == "fuzzy.far_gain"));
+    // No random phase: with budget for the base and one compass move, the result is the base
+    // or one step of the first coordinate from it.
+    let one = tuning::refine(&base, &space, &cases, 2, DT);
+    assert_eq!(one.evaluations, 2);
+    let moved: Vec<&str> = space
+        .iter()
+        .filter(|p| {
+            let (now, was) = ((p.get)(&one.config), (p.get)(&base));
+            (now - was).abs() > 1e-9 * was.abs().max(1e-9)
+        })
+        .map(|p| p.name)
+        .collect();
+    assert!(
+        moved.is_empty() || moved == [space[0].name],
+        "moved {moved:?}"
+    );
     // Fields outside the space keep the base's values.
     assert_eq!(r.config.pid, base.pid);
     assert_eq!(r.config.fuzzy.leakage, base.fuzzy.leakage);

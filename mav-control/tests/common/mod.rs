@@ -1,5 +1,6 @@
-//! The physics plant behind the controller crate's plant interface (shared by the tests,
-//! the tuning example and the benchmark).
+//! The plants behind the controller crate's plant interface, the training set and the paper
+//! table as the experiment couples them (shared by the tests, the tune and evaluate examples
+//! and the benchmark).
 
 #![allow(dead_code)]
 
@@ -174,9 +175,9 @@ pub fn as_in_experiment(plant: EitherPlant, hover: f64) -> OneStepDelay<EitherPl
 }
 
 /// The training set on the physics plant (cycle-averaged), then again on the identified
-/// model the paper flies, without the payload case (that model has no payload input).
-pub fn training_cases() -> Vec<TrainingCase<OneStepDelay<EitherPlant>>> {
-    let hover = ControllerConfig::default().hover_amplitude_deg;
+/// model the paper flies, without the payload case (that model has no payload input), each
+/// starting with the wings at `hover` deg.
+pub fn training_cases(hover: f64) -> Vec<TrainingCase<OneStepDelay<EitherPlant>>> {
     let mut cases = training_set(|payload| {
         let p = PhysicsPlant::cycle_averaged_in_trim(hover);
         let p = if payload {
