@@ -94,6 +94,38 @@ impl PlantModel {
             models,
         })
     }
+
+    /// The model's hover trim, deg: the amplitude, equal on all four wings, at which it holds
+    /// altitude from rest, found by bisection in `lo..hi` on the altitude gained over one
+    /// second. None when that does not change sign over the interval. A model whose trim is
+    /// off from the vehicle's makes every controller trimmed for the vehicle fly it with a
+    /// steady offset to learn or integrate away.
+    pub fn hover_amplitude(&self, lo: f64, hi: f64) -> Result<Option<f64>, String> {
+        let steps = (1.0 / self.sample_time).round().max(1.0) as usize;
+        let climb = |a: f64| -> Result<f64, String> {
+            let pose = Pose::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+            let mut p = IdentifiedPlant::new(self.clone(), pose, a)?;
+            for _ in 0..steps {
+                p.step([a; 4], self.sample_time)?;
+            }
+            Ok(p.pose().altitude())
+        };
+        let (mut lo, mut hi) = (lo, hi);
+        let (c_lo, c_hi) = (climb(lo)?, climb(hi)?);
+        if !(c_lo.is_finite() && c_hi.is_finite()) || c_lo.signum() == c_hi.signum() {
+            return Ok(None);
+        }
+        let rising = c_hi > c_lo;
+        for _ in 0..60 {
+            let mid = 0.5 * (lo + hi);
+            if (climb(mid)? > 0.0) == rising {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        Ok(Some(0.5 * (lo + hi)))
+    }
 }
 
 /// A running identified plant.
@@ -158,5 +190,42 @@ impl IdentifiedPlant {
 
     pub fn pose(&self) -> &Pose {
         &self.pose
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn shipped() -> PlantModel {
+        let path = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/resources/identified_model.json"
+        );
+        PlantModel::from_json(&std::fs::read_to_string(path).expect("the shipped model"))
+            .expect("a valid model")
+    }
+
+    fn climb_over_one_second(model: &PlantModel, a: f64) -> f64 {
+        let pose = Pose::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+        let mut p = IdentifiedPlant::new(model.clone(), pose, a).expect("a valid start");
+        for _ in 0..100 {
+            p.step([a; 4], 0.01).expect("a step");
+        }
+        p.pose().altitude()
+    }
+
+    #[test]
+    fn hover_amplitude_is_where_the_climb_changes_sign() {
+        let model = shipped();
+        let hover = model
+            .hover_amplitude(0.0, 90.0)
+            .expect("runs")
+            .expect("a trim inside 0..90 deg");
+        assert!(climb_over_one_second(&model, hover - 0.5) < 0.0);
+        assert!(climb_over_one_second(&model, hover + 0.5) > 0.0);
+        assert!(climb_over_one_second(&model, hover).abs() < 1e-6);
+        // No sign change inside an interval below the trim.
+        assert_eq!(model.hover_amplitude(0.0, hover - 5.0).expect("runs"), None);
     }
 }

@@ -233,10 +233,18 @@ pub fn run(config: &Config, out: &Path, install: bool, plots: bool) -> Result<()
     write("metrics.csv", &csv)?;
     let ts_json = fmu_plant::identified::bundle(&id.ts, config.step)?;
     write("ts_model.json", &ts_json)?;
-    write(
-        "arx_model.json",
-        &fmu_plant::identified::bundle(&id.arx, config.step)?,
-    )?;
+    let arx_json = fmu_plant::identified::bundle(&id.arx, config.step)?;
+    write("arx_model.json", &arx_json)?;
+    let trims = hover_trims(&ts_json, &arx_json)?;
+    let mut trim_csv = String::from("model,hover_amplitude_deg\n");
+    for (model, a) in &trims {
+        let _ = writeln!(
+            trim_csv,
+            "{model},{}",
+            a.map_or(String::new(), |v| v.to_string())
+        );
+    }
+    write("trim.csv", &trim_csv)?;
     if install {
         let path = installed_model_path();
         std::fs::write(&path, &ts_json)
@@ -262,13 +270,32 @@ pub fn run(config: &Config, out: &Path, install: bool, plots: bool) -> Result<()
             fmt(*vaf, 2)
         );
     }
+    let shown: Vec<String> = trims
+        .iter()
+        .map(|(m, a)| format!("{m} {}", fmt(*a, 2)))
+        .collect();
     println!(
-        "\nwrote {}/metrics.csv, ts_model.json, arx_model.json{} in {:.1} s",
+        "\nhover trim (equal amplitude holding altitude), deg: {}",
+        shown.join(", ")
+    );
+    println!(
+        "\nwrote {}/metrics.csv, trim.csv, ts_model.json, arx_model.json{} in {:.1} s",
         out.display(),
         if plots { " and the plots" } else { "" },
         started.elapsed().as_secs_f64()
     );
     Ok(())
+}
+
+/// The hover trim of the physics plant the data came from and of both identified models.
+fn hover_trims(ts_json: &str, arx_json: &str) -> Result<Vec<(&'static str, Option<f64>)>, String> {
+    let physics = mav_physics::hover_amplitude_cycle_averaged(&mav_physics::PlantParams::default());
+    let mut out = vec![("physics", Some(physics))];
+    for (name, json) in [("ts", ts_json), ("arx", arx_json)] {
+        let model = fmu_plant::identified::PlantModel::from_json(json)?;
+        out.push((name, model.hover_amplitude(0.0, 90.0)?));
+    }
+    Ok(out)
 }
 
 /// Like the paper's Figs. 3-4: each output on the validation run, simulated by the plant and
