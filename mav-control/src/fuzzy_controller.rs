@@ -288,13 +288,13 @@ impl FuzzyController {
     }
 
     pub fn scaled_inputs(&self, e: f64, de: f64) -> [f64; 2] {
-        let [a, b] = self.unclipped_inputs(e, de);
-        [a.clamp(-1.0, 1.0), b.clamp(-1.0, 1.0)]
+        clip(self.unclipped_inputs(self.curve.demand(e), de))
     }
 
-    fn unclipped_inputs(&self, e: f64, de: f64) -> [f64; 2] {
+    /// The scaled inputs before clipping, from the demand f(e) and the rate.
+    fn unclipped_inputs(&self, demand: f64, de: f64) -> [f64; 2] {
         let k = self.config.rate_scale;
-        [k * self.curve.demand(e), k * de]
+        [k * demand, k * de]
     }
 
     /// Net vertical acceleration command (m/s^2, unclamped) for error `e` and filtered rate
@@ -343,9 +343,12 @@ impl FuzzyController {
 
     /// The output `update` applies, before it learns.
     fn output(&self, e: f64, de: f64) -> Output {
-        let x = self.scaled_inputs(e, de);
+        // The demand once per step: it is a square root on the braking curve.
+        let demand = self.curve.demand(e);
+        let raw = self.unclipped_inputs(demand, de);
+        let x = clip(raw);
         let inf = self.rules.infer(x);
-        let sliding = de + self.curve.demand(e);
+        let sliding = de + demand;
         let far = self.far_field(sliding);
         if !self.learning {
             return Output {
@@ -355,8 +358,7 @@ impl FuzzyController {
                 beta: 0.0,
             };
         }
-        let beta = learning_weight(self.unclipped_inputs(e, de), sliding, &self.config)
-            * self.reference_fade();
+        let beta = learning_weight(raw, sliding, &self.config) * self.reference_fade();
         // The offset corrects the trim everywhere, the supervisor's region included; it
         // learns only inside the zone, like the rules.
         Output {
@@ -415,6 +417,10 @@ impl FuzzyController {
         self.frozen_steps = 0;
         self.reference_rate = 0.0;
     }
+}
+
+fn clip([a, b]: [f64; 2]) -> [f64; 2] {
+    [a.clamp(-1.0, 1.0), b.clamp(-1.0, 1.0)]
 }
 
 /// What one evaluation of the law gives: the learned rule base's inference, the sliding

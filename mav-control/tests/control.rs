@@ -643,19 +643,24 @@ fn nonfinite_measurements_do_not_touch_the_state() {
     assert_eq!(c, before);
 }
 
-#[test]
-fn tuner_spends_its_budget_and_does_not_get_worse() {
-    let cases: Vec<TrainingCase<VerticalSurrogate>> = vec![TrainingCase {
-        name: "step 0->2".into(),
+/// A training case on the surrogate: a step from 0 m to `to` at 0.5 s, flown `duration` s.
+fn step_case(to: f64, duration: f64) -> TrainingCase<VerticalSurrogate> {
+    TrainingCase {
+        name: format!("step 0->{to}"),
         plant: VerticalSurrogate::default(),
         reference: Reference::Step {
             time: 0.5,
             before: 0.0,
-            after: 2.0,
+            after: to,
         },
-        duration: 10.0,
+        duration,
         noise: None,
-    }];
+    }
+}
+
+#[test]
+fn tuner_spends_its_budget_and_does_not_get_worse() {
+    let cases = vec![step_case(2.0, 10.0)];
     let mut base = ControllerConfig {
         algorithm: Algorithm::Pid,
         ..ControllerConfig::default()
@@ -693,17 +698,7 @@ fn tuner_spends_its_budget_and_does_not_get_worse() {
 
 #[test]
 fn refinement_starts_from_its_base_and_searches_the_added_term() {
-    let cases: Vec<TrainingCase<VerticalSurrogate>> = vec![TrainingCase {
-        name: "step 0->-3".into(),
-        plant: VerticalSurrogate::default(),
-        reference: Reference::Step {
-            time: 0.5,
-            before: 0.0,
-            after: -3.0,
-        },
-        duration: 8.0,
-        noise: None,
-    }];
+    let cases = vec![step_case(-3.0, 8.0)];
     let mut base = ControllerConfig {
         algorithm: Algorithm::AdaptiveFuzzy,
         ..ControllerConfig::default()
