@@ -11,7 +11,8 @@
 //!   vertical acceleration turned into a collective by the lift law ([`lift`]); online
 //!   adaptation of centres, widths, consequents and one shared output offset
 //!   ([`adaptation`]).
-//! * [`tuning::tune`]: the seeded search that produced the default gains.
+//! * [`tuning::tune_best_of`] and [`tuning::refine`]: the two-stage seeded search that
+//!   produced the default gains.
 //!
 //! Every controller is `Clone + Debug + Serialize + Deserialize`; its serialized form holds
 //! its whole state, so a round trip reproduces the next outputs bit for bit (serde_json needs

@@ -235,7 +235,7 @@ pub fn run(config: &Config, out: &Path, install: bool, plots: bool) -> Result<()
     write("ts_model.json", &ts_json)?;
     let arx_json = fmu_plant::identified::bundle(&id.arx, config.step)?;
     write("arx_model.json", &arx_json)?;
-    let trims = hover_trims(&ts_json, &arx_json)?;
+    let trims = hover_trims(&id, config.step)?;
     let mut trim_csv = String::from("model,hover_amplitude_deg\n");
     for (model, a) in &trims {
         let _ = writeln!(
@@ -288,11 +288,14 @@ pub fn run(config: &Config, out: &Path, install: bool, plots: bool) -> Result<()
 }
 
 /// The hover trim of the physics plant the data came from and of both identified models.
-fn hover_trims(ts_json: &str, arx_json: &str) -> Result<Vec<(&'static str, Option<f64>)>, String> {
+fn hover_trims(id: &Identified, step: f64) -> Result<Vec<(&'static str, Option<f64>)>, String> {
     let physics = mav_physics::hover_amplitude_cycle_averaged(&mav_physics::PlantParams::default());
     let mut out = vec![("physics", Some(physics))];
-    for (name, json) in [("ts", ts_json), ("arx", arx_json)] {
-        let model = fmu_plant::identified::PlantModel::from_json(json)?;
+    for (name, models) in [("ts", &id.ts), ("arx", &id.arx)] {
+        let model = fmu_plant::identified::PlantModel {
+            sample_time: step,
+            models: models.clone(),
+        };
         out.push((name, model.hover_amplitude(0.0, 90.0)?));
     }
     Ok(out)
