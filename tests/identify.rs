@@ -38,6 +38,29 @@ fn the_default_identification_reaches_the_documented_quality() {
     );
 }
 
+#[test]
+fn the_models_hover_at_the_trim_only_when_fitted_at_rest_there() {
+    let trims = |config: &Config| {
+        let id = identify::identify(config).unwrap();
+        identify::hover_trims(&id, config.step).unwrap()
+    };
+    let constrained = trims(&Config::default());
+    let physics = constrained[0].1.unwrap();
+    for (model, trim) in &constrained[1..] {
+        let trim = trim.unwrap();
+        assert!(
+            (trim - physics).abs() < 0.05,
+            "{model}: {trim} vs {physics}"
+        );
+    }
+    let mut plain = Config::default();
+    plain.model.rest_at_trim = false;
+    for (model, trim) in &trims(&plain)[1..] {
+        let trim = trim.unwrap();
+        assert!(trim < physics - 3.0, "plain {model}: {trim} vs {physics}");
+    }
+}
+
 fn numbers_close(a: &serde_json::Value, b: &serde_json::Value, path: &str) -> Result<(), String> {
     use serde_json::Value::*;
     match (a, b) {

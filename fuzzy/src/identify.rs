@@ -5,7 +5,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
 use crate::fcm::{fcm, FcmOptions, FcmResult};
-use crate::least_squares::{estimate_consequents, LsOptions};
+use crate::least_squares::{estimate_consequents, ExactPoint, LsOptions};
 use crate::membership::{Antecedent, WidthOptions};
 use crate::ts::TsModel;
 
@@ -47,9 +47,14 @@ pub struct TsFit {
     pub fcm: FcmResult,
 }
 
-/// Fits a TS model y ~ f(x) on rows of x (N x n) and y (N x p). Scale the columns first
-/// (see `Normaliser`): FCM distances mix all columns.
-pub fn fit_ts(x: &DMatrix<f64>, y: &DMatrix<f64>, opts: &TsFitOptions) -> Result<TsFit> {
+/// Fits a TS model y ~ f(x) on rows of x (N x n) and y (N x p), reproducing `through` exactly
+/// if given. Scale the columns first (see `Normaliser`): FCM distances mix all columns.
+pub fn fit_ts(
+    x: &DMatrix<f64>,
+    y: &DMatrix<f64>,
+    opts: &TsFitOptions,
+    through: Option<&ExactPoint>,
+) -> Result<TsFit> {
     if x.nrows() != y.nrows() {
         return Err(Error::Dimension(format!(
             "x has {} rows, y {}",
@@ -69,6 +74,6 @@ pub fn fit_ts(x: &DMatrix<f64>, y: &DMatrix<f64>, opts: &TsFitOptions) -> Result
     };
     let centres_x = res.centres.columns(0, n_in).into_owned();
     let ant = Antecedent::from_clusters(x, &res.memberships, &centres_x, opts.fcm.m, &opts.width)?;
-    let model = estimate_consequents(&ant, x, y, &opts.ls)?;
+    let model = estimate_consequents(&ant, x, y, &opts.ls, through)?;
     Ok(TsFit { model, fcm: res })
 }

@@ -4,8 +4,13 @@
 //! Householder QR of A followed by an SVD of the small R factor; singular values below
 //! max(sv) * max(rows, cols) * eps count as zero, so rank-deficient problems (a rule that
 //! never fires, collinear regressors) get the minimum-norm solution instead of an error.
+//!
+//! Prior knowledge of one point of the map (an equilibrium) enters as an equality constraint
+//! (Babuska, Fuzzy Modeling for Control, 1998, ch. 5): the fit is the least-squares solution
+//! among those that reproduce that point exactly, the unconstrained one moved along
+//! (A^T A + ridge P)^+ g, so the directions the data pins down move least.
 
-use nalgebra::DMatrix;
+use nalgebra::{DMatrix, DVector, Dyn, SVD};
 use serde::{Deserialize, Serialize};
 
 use crate::error::{check_finite, Error, Result};
@@ -39,6 +44,115 @@ impl Default for LsOptions {
     }
 }
 
+/// A point the fitted map must reproduce exactly: y(x) = y.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ExactPoint {
+    pub x: Vec<f64>,
+    pub y: Vec<f64>,
+}
+
+impl ExactPoint {
+    fn check(&self, inputs: usize, outputs: usize) -> Result<()> {
+        if self.x.len() != inputs || self.y.len() != outputs {
+            return Err(Error::Dimension(format!(
+                "exact point has {} inputs and {} outputs, the map {inputs} and {outputs}",
+                self.x.len(),
+                self.y.len()
+            )));
+        }
+        check_finite("exact point", &self.x)?;
+        check_finite("exact point", &self.y)
+    }
+
+    /// [x 1]: the affine regressor at the point.
+    fn affine_row(&self) -> impl Iterator<Item = f64> + '_ {
+        self.x.iter().copied().chain(std::iter::once(1.0))
+    }
+}
+
+/// The QR-reduced problem: the SVD of R (R^T R = A^T A + ridge P), Q^T b and the rank cutoff.
+struct Reduced {
+    svd: SVD<f64, Dyn, Dyn>,
+    qtb: DMatrix<f64>,
+    cutoff: f64,
+}
+
+impl Reduced {
+    fn new(a: &DMatrix<f64>, b: &DMatrix<f64>, ridge: f64, penalised: &[bool]) -> Result<Self> {
+        let (rows, cols) = a.shape();
+        if b.nrows() != rows || penalised.len() != cols {
+            return Err(Error::Dimension(format!(
+                "design {rows} x {cols}, targets {} rows, {} penalty flags",
+                b.nrows(),
+                penalised.len()
+            )));
+        }
+        if !(ridge >= 0.0 && ridge.is_finite()) {
+            return Err(Error::InvalidSetting(format!(
+                "ridge must be finite and >= 0, got {ridge}"
+            )));
+        }
+        check_finite("least-squares design", a.as_slice())?;
+        check_finite("least-squares targets", b.as_slice())?;
+        let n_pen = if ridge > 0.0 {
+            penalised.iter().filter(|&&p| p).count()
+        } else {
+            0
+        };
+        // Ridge as extra rows sqrt(ridge) * e_j with target 0.
+        let total = rows + n_pen;
+        let mut aa = DMatrix::zeros(total, cols);
+        aa.view_mut((0, 0), (rows, cols)).copy_from(a);
+        let mut bb = DMatrix::zeros(total, b.ncols());
+        bb.view_mut((0, 0), (rows, b.ncols())).copy_from(b);
+        let sr = ridge.sqrt();
+        for (r, j) in penalised
+            .iter()
+            .enumerate()
+            .filter(|(_, &p)| p && n_pen > 0)
+            .map(|(j, _)| j)
+            .enumerate()
+        {
+            aa[(rows + r, j)] = sr;
+        }
+        let (r_mat, qtb) = if total > cols {
+            let qr = aa.qr();
+            let r = qr.r();
+            qr.q_tr_mul(&mut bb);
+            let k = r.nrows();
+            (r, bb.rows(0, k).into_owned())
+        } else {
+            (aa, bb)
+        };
+        let svd = r_mat.svd(true, true);
+        let cutoff = svd.singular_values.max() * (total.max(cols) as f64) * f64::EPSILON;
+        Ok(Self { svd, qtb, cutoff })
+    }
+
+    fn solve(&self) -> Result<DMatrix<f64>> {
+        let theta = self
+            .svd
+            .solve(&self.qtb, self.cutoff)
+            .map_err(|e| Error::Numerical(format!("least squares: {e}")))?;
+        if theta.iter().any(|v| !v.is_finite()) {
+            return Err(Error::Numerical(
+                "least-squares solution is not finite".into(),
+            ));
+        }
+        Ok(theta)
+    }
+
+    /// (R^T R)^+ g on the numerical range of R.
+    fn normal_solve(&self, g: &DVector<f64>) -> DVector<f64> {
+        let v_t = self.svd.v_t.as_ref().expect("SVD computed with V");
+        let mut c = v_t * g;
+        for (ci, &s) in c.iter_mut().zip(self.svd.singular_values.iter()) {
+            *ci = if s > self.cutoff { *ci / (s * s) } else { 0.0 };
+        }
+        v_t.tr_mul(&c)
+    }
+}
+
 /// Solves min ||a theta - b||^2 + ridge * sum over `penalised` columns of theta^2.
 pub fn solve_ls(
     a: &DMatrix<f64>,
@@ -46,63 +160,51 @@ pub fn solve_ls(
     ridge: f64,
     penalised: &[bool],
 ) -> Result<DMatrix<f64>> {
-    let (rows, cols) = a.shape();
-    if b.nrows() != rows || penalised.len() != cols {
-        return Err(Error::Dimension(format!(
-            "design {rows} x {cols}, targets {} rows, {} penalty flags",
-            b.nrows(),
-            penalised.len()
-        )));
+    Reduced::new(a, b, ridge, penalised)?.solve()
+}
+
+/// One least-squares problem of a fit whose parameters enter the exact point's prediction
+/// as g^T theta: its unconstrained solution and the direction the constraint moves it.
+struct Block {
+    theta: DMatrix<f64>,
+    g: DVector<f64>,
+    step: DVector<f64>,
+}
+
+impl Block {
+    fn new(problem: &Reduced, g: DVector<f64>) -> Result<Self> {
+        Ok(Self {
+            theta: problem.solve()?,
+            step: problem.normal_solve(&g),
+            g,
+        })
     }
-    if !(ridge >= 0.0 && ridge.is_finite()) {
-        return Err(Error::InvalidSetting(format!(
-            "ridge must be finite and >= 0, got {ridge}"
-        )));
-    }
-    check_finite("least-squares design", a.as_slice())?;
-    check_finite("least-squares targets", b.as_slice())?;
-    let n_pen = if ridge > 0.0 {
-        penalised.iter().filter(|&&p| p).count()
-    } else {
-        0
-    };
-    // Ridge as extra rows sqrt(ridge) * e_j with target 0.
-    let total = rows + n_pen;
-    let mut aa = DMatrix::zeros(total, cols);
-    aa.view_mut((0, 0), (rows, cols)).copy_from(a);
-    let mut bb = DMatrix::zeros(total, b.ncols());
-    bb.view_mut((0, 0), (rows, b.ncols())).copy_from(b);
-    let sr = ridge.sqrt();
-    for (r, j) in penalised
-        .iter()
-        .enumerate()
-        .filter(|(_, &p)| p && n_pen > 0)
-        .map(|(j, _)| j)
-        .enumerate()
-    {
-        aa[(rows + r, j)] = sr;
-    }
-    let (r_mat, qtb) = if total > cols {
-        let qr = aa.qr();
-        let r = qr.r();
-        qr.q_tr_mul(&mut bb);
-        let k = r.nrows();
-        (r, bb.rows(0, k).into_owned())
-    } else {
-        (aa, bb)
-    };
-    let svd = r_mat.svd(true, true);
-    let smax = svd.singular_values.max();
-    let eps = smax * (total.max(cols) as f64) * f64::EPSILON;
-    let theta = svd
-        .solve(&qtb, eps)
-        .map_err(|e| Error::Numerical(format!("least squares: {e}")))?;
-    if theta.iter().any(|v| !v.is_finite()) {
-        return Err(Error::Numerical(
-            "least-squares solution is not finite".into(),
+}
+
+/// Moves the blocks' solutions by the least costly amount that makes sum g^T theta = y for
+/// every output column (the Lagrange solution of the coupled problems).
+fn impose(blocks: &mut [Block], y: &[f64]) -> Result<()> {
+    let reach: f64 = blocks.iter().map(|b| b.g.dot(&b.step)).sum();
+    if !(reach.is_finite() && reach > 0.0) {
+        return Err(Error::InvalidData(
+            "the exact point cannot be imposed: the data does not excite the regressors it \
+             depends on"
+                .into(),
         ));
     }
-    Ok(theta)
+    for (o, &target) in y.iter().enumerate() {
+        let miss: f64 = blocks
+            .iter()
+            .map(|b| b.g.dot(&b.theta.column(o)))
+            .sum::<f64>()
+            - target;
+        let lambda = miss / reach;
+        for b in blocks.iter_mut() {
+            let mut col = b.theta.column_mut(o);
+            col.axpy(-lambda, &b.step, 1.0);
+        }
+    }
+    Ok(())
 }
 
 fn check_xy(x: &DMatrix<f64>, y: &DMatrix<f64>) -> Result<()> {
@@ -116,14 +218,14 @@ fn check_xy(x: &DMatrix<f64>, y: &DMatrix<f64>) -> Result<()> {
     Ok(())
 }
 
-/// Weighted affine LS: theta ((n+1) x p, last row = bias) minimising
-/// sum_k w_k ||y_k - [x_k 1] theta||^2 + ridge ||slopes||^2.
-pub fn weighted_affine_ls(
+/// The weighted affine design sqrt(w) [x 1], targets sqrt(w) y, and which columns the ridge
+/// penalises (the slopes, not the bias).
+fn weighted_affine_design(
     x: &DMatrix<f64>,
     w: &[f64],
     y: &DMatrix<f64>,
     ridge: f64,
-) -> Result<DMatrix<f64>> {
+) -> Result<Reduced> {
     check_xy(x, y)?;
     let (n, d) = x.shape();
     if w.len() != n || w.iter().any(|&v| !(v >= 0.0 && v.is_finite())) {
@@ -143,35 +245,53 @@ pub fn weighted_affine_ls(
     let b = DMatrix::from_fn(n, y.ncols(), |k, o| w[k].sqrt() * y[(k, o)]);
     let mut pen = vec![true; d + 1];
     pen[d] = false;
-    solve_ls(&a, &b, ridge, &pen)
+    Reduced::new(&a, &b, ridge, &pen)
+}
+
+/// Weighted affine LS: theta ((n+1) x p, last row = bias) minimising
+/// sum_k w_k ||y_k - [x_k 1] theta||^2 + ridge ||slopes||^2.
+pub fn weighted_affine_ls(
+    x: &DMatrix<f64>,
+    w: &[f64],
+    y: &DMatrix<f64>,
+    ridge: f64,
+) -> Result<DMatrix<f64>> {
+    weighted_affine_design(x, w, y, ridge)?.solve()
 }
 
 /// Consequents of a TS model with the given antecedents fitted to (x, y), N x n and N x p.
 /// The weights are the model's own normalised firing strengths, so the fitted model is the
-/// one that inference evaluates.
+/// one that inference evaluates. With `through`, the model reproduces that point exactly.
 pub fn estimate_consequents(
     antecedent: &Antecedent,
     x: &DMatrix<f64>,
     y: &DMatrix<f64>,
     opts: &LsOptions,
+    through: Option<&ExactPoint>,
 ) -> Result<TsModel> {
     check_xy(x, y)?;
     let (n, d) = x.shape();
     let c = antecedent.n_rules();
     let p = y.ncols();
+    if let Some(point) = through {
+        point.check(d, p)?;
+    }
     let wbar = antecedent.normalised_strengths_matrix(x)?;
+    // The point's prediction is sum_i wbar_i(x) [x 1] theta_i: g holds wbar_i(x) [x 1].
+    let point_weights: Option<(Vec<f64>, Vec<f64>)> = through.map(|point| {
+        let mut w = vec![0.0; c];
+        antecedent.normalised_strengths(&point.x, &mut w);
+        (w, point.affine_row().collect())
+    });
+    let g = |i: usize, j: usize| point_weights.as_ref().map_or(0.0, |(w, r)| w[i] * r[j]);
     let q = d + 1;
-    let mut flat = vec![0.0; p * c * q];
+    let mut blocks = Vec::new();
     match opts.method {
         LsMethod::Local => {
             for i in 0..c {
                 let w: Vec<f64> = wbar.column(i).iter().copied().collect();
-                let th = weighted_affine_ls(x, &w, y, opts.ridge)?;
-                for o in 0..p {
-                    for j in 0..q {
-                        flat[(o * c + i) * q + j] = th[(j, o)];
-                    }
-                }
+                let problem = weighted_affine_design(x, &w, y, opts.ridge)?;
+                blocks.push(Block::new(&problem, DVector::from_fn(q, |j, _| g(i, j)))?);
             }
         }
         LsMethod::Global => {
@@ -181,21 +301,49 @@ pub fn estimate_consequents(
                 wbar[(k, i)] * xv
             });
             let pen: Vec<bool> = (0..c * q).map(|col| col % q != d).collect();
-            let th = solve_ls(&a, y, opts.ridge, &pen)?;
-            for o in 0..p {
-                for col in 0..c * q {
-                    flat[o * c * q + col] = th[(col, o)];
-                }
+            let problem = Reduced::new(&a, y, opts.ridge, &pen)?;
+            let direction = DVector::from_fn(c * q, |col, _| g(col / q, col % q));
+            blocks.push(Block::new(&problem, direction)?);
+        }
+    }
+    if let Some(point) = through {
+        impose(&mut blocks, &point.y)?;
+    }
+    let mut flat = vec![0.0; p * c * q];
+    for o in 0..p {
+        for (i, chunk) in flat[o * c * q..(o + 1) * c * q].chunks_mut(q).enumerate() {
+            let (block, row0) = match opts.method {
+                LsMethod::Local => (&blocks[i], 0),
+                LsMethod::Global => (&blocks[0], i * q),
+            };
+            for (j, v) in chunk.iter_mut().enumerate() {
+                *v = block.theta[(row0 + j, o)];
             }
         }
     }
     Ok(TsModel::from_flat(antecedent.clone(), p, flat))
 }
 
-/// y = A x + b by (ridge) LS on the rows of (x, y).
-pub fn fit_affine(x: &DMatrix<f64>, y: &DMatrix<f64>, ridge: f64) -> Result<AffineModel> {
+/// y = A x + b by (ridge) LS on the rows of (x, y); with `through`, the line through that point.
+pub fn fit_affine(
+    x: &DMatrix<f64>,
+    y: &DMatrix<f64>,
+    ridge: f64,
+    through: Option<&ExactPoint>,
+) -> Result<AffineModel> {
     let w = vec![1.0; x.nrows()];
-    let th = weighted_affine_ls(x, &w, y, ridge)?;
+    let problem = weighted_affine_design(x, &w, y, ridge)?;
+    let th = match through {
+        None => problem.solve()?,
+        Some(point) => {
+            point.check(x.ncols(), y.ncols())?;
+            let g = DVector::from_iterator(x.ncols() + 1, point.affine_row());
+            let mut blocks = [Block::new(&problem, g)?];
+            impose(&mut blocks, &point.y)?;
+            let [block] = blocks;
+            block.theta
+        }
+    };
     let coefs = (0..y.ncols())
         .map(|o| th.column(o).iter().copied().collect())
         .collect();

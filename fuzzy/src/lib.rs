@@ -31,13 +31,14 @@ pub use fcm::{
 };
 pub use identify::{fit_ts, ClusterSpace, TsFit, TsFitOptions};
 pub use least_squares::{
-    estimate_consequents, fit_affine, solve_ls, weighted_affine_ls, LsMethod, LsOptions,
+    estimate_consequents, fit_affine, solve_ls, weighted_affine_ls, ExactPoint, LsMethod, LsOptions,
 };
 pub use membership::{mfs_from_fcm_1d, Antecedent, GaussianMf, WidthMethod, WidthOptions};
 pub use metrics::{nrmse, rmse, vaf, Metrics};
 pub use model_file::{ClusteringInfo, TrainingInfo, FORMAT_NAME, FORMAT_VERSION};
 pub use narx::{
     Evaluation, ModelKind, NarxModel, NarxSimulator, NarxStructure, Prediction, SignalNames,
+    SteadyState,
 };
 pub use normalise::{NormKind, Normaliser};
 pub use rng::{restart_seed, SplitMix64};

@@ -38,7 +38,7 @@ use crate::identify::ClusterSpace;
 use crate::least_squares::LsOptions;
 use crate::membership::{Antecedent, WidthOptions};
 use crate::metrics::Metrics;
-use crate::narx::{ModelKind, NarxModel, NarxStructure};
+use crate::narx::{ModelKind, NarxModel, NarxStructure, SteadyState};
 use crate::normalise::Normaliser;
 use crate::ts::{AffineModel, StaticMap, TsModel};
 
@@ -52,6 +52,9 @@ pub struct TrainingInfo {
     /// Rows of the regression (samples after the initial conditions).
     pub samples: usize,
     pub least_squares: LsOptions,
+    /// The equilibrium the model was fitted to reproduce exactly, if any.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub steady_state: Option<SteadyState>,
     /// FCM settings and outcome; None for ARX.
     pub clustering: Option<ClusteringInfo>,
 }

@@ -15,7 +15,7 @@ use serde::{Deserialize, Serialize};
 use crate::error::{check_finite, Error, Result};
 use crate::fcm::FcmResult;
 use crate::identify::{fit_ts, TsFitOptions};
-use crate::least_squares::{fit_affine, LsMethod, LsOptions};
+use crate::least_squares::{fit_affine, ExactPoint, LsMethod, LsOptions};
 use crate::metrics::Metrics;
 use crate::model_file::{ClusteringInfo, TrainingInfo};
 use crate::normalise::{NormKind, Normaliser};
@@ -236,6 +236,49 @@ impl SignalNames {
     }
 }
 
+/// Inputs held at `u` keep the outputs at `y` (physical units): prior knowledge such as a
+/// hover trim. A model fitted with it reproduces this equilibrium exactly.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SteadyState {
+    pub u: Vec<f64>,
+    pub y: Vec<f64>,
+}
+
+impl SteadyState {
+    /// The point of the normalised regression this steady state is: every lag at its value.
+    fn exact_point(
+        &self,
+        structure: &NarxStructure,
+        un: &Normaliser,
+        yn: &Normaliser,
+    ) -> Result<ExactPoint> {
+        if self.u.len() != structure.n_inputs() || self.y.len() != structure.n_outputs() {
+            return Err(Error::Dimension(format!(
+                "steady state has {} inputs and {} outputs, the structure {} and {}",
+                self.u.len(),
+                self.y.len(),
+                structure.n_inputs(),
+                structure.n_outputs()
+            )));
+        }
+        check_finite("steady-state inputs", &self.u)?;
+        check_finite("steady-state outputs", &self.y)?;
+        let mut u = vec![0.0; self.u.len()];
+        un.apply_row(&self.u, &mut u);
+        let mut y = vec![0.0; self.y.len()];
+        yn.apply_row(&self.y, &mut y);
+        let mut x = vec![0.0; structure.n_regressors()];
+        structure.fill(
+            structure.first_predicted(),
+            |_, o| y[o],
+            |_, s| u[s],
+            &mut x,
+        );
+        Ok(ExactPoint { x, y })
+    }
+}
+
 /// Output series with the index of the first predicted sample; rows before `start` are the
 /// measured initial conditions.
 #[derive(Debug, Clone, PartialEq)]
@@ -302,9 +345,9 @@ impl NarxModel {
         }
     }
 
-    /// Identifies a TS NARX model on one experiment (U: N x n_inputs, Y: N x n_outputs).
-    /// Normalisation is fitted on this data. The FCM result is returned for inspection (its
-    /// summary is also stored in `training`).
+    /// Identifies a TS NARX model on one experiment (U: N x n_inputs, Y: N x n_outputs),
+    /// at rest exactly at `steady` if given. Normalisation is fitted on this data. The FCM
+    /// result is returned for inspection (its summary is also stored in `training`).
     pub fn fit_ts(
         u: &DMatrix<f64>,
         y: &DMatrix<f64>,
@@ -312,13 +355,18 @@ impl NarxModel {
         names: SignalNames,
         norm: NormKind,
         opts: &TsFitOptions,
+        steady: Option<&SteadyState>,
     ) -> Result<(Self, FcmResult)> {
         let (un, yn, x, t) = prepare(u, y, &structure, &names, norm)?;
-        let fit = fit_ts(&x, &t, opts)?;
+        let point = steady
+            .map(|s| s.exact_point(&structure, &un, &yn))
+            .transpose()?;
+        let fit = fit_ts(&x, &t, opts, point.as_ref())?;
         let f = &fit.fcm;
         let training = TrainingInfo {
             samples: x.nrows(),
             least_squares: opts.ls,
+            steady_state: steady.cloned(),
             clustering: Some(ClusteringInfo {
                 clusters: opts.fcm.clusters,
                 m: opts.fcm.m,
@@ -352,7 +400,8 @@ impl NarxModel {
         Ok((model, fit.fcm))
     }
 
-    /// The linear ARX baseline on exactly the regressors `fit_ts` would use (global LS).
+    /// The linear ARX baseline on exactly the regressors `fit_ts` would use (global LS),
+    /// with the same optional steady state.
     pub fn fit_arx(
         u: &DMatrix<f64>,
         y: &DMatrix<f64>,
@@ -360,9 +409,13 @@ impl NarxModel {
         names: SignalNames,
         norm: NormKind,
         ridge: f64,
+        steady: Option<&SteadyState>,
     ) -> Result<Self> {
         let (un, yn, x, t) = prepare(u, y, &structure, &names, norm)?;
-        let map = fit_affine(&x, &t, ridge)?;
+        let point = steady
+            .map(|s| s.exact_point(&structure, &un, &yn))
+            .transpose()?;
+        let map = fit_affine(&x, &t, ridge, point.as_ref())?;
         Ok(Self {
             structure,
             input_names: names.inputs,
@@ -376,6 +429,7 @@ impl NarxModel {
                     method: LsMethod::Global,
                     ridge,
                 },
+                steady_state: steady.cloned(),
                 clustering: None,
             }),
             metrics: BTreeMap::new(),
@@ -609,6 +663,7 @@ mod simulator_state_tests {
             SignalNames::numbered(1, 1),
             NormKind::ZScore,
             0.0,
+            None,
         )
         .unwrap();
         let mut a = NarxSimulator::new(model, &[0.0], &[0.0]).unwrap();

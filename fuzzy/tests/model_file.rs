@@ -21,11 +21,11 @@ fn models() -> (NarxModel, NarxModel) {
     let mut o = TsFitOptions::new(3);
     o.fcm.restarts = 2;
     let (mut ts, _) =
-        NarxModel::fit_ts(&u, &y, s.clone(), names.clone(), NormKind::ZScore, &o).unwrap();
+        NarxModel::fit_ts(&u, &y, s.clone(), names.clone(), NormKind::ZScore, &o, None).unwrap();
     let ev = ts.evaluate(&u, &y).unwrap();
     ts.metrics.insert("train_one_step".into(), ev.one_step);
     ts.metrics.insert("train_free_run".into(), ev.free_run);
-    let arx = NarxModel::fit_arx(&u, &y, s, names, NormKind::MinMax, 1e-8).unwrap();
+    let arx = NarxModel::fit_arx(&u, &y, s, names, NormKind::MinMax, 1e-8, None).unwrap();
     (ts, arx)
 }
 

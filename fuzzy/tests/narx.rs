@@ -2,7 +2,7 @@ mod common;
 
 use fuzzy::{
     rmse, vaf, LsMethod, NarxModel, NarxSimulator, NarxStructure, NormKind, SignalNames,
-    TsFitOptions,
+    SteadyState, TsFitOptions,
 };
 use nalgebra::DMatrix;
 
@@ -58,6 +58,7 @@ fn arx_fits_a_linear_system_exactly() {
         SignalNames::numbered(1, 1),
         NormKind::ZScore,
         0.0,
+        None,
     )
     .unwrap();
     let ev = m.evaluate(&um, &ym).unwrap();
@@ -86,11 +87,20 @@ fn narx_free_run_of_a_nonlinear_system_has_high_vaf() {
         names.clone(),
         NormKind::ZScore,
         &o,
+        None,
     )
     .unwrap();
     assert_eq!(fcm.collapse.status, fuzzy::Collapse::None);
-    let arx =
-        NarxModel::fit_arx(&col(&u_tr), &col(&y_tr), s, names, NormKind::ZScore, 0.0).unwrap();
+    let arx = NarxModel::fit_arx(
+        &col(&u_tr),
+        &col(&y_tr),
+        s,
+        names,
+        NormKind::ZScore,
+        0.0,
+        None,
+    )
+    .unwrap();
     let ev = ts.evaluate(&col(&u_va), &col(&y_va)).unwrap();
     let ev_arx = arx.evaluate(&col(&u_va), &col(&y_va)).unwrap();
     let v_ts = ev.free_run.vaf[0].unwrap();
@@ -109,6 +119,73 @@ fn narx_free_run_of_a_nonlinear_system_has_high_vaf() {
 }
 
 #[test]
+fn a_model_fitted_at_a_steady_state_rests_there() {
+    let n = 3000;
+    let u = common::excitation(n, 2.0, 2);
+    let y = nonlinear_system(&u);
+    let s = NarxStructure::uniform(1, 2, 1, 2);
+    let mut o = TsFitOptions::new(3);
+    o.fcm.restarts = 2;
+    // The system's equilibrium at u = 0.5: y = (0.6 tanh 0.5 + 0.1 0.25) / 0.2.
+    let held = 0.5f64;
+    let steady = SteadyState {
+        u: vec![held],
+        y: vec![(0.6 * held.tanh() + 0.1 * held * held) / 0.2],
+    };
+    let names = SignalNames::new(["u"], ["y"]);
+    let (ts, _) = NarxModel::fit_ts(
+        &col(&u),
+        &col(&y),
+        s.clone(),
+        names.clone(),
+        NormKind::ZScore,
+        &o,
+        Some(&steady),
+    )
+    .unwrap();
+    let arx = NarxModel::fit_arx(
+        &col(&u),
+        &col(&y),
+        s,
+        names,
+        NormKind::ZScore,
+        0.0,
+        Some(&steady),
+    )
+    .unwrap();
+    for model in [ts, arx] {
+        let mut sim = NarxSimulator::new(model.clone(), &steady.y, &steady.u).unwrap();
+        for _ in 0..500 {
+            sim.step(&steady.u);
+        }
+        let rest = sim.output()[0];
+        assert!(
+            (rest - steady.y[0]).abs() < 1e-9,
+            "{:?}: {rest}",
+            model.kind()
+        );
+        let info = model.training.as_ref().unwrap();
+        assert_eq!(info.steady_state.as_ref(), Some(&steady));
+        let back = NarxModel::from_json(&model.to_json().unwrap()).unwrap();
+        assert_eq!(back.training, model.training);
+    }
+    let wrong = SteadyState {
+        u: vec![0.5, 0.5],
+        y: vec![0.0],
+    };
+    let err = NarxModel::fit_arx(
+        &col(&u),
+        &col(&y),
+        NarxStructure::uniform(1, 1, 1, 1),
+        SignalNames::numbered(1, 1),
+        NormKind::ZScore,
+        0.0,
+        Some(&wrong),
+    );
+    assert!(err.unwrap_err().to_string().contains("steady state"));
+}
+
+#[test]
 fn static_map_structure_fits_without_dynamics() {
     let n = 500;
     let u = common::excitation(n, 2.0, 4);
@@ -123,6 +200,7 @@ fn static_map_structure_fits_without_dynamics() {
         SignalNames::numbered(1, 1),
         NormKind::MinMax,
         &o,
+        None,
     )
     .unwrap();
     let p = m.predict_one_step(&col(&u), &col(&y)).unwrap();
@@ -157,6 +235,7 @@ fn bad_series_are_refused() {
         SignalNames::numbered(1, 1),
         NormKind::ZScore,
         0.0,
+        None,
     );
     assert!(e.is_err());
     let u = DMatrix::zeros(10, 2);
@@ -167,7 +246,8 @@ fn bad_series_are_refused() {
         s,
         SignalNames::numbered(2, 1),
         NormKind::ZScore,
-        0.0
+        0.0,
+        None,
     )
     .is_err());
 }

@@ -2,7 +2,8 @@ mod common;
 
 use fuzzy::{
     estimate_consequents, fit_affine, fit_ts, mfs_from_fcm_1d, weighted_affine_ls, Antecedent,
-    FcmOptions, GaussianMf, LsMethod, LsOptions, TsFitOptions, TsModel, WidthMethod, WidthOptions,
+    ExactPoint, FcmOptions, GaussianMf, LsMethod, LsOptions, TsFitOptions, TsModel, WidthMethod,
+    WidthOptions,
 };
 use nalgebra::DMatrix;
 
@@ -71,7 +72,7 @@ fn piecewise() -> (DMatrix<f64>, DMatrix<f64>) {
 fn local_weighted_ls_recovers_local_linear_models() {
     let (x, y) = piecewise();
     let ant = Antecedent::new(vec![vec![-2.0], vec![2.0]], vec![vec![0.4], vec![0.4]]).unwrap();
-    let ts = estimate_consequents(&ant, &x, &y, &LsOptions::default()).unwrap();
+    let ts = estimate_consequents(&ant, &x, &y, &LsOptions::default(), None).unwrap();
     let (a, b) = (ts.consequent(0, 0), ts.consequent(0, 1));
     assert!(
         (a[0] - 2.0).abs() < 1e-6 && (a[1] - 1.0).abs() < 1e-6,
@@ -111,7 +112,7 @@ fn global_ls_reproduces_a_ts_model_exactly() {
         method: LsMethod::Global,
         ridge: 0.0,
     };
-    let fit = estimate_consequents(&ant, &x, &y, &opts).unwrap();
+    let fit = estimate_consequents(&ant, &x, &y, &opts, None).unwrap();
     for i in 0..3 {
         for (a, b) in fit.consequent(0, i).iter().zip(truth.consequent(0, i)) {
             assert!((a - b).abs() < 1e-9, "rule {i}: {a} vs {b}");
@@ -126,6 +127,7 @@ fn global_ls_reproduces_a_ts_model_exactly() {
             method: LsMethod::Global,
             ridge: 1e3,
         },
+        None,
     )
     .unwrap();
     let norm = |m: &TsModel| -> f64 {
@@ -134,6 +136,92 @@ fn global_ls_reproduces_a_ts_model_exactly() {
             .sum()
     };
     assert!(norm(&ridged) < norm(&fit));
+}
+
+/// What each method minimises: local, sum_i sum_k wbar_ik (y_k - [x_k 1] theta_i)^2;
+/// global, sum_k (y_k - y_hat_k)^2.
+fn ls_objective(m: &TsModel, x: &DMatrix<f64>, y: &DMatrix<f64>, method: LsMethod) -> f64 {
+    match method {
+        LsMethod::Global => (m.predict(x).unwrap() - y).norm_squared(),
+        LsMethod::Local => {
+            let w = m.antecedent.normalised_strengths_matrix(x).unwrap();
+            (0..x.nrows())
+                .map(|k| {
+                    (0..m.n_rules())
+                        .map(|i| {
+                            let c = m.consequent(0, i);
+                            let r = y[(k, 0)] - c[0] * x[(k, 0)] - c[1];
+                            w[(k, i)] * r * r
+                        })
+                        .sum::<f64>()
+                })
+                .sum()
+        }
+    }
+}
+
+#[test]
+fn an_exact_point_is_reproduced_at_the_least_cost() {
+    let (x, y) = piecewise();
+    let ant = Antecedent::new(vec![vec![-2.0], vec![2.0]], vec![vec![0.9], vec![0.9]]).unwrap();
+    for method in [LsMethod::Local, LsMethod::Global] {
+        let opts = LsOptions { method, ridge: 0.0 };
+        let free = estimate_consequents(&ant, &x, &y, &opts, None).unwrap();
+        let at = 0.3;
+        let point = ExactPoint {
+            x: vec![at],
+            y: vec![free.eval(&[at]).unwrap()[0] + 0.5],
+        };
+        let fit = estimate_consequents(&ant, &x, &y, &opts, Some(&point)).unwrap();
+        let got = fit.eval(&[at]).unwrap()[0];
+        assert!((got - point.y[0]).abs() < 1e-9, "{method:?}: {got}");
+        // Shifting every bias by the miss also passes through the point (the strengths sum
+        // to 1), but the constrained solution moves what the data pins down least.
+        let mut shifted = free.clone();
+        for i in 0..2 {
+            shifted.consequents_mut()[i * 2 + 1] += 0.5;
+        }
+        assert!((shifted.eval(&[at]).unwrap()[0] - point.y[0]).abs() < 1e-9);
+        let cost = |m: &TsModel| ls_objective(m, &x, &y, method);
+        assert!(
+            cost(&free) < cost(&fit) && cost(&fit) < cost(&shifted),
+            "{method:?}: free {} constrained {} shifted {}",
+            cost(&free),
+            cost(&fit),
+            cost(&shifted)
+        );
+    }
+    let outside = ExactPoint {
+        x: vec![0.0, 0.0],
+        y: vec![0.0],
+    };
+    let err = estimate_consequents(&ant, &x, &y, &LsOptions::default(), Some(&outside));
+    assert!(err.unwrap_err().to_string().contains("exact point"));
+}
+
+#[test]
+fn a_point_already_on_the_data_leaves_the_fit_unchanged() {
+    let mut rng = fuzzy::SplitMix64::new(5);
+    let x = DMatrix::from_fn(60, 2, |_, _| rng.open01());
+    let line = |a: f64, b: f64| 1.5 * a - 0.5 * b + 2.0;
+    let y = DMatrix::from_fn(60, 1, |k, _| line(x[(k, 0)], x[(k, 1)]));
+    let point = ExactPoint {
+        x: vec![0.2, 0.7],
+        y: vec![line(0.2, 0.7)],
+    };
+    let free = fit_affine(&x, &y, 0.0, None).unwrap();
+    let through = fit_affine(&x, &y, 0.0, Some(&point)).unwrap();
+    for (a, b) in free.coefficients(0).iter().zip(through.coefficients(0)) {
+        assert!((a - b).abs() < 1e-10, "{a} vs {b}");
+    }
+    // Off the data's line: the fit passes through the point instead.
+    let off = ExactPoint {
+        x: vec![0.2, 0.7],
+        y: vec![line(0.2, 0.7) + 1.0],
+    };
+    let moved = fit_affine(&x, &y, 0.0, Some(&off)).unwrap();
+    let p = DMatrix::from_row_slice(1, 2, &off.x);
+    assert!((moved.predict(&p).unwrap()[(0, 0)] - off.y[0]).abs() < 1e-10);
 }
 
 #[test]
@@ -148,7 +236,7 @@ fn affine_fit_is_exact_on_linear_data() {
             -l
         }
     });
-    let m = fit_affine(&x, &y, 0.0).unwrap();
+    let m = fit_affine(&x, &y, 0.0, None).unwrap();
     let c0 = m.coefficients(0);
     assert!((c0[0] - 1.0).abs() < 1e-10 && (c0[1] + 2.0).abs() < 1e-10);
     assert!((c0[3] - 3.0).abs() < 1e-10);
@@ -167,13 +255,13 @@ fn fcm_ts_fits_a_smooth_map_and_widths_follow_the_method() {
             floor: 1e-3,
         };
         o.fcm.restarts = 3;
-        let fit = fit_ts(&x, &y, &o).unwrap();
+        let fit = fit_ts(&x, &y, &o, None).unwrap();
         let p = fit.model.predict(&x).unwrap();
         let rmse = ((p - &y).norm_squared() / n as f64).sqrt();
         let sig: Vec<f64> = (0..3).map(|i| fit.model.antecedent.sigma(i, 0)).collect();
         let cen: Vec<f64> = (0..3).map(|i| fit.model.antecedent.centre(i, 0)).collect();
         o.ls.method = LsMethod::Global;
-        let g = fit_ts(&x, &y, &o).unwrap();
+        let g = fit_ts(&x, &y, &o, None).unwrap();
         let pg = g.model.predict(&x).unwrap();
         let rg = ((pg - &y).norm_squared() / n as f64).sqrt();
         // Local LS keeps each rule a local linearisation at the price of fit; global LS is

@@ -52,6 +52,10 @@ pub struct ModelSettings {
     /// "local" (per-rule weighted least squares) or "global".
     pub least_squares: String,
     pub ridge: f64,
+    /// Fit every model to be exactly at rest at the flight test's hover trim (all four
+    /// amplitudes at the trim, every output 0), a constraint on the least squares. Without it
+    /// (the paper's plain least squares) the models hover several degrees off the trim.
+    pub rest_at_trim: bool,
 }
 
 impl Default for Config {
@@ -92,6 +96,7 @@ impl Default for ModelSettings {
             cluster_space: "product".into(),
             least_squares: "local".into(),
             ridge: 1e-8,
+            rest_at_trim: true,
         }
     }
 }

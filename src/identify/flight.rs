@@ -22,6 +22,8 @@ pub struct Flight {
     pub u: DMatrix<f64>,
     pub y: DMatrix<f64>,
     pub altitude: Vec<f64>,
+    /// The hover trim the safety pilot flies around, deg (every amplitude).
+    pub hover: f64,
 }
 
 pub enum Signal<'a> {
@@ -141,5 +143,10 @@ pub fn fly(signal: Signal, duration: f64, h: f64) -> Result<Flight, String> {
             h,
         )?;
     }
-    Ok(Flight { u, y, altitude })
+    Ok(Flight {
+        u,
+        y,
+        altitude,
+        hover,
+    })
 }

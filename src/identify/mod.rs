@@ -106,6 +106,7 @@ fn paper_setting_check(config: &Config, train: &Flight) -> Result<Vec<String>, S
             SignalNames::new(INPUTS, OUTPUTS),
             NormKind::ZScore,
             &ts_options(config, m),
+            None,
         )
         .map_err(|e| e.to_string())?;
         notes.push(format!(
@@ -137,6 +138,11 @@ pub fn identify(config: &Config) -> Result<Identified, String> {
     let mut arx_free_run = nalgebra::DMatrix::zeros(n, OUTPUTS.len());
     let (mut ts_models, mut arx_models, mut rows) = (Vec::new(), Vec::new(), Vec::new());
     let mut clustering_notes = paper_setting_check(config, &train)?;
+    let at_rest = fuzzy::SteadyState {
+        u: vec![train.hover; INPUTS.len()],
+        y: vec![0.0],
+    };
+    let steady = s.rest_at_trim.then_some(&at_rest);
     for (o, name) in OUTPUTS.iter().enumerate() {
         let names = || SignalNames::new(INPUTS, [*name]);
         let y = column(&train.y, o);
@@ -147,6 +153,7 @@ pub fn identify(config: &Config) -> Result<Identified, String> {
             names(),
             NormKind::ZScore,
             &ts_options(config, s.m),
+            steady,
         )
         .map_err(err)?;
         let note = format!("{name}: {}", describe_fcm(s.m, &f, s.clusters));
@@ -163,6 +170,7 @@ pub fn identify(config: &Config) -> Result<Identified, String> {
             names(),
             NormKind::ZScore,
             s.ridge,
+            steady,
         )
         .map_err(err)?;
         for (label, model, free) in [
@@ -288,7 +296,7 @@ pub fn run(config: &Config, out: &Path, install: bool, plots: bool) -> Result<()
 }
 
 /// The hover trim of the physics plant the data came from and of both identified models.
-fn hover_trims(id: &Identified, step: f64) -> Result<Vec<(&'static str, Option<f64>)>, String> {
+pub fn hover_trims(id: &Identified, step: f64) -> Result<Vec<(&'static str, Option<f64>)>, String> {
     let physics = mav_physics::hover_amplitude_cycle_averaged(&mav_physics::PlantParams::default());
     let mut out = vec![("physics", Some(physics))];
     for (name, models) in [("ts", &id.ts), ("arx", &id.arx)] {
