@@ -2,7 +2,7 @@
 #ifndef FWMAVCONTROLLER_VALUE_REFERENCES_H
 #define FWMAVCONTROLLER_VALUE_REFERENCES_H
 
-#define FWMAVCONTROLLER_GUID "{0e6ed99f-1e51-55b8-9126-1b475a395c8d}"
+#define FWMAVCONTROLLER_GUID "{fe19d59f-bb9f-5992-8f9c-668adb1cbb0a}"
 
 /* Real input [m]: Altitude reference, used when reference = 0 */
 #define FWMAVCONTROLLER_VR_ALTITUDE_REF 1u

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="FWMAVController" guid="{0e6ed99f-1e51-55b8-9126-1b475a395c8d}" description="Altitude controller of the four-wing flapping MAV: FCM-based adaptive fuzzy, PID or fixed fuzzy, with attitude hold and mixer" author="fwmav" version="0.1.0" generationTool="fwmav fmi2-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="FWMAVController" guid="{fe19d59f-bb9f-5992-8f9c-668adb1cbb0a}" description="Altitude controller of the four-wing flapping MAV: FCM-based adaptive fuzzy, PID or fixed fuzzy, with attitude hold and mixer" author="fwmav" version="0.1.0" generationTool="fwmav fmi2-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="FWMAVController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1/s">
@@ -145,47 +145,47 @@
     </ScalarVariable>
     <!-- Index 26 -->
     <ScalarVariable name="pid_kp" valueReference="403" description="PID proportional gain, deg per m of error" causality="parameter" variability="fixed" initial="exact">
-      <Real start="43.21344300374304"/>
+      <Real start="42.68788104514949"/>
     </ScalarVariable>
     <!-- Index 27 -->
     <ScalarVariable name="pid_ki" valueReference="404" description="PID integral gain, deg per m.s of error" causality="parameter" variability="fixed" initial="exact">
-      <Real start="144.73894675970092"/>
+      <Real start="170.7223378632324"/>
     </ScalarVariable>
     <!-- Index 28 -->
     <ScalarVariable name="pid_kd" valueReference="405" description="PID derivative gain, deg per m/s of error rate" causality="parameter" variability="fixed" initial="exact">
-      <Real start="17.617320181192426"/>
+      <Real start="14.478508945728725"/>
     </ScalarVariable>
     <!-- Index 29 -->
     <ScalarVariable name="pid_integral_limit" valueReference="406" description="PID anti-windup: bound on the integral term" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="deg" start="4.621213573097689"/>
+      <Real unit="deg" start="3.3634225953131516"/>
     </ScalarVariable>
     <!-- Index 30 -->
     <ScalarVariable name="pid_derivative_time_constant" valueReference="407" description="PID error-rate filter time constant" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" start="0.29801371562101686"/>
+      <Real unit="s" start="0.229964710181117"/>
     </ScalarVariable>
     <!-- Index 31 -->
     <ScalarVariable name="fuzzy_closing_gain" valueReference="408" description="Slope of the closing-speed demand f(e) near the target" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" start="2.434849376187806"/>
+      <Real unit="1/s" start="3.0393049704211177"/>
     </ScalarVariable>
     <!-- Index 32 -->
     <ScalarVariable name="fuzzy_braking_fraction" valueReference="409" description="Fraction of the braking authority the demand f(e) plans with" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.998724365234375"/>
+      <Real start="0.999884033203125"/>
     </ScalarVariable>
     <!-- Index 33 -->
     <ScalarVariable name="fuzzy_rate_scale" valueReference="410" description="Fuzzy input scaling of the closing speeds f(e) and de/dt" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s/m" start="0.09109258677617653"/>
+      <Real unit="s/m" start="0.03468449862418342"/>
     </ScalarVariable>
     <!-- Index 34 -->
     <ScalarVariable name="fuzzy_output_scale" valueReference="411" description="Slope of the initial fuzzy surface per unit of scaled input" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s2" start="34.62684574176557"/>
+      <Real unit="m/s2" start="146.26356707722957"/>
     </ScalarVariable>
     <!-- Index 35 -->
     <ScalarVariable name="fuzzy_consequent_limit" valueReference="412" description="Bound on every rule consequent" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s2" start="191.3307616912529"/>
+      <Real unit="m/s2" start="299.99999999999994"/>
     </ScalarVariable>
     <!-- Index 36 -->
     <ScalarVariable name="fuzzy_width_scale" valueReference="413" description="Multiplier on the FCM-derived MF widths" causality="parameter" variability="fixed" initial="exact">
-      <Real start="2.089798579343066"/>
+      <Real start="3.2103212874620004"/>
     </ScalarVariable>
     <!-- Index 37 -->
     <ScalarVariable name="fuzzy_derivative_time_constant" valueReference="414" description="Time constant of the reference-rate filter" causality="parameter" variability="fixed" initial="exact">
@@ -193,31 +193,31 @@
     </ScalarVariable>
     <!-- Index 38 -->
     <ScalarVariable name="fuzzy_observer_bandwidth" valueReference="415" description="Bandwidth of the climb-rate observer" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" start="15.777688113587745"/>
+      <Real unit="1/s" start="13.61077730410844"/>
     </ScalarVariable>
     <!-- Index 39 -->
     <ScalarVariable name="fuzzy_rate_consequent" valueReference="416" description="Consequent learning rate, (m/s2) per (m/s) per s" causality="parameter" variability="fixed" initial="exact">
-      <Real start="6.554210889175222"/>
+      <Real start="13.136079979284368"/>
     </ScalarVariable>
     <!-- Index 40 -->
     <ScalarVariable name="fuzzy_rate_centre" valueReference="417" description="MF centre learning rate" causality="parameter" variability="fixed" initial="exact">
-      <Real start="2.0"/>
+      <Real start="0.31527626575157797"/>
     </ScalarVariable>
     <!-- Index 41 -->
     <ScalarVariable name="fuzzy_rate_width" valueReference="418" description="MF width learning rate" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.3943795559828162"/>
+      <Real start="0.24506871411722003"/>
     </ScalarVariable>
     <!-- Index 42 -->
     <ScalarVariable name="fuzzy_rate_bias" valueReference="419" description="Learning rate of the shared output offset, (m/s2) per (m/s) per s" causality="parameter" variability="fixed" initial="exact">
-      <Real start="6.847994138525895"/>
+      <Real start="15.418632673210041"/>
     </ScalarVariable>
     <!-- Index 43 -->
     <ScalarVariable name="fuzzy_bias_limit" valueReference="420" description="Bound on the learned output offset" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s2" start="0.5586819598784815"/>
+      <Real unit="m/s2" start="4.718800307545699"/>
     </ScalarVariable>
     <!-- Index 44 -->
     <ScalarVariable name="fuzzy_teach_limit" valueReference="421" description="Width of the zone around the sliding surface: the law learns only while the sliding error is below this, the far-field term acts beyond it, and a reference moving this fast turns both off" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s" start="4.408415333877851"/>
+      <Real unit="m/s" start="4.182033065000957"/>
     </ScalarVariable>
     <!-- Index 45 -->
     <ScalarVariable name="fuzzy_leakage" valueReference="422" description="Leakage of the learned parameters toward the initial rule base" causality="parameter" variability="fixed" initial="exact">
@@ -225,7 +225,7 @@
     </ScalarVariable>
     <!-- Index 46 -->
     <ScalarVariable name="fuzzy_far_gain" valueReference="423" description="Extra loop gain on the sliding error&apos;s excess over fuzzy_teach_limit, as a multiple of fuzzy_output_scale * fuzzy_rate_scale, faded out as the reference rate approaches fuzzy_teach_limit" causality="parameter" variability="fixed" initial="exact">
-      <Real start="20.0"/>
+      <Real start="5.1611328125"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

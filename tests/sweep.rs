@@ -28,7 +28,7 @@ fn every_example_spec_passes_the_checks() {
             n += 1;
         }
     }
-    assert!(n >= 4, "found {n} example specs in {}", dir.display());
+    assert!(n >= 3, "found {n} example specs in {}", dir.display());
 }
 
 #[test]

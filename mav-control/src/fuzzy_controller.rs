@@ -84,30 +84,30 @@ impl Default for FuzzyConfig {
     /// --release -p mav-control --example tune -- 3000 1,2,3,2024` (see `tuning`: per seed
     /// 3000 closed-loop evaluations of the training set on the cycle-averaged physics plant
     /// and the identified model, coupled as the FMUs are, never the paper's references; seed
-    /// 2 kept at training cost 0.5203 m, then refined with the far-field gain to 0.5184 m).
+    /// 2024 kept at training cost 0.5293 m, then refined with the far-field gain to 0.5287 m).
     /// The reference-rate filter, leakage, dead zone, width bounds and FCM settings are
     /// design choices, not tuned.
     fn default() -> Self {
         Self {
-            closing_gain: 2.434849376187806,
-            braking_fraction: 0.998724365234375,
-            rate_scale: 0.09109258677617653,
-            output_scale: 34.62684574176557,
+            closing_gain: 3.0393049704211177,
+            braking_fraction: 0.999884033203125,
+            rate_scale: 0.03468449862418342,
+            output_scale: 146.26356707722957,
             derivative_time_constant: 0.001,
-            observer_bandwidth: 15.777688113587745,
-            rate_consequent: 6.554210889175222,
-            rate_centre: 2.0,
-            rate_width: 0.3943795559828162,
-            rate_bias: 6.847994138525895,
-            bias_limit: 0.5586819598784815,
+            observer_bandwidth: 13.61077730410844,
+            rate_consequent: 13.136079979284368,
+            rate_centre: 0.31527626575157797,
+            rate_width: 0.24506871411722003,
+            rate_bias: 15.418632673210041,
+            bias_limit: 4.718800307545699,
             leakage: 0.0001,
-            teach_limit: 4.408415333877851,
-            far_gain: 20.0,
+            teach_limit: 4.182033065000957,
+            far_gain: 5.1611328125,
             dead_zone: 0.01,
-            width_scale: 2.089798579343066,
+            width_scale: 3.2103212874620004,
             width_min: 0.05,
             width_max: 1.0,
-            consequent_limit: 191.3307616912529,
+            consequent_limit: 299.99999999999994,
             fcm_exponent: 2.0,
             fcm_seed: 1,
         }

@@ -23,14 +23,15 @@ impl Default for PidConfig {
     /// Tuned by `cargo run --release -p mav-control --example tune -- 3000 1,2,3,2024` (see
     /// `tuning`: per seed 3000 closed-loop evaluations of the training set on the
     /// cycle-averaged physics plant and the identified model, coupled as the FMUs are, never
-    /// the paper's references); seed 2024 kept, training cost 0.5327 m.
+    /// the paper's references); seed 2024 kept, training cost 0.5402 m (the refinement finds
+    /// no better point).
     fn default() -> Self {
         Self {
-            kp: 43.21344300374304,
-            ki: 144.73894675970092,
-            kd: 17.617320181192426,
-            integral_limit_deg: 4.621213573097689,
-            derivative_time_constant: 0.29801371562101686,
+            kp: 42.68788104514949,
+            ki: 170.7223378632324,
+            kd: 14.478508945728725,
+            integral_limit_deg: 3.3634225953131516,
+            derivative_time_constant: 0.229964710181117,
         }
     }
 }

@@ -2,20 +2,18 @@
 
 The FMPy loop of scripts/paper_masters.py (the Rust master's protocol) runs the plant and the
 controller for 30 s from rest at 0 m in hover trim, controller reference 1 (constant) with
-ref_level = 3 m. Measured on the FMUs of 2026-12-12 23:52:
+ref_level = 3 m. Measured on the FMUs of 2026-12-13 01:30:
 
 plant       algorithm        max |z - 3 m| (last 10 s)   peak     max |roll|, |pitch| (whole run)
-physics     adaptive fuzzy   0.0008 m                    3.06 m   0 (the physics plant stays level)
-physics     PID              0.0003 m                    3.06 m   0
-physics     fixed fuzzy      < 1e-4 m                    3.04 m   0
-identified  adaptive fuzzy   0.0022 m                    3.08 m   3.1e-4, 1.3e-4 rad
-identified  PID              0.026 m                     3.16 m   3.1e-4, 1.0e-4 rad
-identified  fixed fuzzy      0.393 m                     3.63 m   3.0e-4, 9.7e-5 rad
+physics     adaptive fuzzy   0.0016 m                    3.16 m   0 (the physics plant stays level)
+physics     PID              0.0002 m                    3.05 m   0
+physics     fixed fuzzy      < 1e-4 m                    3.09 m   0
+identified  adaptive fuzzy   0.0016 m                    3.12 m   4.4e-5, 1.4e-4 rad
+identified  PID              0.0008 m                    3.06 m   4.2e-5, 9.9e-5 rad
+identified  fixed fuzzy      < 1e-4 m                    3.31 m   3.9e-5, 9.9e-5 rad
 
-The identified model hovers at about 54.2 deg, not at the controller's hover_amplitude 59.94
-deg. The adaptive law learns that trim error; PID's integral clamp (4.6 deg) covers all but
-about 1 deg of it; fixed fuzzy, which has no integral action, holds the steady error the trim
-error divided by its surface's gain gives, so it gets a wider band.
+The identified model is fitted at rest at the physics hover trim (`fwmav identify`,
+model.rest_at_trim), so every law holds it as it holds the physics plant.
 """
 
 from __future__ import annotations
@@ -34,8 +32,6 @@ import paper_masters as pm  # noqa: E402
 
 LEVEL, DURATION, HOLD = 3.0, 30.0, 10.0  # m, s, s: the last HOLD seconds must stay near LEVEL
 ALTITUDE_TOL = 0.2  # m
-# Fixed fuzzy on the identified model: a steady error of 0.39 m from the trim mismatch (above).
-FIXED_ON_IDENTIFIED_TOL = 0.5  # m
 ATTITUDE_TOL = 0.01  # rad, |roll| and |pitch| over the whole run
 
 
@@ -55,10 +51,9 @@ def test_holds_3_m(plant, algorithm):
     last = t >= DURATION - HOLD - 1e-9
     err = np.abs(z[last] - LEVEL)
     k = int(np.argmax(err))
-    tol = FIXED_ON_IDENTIFIED_TOL if (plant, algorithm) == ("identified", "fixed") else ALTITUDE_TOL
-    assert err[k] <= tol, (
+    assert err[k] <= ALTITUDE_TOL, (
         f"{plant} plant, {algorithm}: altitude {z[last][k]:.3f} m at t = {t[last][k]:.2f} s, "
-        f"more than {tol} m from {LEVEL} m in the last {HOLD} s")
+        f"more than {ALTITUDE_TOL} m from {LEVEL} m in the last {HOLD} s")
     for name, j in (("roll", 7), ("pitch", 8)):
         worst = float(np.max(np.abs(rows[:, j])))
         assert worst <= ATTITUDE_TOL, f"{plant} plant, {algorithm}: |{name}| reaches {worst:.3g} rad"
