@@ -36,26 +36,27 @@ fn the_default_identification_reaches_the_documented_quality() {
         6 * 2 * 2 * 2,
         "output x model x split x mode"
     );
-}
-
-#[test]
-fn the_models_hover_at_the_trim_only_when_fitted_at_rest_there() {
-    let trims = |config: &Config| {
-        let id = identify::identify(config).unwrap();
-        identify::hover_trims(&id, config.step).unwrap()
-    };
-    let constrained = trims(&Config::default());
-    let physics = constrained[0].1.unwrap();
-    for (model, trim) in &constrained[1..] {
+    // Fitted at rest at the trim, both models hover where the physics plant does, in a free
+    // run of all six outputs (tilt and the other outputs included).
+    let trims = identify::hover_trims(&id, Config::default().step).unwrap();
+    let physics = trims[0].1.unwrap();
+    for (model, trim) in &trims[1..] {
         let trim = trim.unwrap();
         assert!(
             (trim - physics).abs() < 0.05,
             "{model}: {trim} vs {physics}"
         );
     }
+}
+
+#[test]
+fn without_the_rest_constraint_the_models_hover_off_the_trim() {
     let mut plain = Config::default();
     plain.model.rest_at_trim = false;
-    for (model, trim) in &trims(&plain)[1..] {
+    let id = identify::identify(&plain).unwrap();
+    let trims = identify::hover_trims(&id, plain.step).unwrap();
+    let physics = trims[0].1.unwrap();
+    for (model, trim) in &trims[1..] {
         let trim = trim.unwrap();
         assert!(trim < physics - 3.0, "plain {model}: {trim} vs {physics}");
     }

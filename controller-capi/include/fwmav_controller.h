@@ -136,11 +136,11 @@ typedef struct {
  */
 typedef struct {
   /**
-   * centres[k][i]: centre of set i of input k (0 = error, 1 = error rate), scaled units.
+   * `centres[k][i]`: centre of set i of input k (0 = error, 1 = error rate), scaled units.
    */
   double centres[2][5];
   /**
-   * widths[k][i]: Gaussian sigma of set i of input k, scaled units.
+   * `widths[k][i]`: Gaussian sigma of set i of input k, scaled units.
    */
   double widths[2][5];
   /**

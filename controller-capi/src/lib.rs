@@ -147,9 +147,9 @@ impl From<&mc::Command> for Command {
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Learned {
-    /// centres[k][i]: centre of set i of input k (0 = error, 1 = error rate), scaled units.
+    /// `centres[k][i]`: centre of set i of input k (0 = error, 1 = error rate), scaled units.
     pub centres: [[f64; 5]; 2],
-    /// widths[k][i]: Gaussian sigma of set i of input k, scaled units.
+    /// `widths[k][i]`: Gaussian sigma of set i of input k, scaled units.
     pub widths: [[f64; 5]; 2],
     /// consequents[5 a + b]: output of the rule for error set a and rate set b: a net
     /// vertical acceleration, m/s^2.

@@ -7,8 +7,10 @@
 //!
 //! Prior knowledge of one point of the map (an equilibrium) enters as an equality constraint
 //! (Babuska, Fuzzy Modeling for Control, 1998, ch. 5): the fit is the least-squares solution
-//! among those that reproduce that point exactly, the unconstrained one moved along
-//! (A^T A + ridge P)^+ g, so the directions the data pins down move least.
+//! among those that reproduce that point exactly. Where the point depends on parameters the
+//! data leaves undetermined (the null space of H = A^T A + ridge P) it moves only those, at
+//! no cost; otherwise the unconstrained solution moves along H^+ g, so the directions the data
+//! pins down move least.
 
 use nalgebra::{DMatrix, DVector, Dyn, SVD};
 use serde::{Deserialize, Serialize};
@@ -142,15 +144,42 @@ impl Reduced {
         Ok(theta)
     }
 
-    /// (R^T R)^+ g on the numerical range of R.
-    fn normal_solve(&self, g: &DVector<f64>) -> DVector<f64> {
+    /// How this problem's solution can move to meet a constraint g^T theta = y.
+    fn direction(&self, g: DVector<f64>) -> Direction {
         let v_t = self.svd.v_t.as_ref().expect("SVD computed with V");
-        let mut c = v_t * g;
-        for (ci, &s) in c.iter_mut().zip(self.svd.singular_values.iter()) {
-            *ci = if s > self.cutoff { *ci / (s * s) } else { 0.0 };
+        let kept = |s: f64| s > self.cutoff;
+        let mut c = v_t * &g;
+        let mut on_range = c.clone();
+        for ((ci, ri), &s) in c
+            .iter_mut()
+            .zip(on_range.iter_mut())
+            .zip(self.svd.singular_values.iter())
+        {
+            *ci = if kept(s) { *ci / (s * s) } else { 0.0 };
+            if !kept(s) {
+                *ri = 0.0;
+            }
         }
-        v_t.tr_mul(&c)
+        let mut free = &g - v_t.tr_mul(&on_range);
+        // What is left of g on the range is rounding; a real null-space part is O(|g|).
+        if free.norm() <= 1e-8 * g.norm() {
+            free.fill(0.0);
+        }
+        Direction {
+            costly: v_t.tr_mul(&c),
+            free,
+            g,
+        }
     }
+}
+
+/// The moves of one problem's solution that change the point's prediction g^T theta:
+/// `costly` = H^+ g, the least-cost move within what the data determines, and `free`, the
+/// part of g in the null space of H, which changes the prediction at no cost.
+struct Direction {
+    g: DVector<f64>,
+    costly: DVector<f64>,
+    free: DVector<f64>,
 }
 
 /// Solves min ||a theta - b||^2 + ridge * sum over `penalised` columns of theta^2.
@@ -163,46 +192,42 @@ pub fn solve_ls(
     Reduced::new(a, b, ridge, penalised)?.solve()
 }
 
-/// One least-squares problem of a fit whose parameters enter the exact point's prediction
-/// as g^T theta: its unconstrained solution and the direction the constraint moves it.
-struct Block {
-    theta: DMatrix<f64>,
-    g: DVector<f64>,
-    step: DVector<f64>,
-}
-
-impl Block {
-    fn new(problem: &Reduced, g: DVector<f64>) -> Result<Self> {
-        Ok(Self {
-            theta: problem.solve()?,
-            step: problem.normal_solve(&g),
-            g,
-        })
-    }
-}
-
-/// Moves the blocks' solutions by the least costly amount that makes sum g^T theta = y for
-/// every output column (the Lagrange solution of the coupled problems).
-fn impose(blocks: &mut [Block], y: &[f64]) -> Result<()> {
-    let reach: f64 = blocks.iter().map(|b| b.g.dot(&b.step)).sum();
-    if !(reach.is_finite() && reach > 0.0) {
-        return Err(Error::InvalidData(
-            "the exact point cannot be imposed: the data does not excite the regressors it \
-             depends on"
-                .into(),
-        ));
-    }
+/// Moves the problems' solutions `thetas` (coupled only through the constraint) by the least
+/// costly amount that makes sum g^T theta = y in every output column: the Lagrange solution,
+/// or, where the point depends on undetermined parameters, a move of those alone.
+fn impose(thetas: &mut [DMatrix<f64>], directions: &[Direction], y: &[f64]) -> Result<()> {
+    let free: f64 = directions.iter().map(|d| d.free.norm_squared()).sum();
+    let reach: f64 = directions.iter().map(|d| d.g.dot(&d.costly)).sum();
     for (o, &target) in y.iter().enumerate() {
-        let miss: f64 = blocks
+        let miss: f64 = thetas
             .iter()
-            .map(|b| b.g.dot(&b.theta.column(o)))
+            .zip(directions)
+            .map(|(th, d)| d.g.dot(&th.column(o)))
             .sum::<f64>()
             - target;
-        let lambda = miss / reach;
-        for b in blocks.iter_mut() {
-            let mut col = b.theta.column_mut(o);
-            col.axpy(-lambda, &b.step, 1.0);
+        let (step, along): (f64, fn(&Direction) -> &DVector<f64>) = if free > 0.0 {
+            (-miss / free, |d| &d.free)
+        } else if reach > 0.0 {
+            (-miss / reach, |d| &d.costly)
+        } else if miss == 0.0 {
+            continue;
+        } else {
+            return Err(Error::InvalidData(
+                "the exact point cannot be imposed: no parameter moves its prediction".into(),
+            ));
+        };
+        for (th, d) in thetas.iter_mut().zip(directions) {
+            th.column_mut(o).axpy(step, along(d), 1.0);
         }
+    }
+    if thetas
+        .iter()
+        .flat_map(|th| th.iter())
+        .any(|v| !v.is_finite())
+    {
+        return Err(Error::Numerical(
+            "the solution through the exact point is not finite".into(),
+        ));
     }
     Ok(())
 }
@@ -277,23 +302,16 @@ pub fn estimate_consequents(
         point.check(d, p)?;
     }
     let wbar = antecedent.normalised_strengths_matrix(x)?;
-    // The point's prediction is sum_i wbar_i(x) [x 1] theta_i: g holds wbar_i(x) [x 1].
-    let point_weights: Option<(Vec<f64>, Vec<f64>)> = through.map(|point| {
-        let mut w = vec![0.0; c];
-        antecedent.normalised_strengths(&point.x, &mut w);
-        (w, point.affine_row().collect())
-    });
-    let g = |i: usize, j: usize| point_weights.as_ref().map_or(0.0, |(w, r)| w[i] * r[j]);
     let q = d + 1;
-    let mut blocks = Vec::new();
-    match opts.method {
-        LsMethod::Local => {
-            for i in 0..c {
+    // One problem per rule (local) or one for all rules (global); stacked in order, their
+    // solutions' rows are rule 0's q coefficients, then rule 1's, and so on.
+    let problems = match opts.method {
+        LsMethod::Local => (0..c)
+            .map(|i| {
                 let w: Vec<f64> = wbar.column(i).iter().copied().collect();
-                let problem = weighted_affine_design(x, &w, y, opts.ridge)?;
-                blocks.push(Block::new(&problem, DVector::from_fn(q, |j, _| g(i, j)))?);
-            }
-        }
+                weighted_affine_design(x, &w, y, opts.ridge)
+            })
+            .collect::<Result<Vec<_>>>()?,
         LsMethod::Global => {
             let a = DMatrix::from_fn(n, c * q, |k, col| {
                 let (i, j) = (col / q, col % q);
@@ -301,24 +319,36 @@ pub fn estimate_consequents(
                 wbar[(k, i)] * xv
             });
             let pen: Vec<bool> = (0..c * q).map(|col| col % q != d).collect();
-            let problem = Reduced::new(&a, y, opts.ridge, &pen)?;
-            let direction = DVector::from_fn(c * q, |col, _| g(col / q, col % q));
-            blocks.push(Block::new(&problem, direction)?);
+            vec![Reduced::new(&a, y, opts.ridge, &pen)?]
         }
-    }
+    };
+    let mut thetas = problems
+        .iter()
+        .map(Reduced::solve)
+        .collect::<Result<Vec<_>>>()?;
     if let Some(point) = through {
-        impose(&mut blocks, &point.y)?;
+        // The point's prediction is sum_i wbar_i(x) [x 1] theta_i.
+        let mut w = vec![0.0; c];
+        antecedent.normalised_strengths(&point.x, &mut w);
+        let row: Vec<f64> = point.affine_row().collect();
+        let g_rows = |first_rule: usize, rows: usize| {
+            DVector::from_fn(rows, |r, _| {
+                let r = first_rule * q + r;
+                w[r / q] * row[r % q]
+            })
+        };
+        let directions: Vec<Direction> = problems
+            .iter()
+            .zip(&thetas)
+            .enumerate()
+            .map(|(k, (problem, th))| problem.direction(g_rows(k, th.nrows())))
+            .collect();
+        impose(&mut thetas, &directions, &point.y)?;
     }
-    let mut flat = vec![0.0; p * c * q];
+    let mut flat = Vec::with_capacity(p * c * q);
     for o in 0..p {
-        for (i, chunk) in flat[o * c * q..(o + 1) * c * q].chunks_mut(q).enumerate() {
-            let (block, row0) = match opts.method {
-                LsMethod::Local => (&blocks[i], 0),
-                LsMethod::Global => (&blocks[0], i * q),
-            };
-            for (j, v) in chunk.iter_mut().enumerate() {
-                *v = block.theta[(row0 + j, o)];
-            }
+        for th in &thetas {
+            flat.extend(th.column(o).iter());
         }
     }
     Ok(TsModel::from_flat(antecedent.clone(), p, flat))
@@ -331,19 +361,17 @@ pub fn fit_affine(
     ridge: f64,
     through: Option<&ExactPoint>,
 ) -> Result<AffineModel> {
+    if let Some(point) = through {
+        point.check(x.ncols(), y.ncols())?;
+    }
     let w = vec![1.0; x.nrows()];
     let problem = weighted_affine_design(x, &w, y, ridge)?;
-    let th = match through {
-        None => problem.solve()?,
-        Some(point) => {
-            point.check(x.ncols(), y.ncols())?;
-            let g = DVector::from_iterator(x.ncols() + 1, point.affine_row());
-            let mut blocks = [Block::new(&problem, g)?];
-            impose(&mut blocks, &point.y)?;
-            let [block] = blocks;
-            block.theta
-        }
-    };
+    let mut th = [problem.solve()?];
+    if let Some(point) = through {
+        let g = DVector::from_iterator(x.ncols() + 1, point.affine_row());
+        impose(&mut th, &[problem.direction(g)], &point.y)?;
+    }
+    let [th] = th;
     let coefs = (0..y.ncols())
         .map(|o| th.column(o).iter().copied().collect())
         .collect();

@@ -4,7 +4,7 @@
 //! N x c with rows summing to 1. Models work on normalised data and carry their
 //! normalisation.
 //!
-//! - [`fcm`]: Fuzzy C-Means with restarts, two stopping rules and collapse detection.
+//! - [`fcm`](mod@fcm): Fuzzy C-Means with restarts, two stopping rules and collapse detection.
 //! - [`membership`]: Gaussian MFs, product-AND antecedents, widths from clusters.
 //! - [`ts`]: TS inference with affine consequents, and the affine (ARX) map.
 //! - [`least_squares`]: local (weighted) and global consequent estimation.

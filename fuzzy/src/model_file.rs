@@ -19,6 +19,7 @@
 //!   "rules": [{"centres": [...], "sigmas": [...]}],      // one per rule; [] for arx
 //!   "consequents": [[[a_1, ..., a_n, b], ...], ...],     // [output][rule][coef]; arx: 1 rule
 //!   "training": {"samples": 9999, "least_squares": {"method": "local", "ridge": 0.0},
+//!                "steady_state": {"u": [...], "y": [...]},  // only if fitted at rest there
 //!                "clustering": {"clusters": 3, "m": 2.0, "seed": 0, ...}},  // null for arx
 //!   "metrics": {"train_one_step": {"samples": 9999, "rmse": [...], "nrmse": [...], "vaf": [...]}}
 //! }
@@ -26,6 +27,10 @@
 //!
 //! MF centres/sigmas and consequents live in the normalised regressor space; predictions are
 //! mapped back with `normalisation.outputs`.
+//!
+//! Fields added within version 1 (`training.steady_state`) are optional and omitted when
+//! unused, so a file that does not use them reads the same everywhere; a reader older than the
+//! field refuses a file that uses it (unknown fields are errors).
 
 use std::collections::BTreeMap;
 use std::path::Path;

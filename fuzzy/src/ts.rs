@@ -70,7 +70,7 @@ impl TsModel {
         &self.consequents[start..start + p]
     }
 
-    /// Flattened [output][rule][a_1 .. a_n, b], for online tuning.
+    /// Flattened `[output][rule][a_1 .. a_n, b]`, for online tuning.
     pub fn consequents_mut(&mut self) -> &mut [f64] {
         &mut self.consequents
     }

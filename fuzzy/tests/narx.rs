@@ -169,6 +169,24 @@ fn a_model_fitted_at_a_steady_state_rests_there() {
         let back = NarxModel::from_json(&model.to_json().unwrap()).unwrap();
         assert_eq!(back.training, model.training);
     }
+    // A static map (no output lags, delay 0): the steady state is a point of y = f(u).
+    let squares: Vec<f64> = u.iter().map(|v| v * v).collect();
+    let on_map = SteadyState {
+        u: vec![0.5],
+        y: vec![0.3],
+    };
+    let (map, _) = NarxModel::fit_ts(
+        &col(&u),
+        &col(&squares),
+        NarxStructure::static_map(1, 1),
+        SignalNames::numbered(1, 1),
+        NormKind::MinMax,
+        &o,
+        Some(&on_map),
+    )
+    .unwrap();
+    let p = map.predict_one_step(&col(&[0.5]), &col(&[0.0])).unwrap();
+    assert!((p.y[(0, 0)] - 0.3).abs() < 1e-9, "{}", p.y[(0, 0)]);
     let wrong = SteadyState {
         u: vec![0.5, 0.5],
         y: vec![0.0],

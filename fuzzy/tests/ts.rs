@@ -224,6 +224,139 @@ fn a_point_already_on_the_data_leaves_the_fit_unchanged() {
     assert!((moved.predict(&p).unwrap()[(0, 0)] - off.y[0]).abs() < 1e-10);
 }
 
+/// The constrained fit by its Karush-Kuhn-Tucker system, solved directly: minimise
+/// sum_b |A_b theta_b - y|^2 + ridge |slopes|^2 over the blocks (one per rule for local LS,
+/// one for global) subject to sum g^T theta = y_point, for each output column.
+fn kkt_solution(
+    ant: &Antecedent,
+    x: &DMatrix<f64>,
+    y: &DMatrix<f64>,
+    opts: &LsOptions,
+    point: &ExactPoint,
+) -> Vec<f64> {
+    let (n, d) = x.shape();
+    let (c, q) = (ant.n_rules(), d + 1);
+    let wbar = ant.normalised_strengths_matrix(x).unwrap();
+    let mut at_point = vec![0.0; c];
+    ant.normalised_strengths(&point.x, &mut at_point);
+    let row = |k: usize, j: usize| if j < d { x[(k, j)] } else { 1.0 };
+    let m = c * q;
+    // Parameter index i * q + j is rule i's coefficient j.
+    let mut h = DMatrix::<f64>::zeros(m + 1, m + 1);
+    let mut rhs = DMatrix::<f64>::zeros(m + 1, y.ncols());
+    for k in 0..n {
+        for a in 0..m {
+            let (ia, ja) = (a / q, a % q);
+            let fa = match opts.method {
+                LsMethod::Local => wbar[(k, ia)].sqrt() * row(k, ja),
+                LsMethod::Global => wbar[(k, ia)] * row(k, ja),
+            };
+            for b in 0..m {
+                let (ib, jb) = (b / q, b % q);
+                let fb = match opts.method {
+                    LsMethod::Local if ib != ia => 0.0,
+                    LsMethod::Local => wbar[(k, ib)].sqrt() * row(k, jb),
+                    LsMethod::Global => wbar[(k, ib)] * row(k, jb),
+                };
+                h[(a, b)] += fa * fb;
+            }
+            let ya = match opts.method {
+                LsMethod::Local => wbar[(k, ia)].sqrt(),
+                LsMethod::Global => 1.0,
+            };
+            for o in 0..y.ncols() {
+                rhs[(a, o)] += fa * ya * y[(k, o)];
+            }
+        }
+    }
+    for a in 0..m {
+        if a % q != d {
+            h[(a, a)] += opts.ridge;
+        }
+        let g = at_point[a / q] * if a % q < d { point.x[a % q] } else { 1.0 };
+        h[(a, m)] = g;
+        h[(m, a)] = g;
+    }
+    for (o, &v) in point.y.iter().enumerate() {
+        rhs[(m, o)] = v;
+    }
+    let sol = h.lu().solve(&rhs).unwrap();
+    (0..y.ncols())
+        .flat_map(|o| (0..m).map(move |a| (o, a)))
+        .map(|(o, a)| sol[(a, o)])
+        .collect()
+}
+
+#[test]
+fn the_constrained_fit_is_the_kkt_solution_with_ridge_and_two_outputs() {
+    let mut rng = fuzzy::SplitMix64::new(11);
+    let x = DMatrix::from_fn(300, 2, |_, _| 4.0 * rng.open01() - 2.0);
+    let y = DMatrix::from_fn(300, 2, |k, o| {
+        let (a, b) = (x[(k, 0)], x[(k, 1)]);
+        if o == 0 {
+            (a * b).sin() + 0.3 * a
+        } else {
+            a * a - b
+        }
+    });
+    let ant = Antecedent::new(
+        vec![vec![-1.0, 0.0], vec![1.0, 0.5], vec![0.0, -1.0]],
+        vec![vec![0.8, 1.0], vec![0.6, 0.9], vec![1.0, 0.7]],
+    )
+    .unwrap();
+    let point = ExactPoint {
+        x: vec![0.4, -0.3],
+        y: vec![1.5, -2.0],
+    };
+    for method in [LsMethod::Local, LsMethod::Global] {
+        let opts = LsOptions { method, ridge: 0.5 };
+        let fit = estimate_consequents(&ant, &x, &y, &opts, Some(&point)).unwrap();
+        let got: Vec<f64> = (0..2)
+            .flat_map(|o| (0..3).map(move |i| (o, i)))
+            .flat_map(|(o, i)| fit.consequent(o, i).to_vec())
+            .collect();
+        let want = kkt_solution(&ant, &x, &y, &opts, &point);
+        for (k, (a, b)) in got.iter().zip(&want).enumerate() {
+            assert!(
+                (a - b).abs() < 1e-8 * b.abs().max(1.0),
+                "{method:?} [{k}]: {a} vs {b}"
+            );
+        }
+        let at = fit.eval(&point.x).unwrap();
+        assert!(
+            (at[0] - 1.5).abs() < 1e-9 && (at[1] + 2.0).abs() < 1e-9,
+            "{at:?}"
+        );
+    }
+}
+
+#[test]
+fn a_point_on_undetermined_parameters_is_met_at_no_cost() {
+    // The second regressor is 0 in every sample, so its slope is free: the fit meets a point
+    // with a non-zero second regressor by that slope alone and keeps its cost.
+    let x = DMatrix::from_fn(40, 2, |k, j| if j == 0 { k as f64 / 10.0 } else { 0.0 });
+    let y = DMatrix::from_fn(40, 1, |k, _| 0.5 * x[(k, 0)] + 1.0 + 0.01 * (k % 3) as f64);
+    let point = ExactPoint {
+        x: vec![1.0, 2.0],
+        y: vec![5.0],
+    };
+    let free = fit_affine(&x, &y, 0.0, None).unwrap();
+    let fit = fit_affine(&x, &y, 0.0, Some(&point)).unwrap();
+    let p = DMatrix::from_row_slice(1, 2, &point.x);
+    assert!((fit.predict(&p).unwrap()[(0, 0)] - 5.0).abs() < 1e-10);
+    let sse = |m: &fuzzy::AffineModel| (m.predict(&x).unwrap() - &y).norm_squared();
+    assert!(
+        (sse(&fit) - sse(&free)).abs() < 1e-12,
+        "{} vs {}",
+        sse(&fit),
+        sse(&free)
+    );
+    for j in [0, 2] {
+        let (a, b) = (fit.coefficients(0)[j], free.coefficients(0)[j]);
+        assert!((a - b).abs() < 1e-12, "coefficient {j}: {a} vs {b}");
+    }
+}
+
 #[test]
 fn affine_fit_is_exact_on_linear_data() {
     let mut rng = fuzzy::SplitMix64::new(4);
