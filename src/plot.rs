@@ -69,6 +69,10 @@ pub fn lines(
         }
     }
     let pad = ((y1 - y0) * 0.08).max(0.1);
+    // Room below the data for the legend, so it never hides a line: its height in pixels
+    // (about 22 per entry) as a share of the plot area's roughly 440.
+    let legend_share = (20.0 + 22.0 * series.len() as f64) / 440.0;
+    let below = pad + (y1 - y0 + 2.0 * pad) * legend_share / (1.0 - legend_share);
     let root = BitMapBackend::new(path, (1000, 560)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| fail(&e))?;
     let mut chart = ChartBuilder::on(&root)
@@ -76,7 +80,7 @@ pub fn lines(
         .margin(12)
         .x_label_area_size(44)
         .y_label_area_size(60)
-        .build_cartesian_2d(x0..x1, (y0 - pad)..(y1 + pad))
+        .build_cartesian_2d(x0..x1, (y0 - below)..(y1 + pad))
         .map_err(|e| fail(&e))?;
     chart
         .configure_mesh()
