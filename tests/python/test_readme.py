@@ -47,6 +47,11 @@ def printed_table(stdout: str) -> list[str]:
     return lines[first:]
 
 
+def same(shown: str, printed: str) -> bool:
+    """Equal, or both the wall-time line (whose figure varies from run to run)."""
+    return shown == printed or bool(WALL_TIME.match(shown) and WALL_TIME.match(printed))
+
+
 def test_the_quick_start_table_is_what_the_command_prints(paper):
     printed = printed_table(paper[0])
     text = README.read_text()
@@ -55,11 +60,9 @@ def test_the_quick_start_table_is_what_the_command_prints(paper):
     shown = block.group(2).splitlines()
     if BLESS:
         # Keep the README's wall time: it is a benchmark figure, measured on its own.
-        printed = [s if WALL_TIME.match(p) and WALL_TIME.match(s) else p
-                   for p, s in zip(printed, shown + [""] * len(printed))]
+        printed = [s if same(s, p) else p for p, s in zip(printed, shown + [""] * len(printed))]
         README.write_text(text[:block.start(2)] + "\n".join(printed) + text[block.end(2):])
         return
-    same = lambda a, b: a == b or (WALL_TIME.match(a) and WALL_TIME.match(b))  # noqa: E731
     assert len(shown) == len(printed) and all(map(same, shown, printed)), (
         "the README's Quick start table differs from `fwmav paper`:\n" + "\n".join(printed)
         + "\nrun FWMAV_BLESS=1 .venv/bin/python -m pytest tests/python/test_readme.py")
