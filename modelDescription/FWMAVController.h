@@ -2,7 +2,7 @@
 #ifndef FWMAVCONTROLLER_VALUE_REFERENCES_H
 #define FWMAVCONTROLLER_VALUE_REFERENCES_H
 
-#define FWMAVCONTROLLER_GUID "{fe19d59f-bb9f-5992-8f9c-668adb1cbb0a}"
+#define FWMAVCONTROLLER_GUID "{f21569f3-9705-5d5e-b662-de21ab649ddc}"
 
 /* Real input [m]: Altitude reference, used when reference = 0 */
 #define FWMAVCONTROLLER_VR_ALTITUDE_REF 1u
@@ -28,12 +28,16 @@
 #define FWMAVCONTROLLER_VR_AMP_4 103u
 /* Real output [m]: e = z_ref - z */
 #define FWMAVCONTROLLER_VR_ERROR 104u
-/* Real output [m/s]: de/dt as the active law sees it: filtered derivative of the error (PID), reference rate minus the observer climb rate (fuzzy) */
+/* Real output [m/s]: de/dt from the plumbing's measurement stage: a filtered derivative of the error (plain), the reference rate minus the observer's climb rate (shared) */
 #define FWMAVCONTROLLER_VR_ERROR_RATE 105u
 /* Real output [m]: The altitude reference in use */
 #define FWMAVCONTROLLER_VR_REFERENCE_VALUE 106u
-/* Integer parameter: 0 = FCM-based adaptive fuzzy, 1 = PID, 2 = fixed fuzzy (adaptation off) */
-#define FWMAVCONTROLLER_VR_ALGORITHM 200u
+/* Integer parameter: The altitude law: 0 = adaptive_fuzzy, 1 = pid, 2 = fixed_fuzzy, 3 = adrc, 4 = paper_fuzzy; its gains are the parameters <law>.<plumbing>.* */
+#define FWMAVCONTROLLER_VR_LAW 200u
+/* Integer parameter: The stages around the law: 0 = plain, 1 = shared (plain: e and a filtered de/dt in, a collective linear in degrees out; shared: climb-rate observer, braking-curve demand, lift-law inversion, learned offset) */
+#define FWMAVCONTROLLER_VR_PLUMBING 202u
+/* Boolean parameter: The master applies a command one communication step after the step that computed it (Jacobi coupling, as FMPy's SSP simulation, libcosim and fwmav do); the observers model that delay */
+#define FWMAVCONTROLLER_VR_COUPLING_DELAY 203u
 /* Integer parameter: 0 = the altitude_ref input; 1 constant; 2 sine; 3 square; 4 10u(t-T); 5 5u(t)+5u(t-T); 6 -5u(t)+10u(t-T) */
 #define FWMAVCONTROLLER_VR_REFERENCE 201u
 /* Real parameter [m]: Level of reference 1 (constant) */
@@ -48,53 +52,191 @@
 #define FWMAVCONTROLLER_VR_REF_OFFSET 304u
 /* Real parameter [s]: Step time T of references 4-6 */
 #define FWMAVCONTROLLER_VR_REF_STEP_TIME 305u
-/* Real parameter [deg]: Hover-trim feedforward: the collective amplitude that holds the default vehicle at rest */
+/* Real parameter [deg]: Hover-trim feedforward: the collective amplitude that holds the vehicle at rest */
 #define FWMAVCONTROLLER_VR_HOVER_AMPLITUDE 400u
-/* Real parameter [deg]: Actuator range [-limit, limit] of every output amplitude (at most 90) */
+/* Real parameter [deg]: Actuator range [-limit, limit] of every output amplitude */
 #define FWMAVCONTROLLER_VR_AMPLITUDE_LIMIT 401u
-/* Real parameter [s]: Wing-amplitude lag the fuzzy law's climb-rate observer assumes (the plant's actuator_time_constant) */
+/* Real parameter [s]: Wing-amplitude lag the observers assume (the plant's actuator_time_constant) */
 #define FWMAVCONTROLLER_VR_ACTUATOR_TIME_CONSTANT 402u
-/* Real parameter: PID proportional gain, deg per m of error */
-#define FWMAVCONTROLLER_VR_PID_KP 403u
-/* Real parameter: PID integral gain, deg per m.s of error */
-#define FWMAVCONTROLLER_VR_PID_KI 404u
-/* Real parameter: PID derivative gain, deg per m/s of error rate */
-#define FWMAVCONTROLLER_VR_PID_KD 405u
-/* Real parameter [deg]: PID anti-windup: bound on the integral term */
-#define FWMAVCONTROLLER_VR_PID_INTEGRAL_LIMIT 406u
-/* Real parameter [s]: PID error-rate filter time constant */
-#define FWMAVCONTROLLER_VR_PID_DERIVATIVE_TIME_CONSTANT 407u
-/* Real parameter [1/s]: Slope of the closing-speed demand f(e) near the target */
-#define FWMAVCONTROLLER_VR_FUZZY_CLOSING_GAIN 408u
-/* Real parameter: Fraction of the braking authority the demand f(e) plans with */
-#define FWMAVCONTROLLER_VR_FUZZY_BRAKING_FRACTION 409u
-/* Real parameter [s/m]: Fuzzy input scaling of the closing speeds f(e) and de/dt */
-#define FWMAVCONTROLLER_VR_FUZZY_RATE_SCALE 410u
-/* Real parameter [m/s2]: Slope of the initial fuzzy surface per unit of scaled input */
-#define FWMAVCONTROLLER_VR_FUZZY_OUTPUT_SCALE 411u
-/* Real parameter [m/s2]: Bound on every rule consequent */
-#define FWMAVCONTROLLER_VR_FUZZY_CONSEQUENT_LIMIT 412u
-/* Real parameter: Multiplier on the FCM-derived MF widths */
-#define FWMAVCONTROLLER_VR_FUZZY_WIDTH_SCALE 413u
-/* Real parameter [s]: Time constant of the reference-rate filter */
-#define FWMAVCONTROLLER_VR_FUZZY_DERIVATIVE_TIME_CONSTANT 414u
-/* Real parameter [1/s]: Bandwidth of the climb-rate observer */
-#define FWMAVCONTROLLER_VR_FUZZY_OBSERVER_BANDWIDTH 415u
-/* Real parameter: Consequent learning rate, (m/s2) per (m/s) per s */
-#define FWMAVCONTROLLER_VR_FUZZY_RATE_CONSEQUENT 416u
-/* Real parameter: MF centre learning rate */
-#define FWMAVCONTROLLER_VR_FUZZY_RATE_CENTRE 417u
-/* Real parameter: MF width learning rate */
-#define FWMAVCONTROLLER_VR_FUZZY_RATE_WIDTH 418u
-/* Real parameter: Learning rate of the shared output offset, (m/s2) per (m/s) per s */
-#define FWMAVCONTROLLER_VR_FUZZY_RATE_BIAS 419u
-/* Real parameter [m/s2]: Bound on the learned output offset */
-#define FWMAVCONTROLLER_VR_FUZZY_BIAS_LIMIT 420u
-/* Real parameter [m/s]: Width of the zone around the sliding surface: the law learns only while the sliding error is below this, the far-field term acts beyond it, and a reference moving this fast turns both off */
-#define FWMAVCONTROLLER_VR_FUZZY_TEACH_LIMIT 421u
-/* Real parameter [1/s]: Leakage of the learned parameters toward the initial rule base */
-#define FWMAVCONTROLLER_VR_FUZZY_LEAKAGE 422u
-/* Real parameter: Extra loop gain on the sliding error's excess over fuzzy_teach_limit, as a multiple of fuzzy_output_scale * fuzzy_rate_scale, faded out as the reference rate approaches fuzzy_teach_limit */
-#define FWMAVCONTROLLER_VR_FUZZY_FAR_GAIN 423u
+/* Real parameter [s]: Filtered-derivative measurement: time constant of the error-rate filter (adaptive fuzzy on the plain plumbing) */
+#define FWMAVCONTROLLER_VR_ADAPTIVE_FUZZY.PLAIN.RATE_FILTER_TAU 1000u
+/* Real parameter [1/s]: Closing gain lambda: slope of the closing-speed demand near the target (adaptive fuzzy on the plain plumbing) */
+#define FWMAVCONTROLLER_VR_ADAPTIVE_FUZZY.PLAIN.CLOSING_GAIN 1001u
+/* Real parameter [s/m]: Input scaling of the closing speeds lambda e_s and de/dt (adaptive fuzzy on the plain plumbing) */
+#define FWMAVCONTROLLER_VR_ADAPTIVE_FUZZY.PLAIN.RATE_SCALE 1002u
+/* Real parameter [m/s2]: Slope of the initial surface per unit of scaled input (adaptive fuzzy on the plain plumbing) */
+#define FWMAVCONTROLLER_VR_ADAPTIVE_FUZZY.PLAIN.OUTPUT_SCALE 1003u
+/* Real parameter: Multiplier on the FCM-derived set widths (adaptive fuzzy on the plain plumbing) */
+#define FWMAVCONTROLLER_VR_ADAPTIVE_FUZZY.PLAIN.WIDTH_SCALE 1004u
+/* Real parameter [m/s2]: Bound on every rule consequent (adaptive fuzzy on the plain plumbing) */
+#define FWMAVCONTROLLER_VR_ADAPTIVE_FUZZY.PLAIN.CONSEQUENT_LIMIT 1005u
+/* Real parameter [m/s]: Half-width of the zone around the sliding surface where the rules act and learn (adaptive fuzzy on the plain plumbing) */
+#define FWMAVCONTROLLER_VR_ADAPTIVE_FUZZY.PLAIN.TEACH_LIMIT 1006u
+/* Real parameter: Extra loop gain beyond the zone, as a multiple of output_scale * rate_scale (adaptive fuzzy on the plain plumbing) */
+#define FWMAVCONTROLLER_VR_ADAPTIVE_FUZZY.PLAIN.FAR_GAIN 1007u
+/* Real parameter [1/s2]: Consequent learning rate on the sliding error (adaptive fuzzy on the plain plumbing) */
+#define FWMAVCONTROLLER_VR_ADAPTIVE_FUZZY.PLAIN.RATE_CONSEQUENT 1008u
+/* Real parameter [1/m]: Set-centre learning rate (adaptive fuzzy on the plain plumbing) */
+#define FWMAVCONTROLLER_VR_ADAPTIVE_FUZZY.PLAIN.RATE_CENTRE 1009u
+/* Real parameter [1/m]: Set-width learning rate (adaptive fuzzy on the plain plumbing) */
+#define FWMAVCONTROLLER_VR_ADAPTIVE_FUZZY.PLAIN.RATE_WIDTH 1010u
+/* Real parameter [s]: Filtered-derivative measurement: time constant of the error-rate filter (PID on the plain plumbing) */
+#define FWMAVCONTROLLER_VR_PID.PLAIN.RATE_FILTER_TAU 1100u
+/* Real parameter [1/s2]: PID proportional gain, (m/s2) of command per m of error (PID on the plain plumbing) */
+#define FWMAVCONTROLLER_VR_PID.PLAIN.KP 1101u
+/* Real parameter [1/s3]: PID integral gain, (m/s2) per m.s of error (PID on the plain plumbing) */
+#define FWMAVCONTROLLER_VR_PID.PLAIN.KI 1102u
+/* Real parameter [1/s]: PID derivative gain, (m/s2) per m/s of error rate (PID on the plain plumbing) */
+#define FWMAVCONTROLLER_VR_PID.PLAIN.KD 1103u
+/* Real parameter [m/s2]: PID anti-windup: bound on the integral term (PID on the plain plumbing) */
+#define FWMAVCONTROLLER_VR_PID.PLAIN.INTEGRAL_LIMIT 1104u
+/* Real parameter [s]: Filtered-derivative measurement: time constant of the error-rate filter (fixed fuzzy on the plain plumbing) */
+#define FWMAVCONTROLLER_VR_FIXED_FUZZY.PLAIN.RATE_FILTER_TAU 1200u
+/* Real parameter [1/s]: Closing gain lambda: slope of the closing-speed demand near the target (fixed fuzzy on the plain plumbing) */
+#define FWMAVCONTROLLER_VR_FIXED_FUZZY.PLAIN.CLOSING_GAIN 1201u
+/* Real parameter [s/m]: Input scaling of the closing speeds lambda e_s and de/dt (fixed fuzzy on the plain plumbing) */
+#define FWMAVCONTROLLER_VR_FIXED_FUZZY.PLAIN.RATE_SCALE 1202u
+/* Real parameter [m/s2]: Slope of the initial surface per unit of scaled input (fixed fuzzy on the plain plumbing) */
+#define FWMAVCONTROLLER_VR_FIXED_FUZZY.PLAIN.OUTPUT_SCALE 1203u
+/* Real parameter: Multiplier on the FCM-derived set widths (fixed fuzzy on the plain plumbing) */
+#define FWMAVCONTROLLER_VR_FIXED_FUZZY.PLAIN.WIDTH_SCALE 1204u
+/* Real parameter [m/s2]: Bound on every rule consequent (fixed fuzzy on the plain plumbing) */
+#define FWMAVCONTROLLER_VR_FIXED_FUZZY.PLAIN.CONSEQUENT_LIMIT 1205u
+/* Real parameter [m/s]: Half-width of the zone around the sliding surface where the rules act and learn (fixed fuzzy on the plain plumbing) */
+#define FWMAVCONTROLLER_VR_FIXED_FUZZY.PLAIN.TEACH_LIMIT 1206u
+/* Real parameter: Extra loop gain beyond the zone, as a multiple of output_scale * rate_scale (fixed fuzzy on the plain plumbing) */
+#define FWMAVCONTROLLER_VR_FIXED_FUZZY.PLAIN.FAR_GAIN 1207u
+/* Real parameter [rad/s]: ADRC controller bandwidth w_c: both closed-loop poles at -w_c (ADRC on the plain plumbing) */
+#define FWMAVCONTROLLER_VR_ADRC.PLAIN.CONTROLLER_BANDWIDTH 1300u
+/* Real parameter [rad/s]: ADRC extended state observer bandwidth w_o: all three observer poles at -w_o (ADRC on the plain plumbing) */
+#define FWMAVCONTROLLER_VR_ADRC.PLAIN.OBSERVER_BANDWIDTH 1301u
+/* Real parameter: ADRC assumed gain from the command to the vertical acceleration (ADRC on the plain plumbing) */
+#define FWMAVCONTROLLER_VR_ADRC.PLAIN.B0 1302u
+/* Real parameter [s]: Filtered-derivative measurement: time constant of the error-rate filter (paper fuzzy on the plain plumbing) */
+#define FWMAVCONTROLLER_VR_PAPER_FUZZY.PLAIN.RATE_FILTER_TAU 1400u
+/* Real parameter [1/m]: Input scaling of the error (paper fuzzy on the plain plumbing) */
+#define FWMAVCONTROLLER_VR_PAPER_FUZZY.PLAIN.ERROR_SCALE 1401u
+/* Real parameter [s/m]: Input scaling of the error rate (paper fuzzy on the plain plumbing) */
+#define FWMAVCONTROLLER_VR_PAPER_FUZZY.PLAIN.RATE_SCALE 1402u
+/* Real parameter [m/s2]: Slope of the initial surface per unit of scaled input (paper fuzzy on the plain plumbing) */
+#define FWMAVCONTROLLER_VR_PAPER_FUZZY.PLAIN.OUTPUT_SCALE 1403u
+/* Real parameter: Multiplier on the FCM-derived set widths (paper fuzzy on the plain plumbing) */
+#define FWMAVCONTROLLER_VR_PAPER_FUZZY.PLAIN.WIDTH_SCALE 1404u
+/* Real parameter [m/s2]: Bound on every rule consequent (paper fuzzy on the plain plumbing) */
+#define FWMAVCONTROLLER_VR_PAPER_FUZZY.PLAIN.CONSEQUENT_LIMIT 1405u
+/* Real parameter [1/s3]: Consequent learning rate on the error (paper fuzzy on the plain plumbing) */
+#define FWMAVCONTROLLER_VR_PAPER_FUZZY.PLAIN.RATE_CONSEQUENT 1406u
+/* Real parameter: Fraction of the way the sets move to each new FCM placement (paper fuzzy on the plain plumbing) */
+#define FWMAVCONTROLLER_VR_PAPER_FUZZY.PLAIN.REPLACEMENT 1407u
+/* Real parameter [rad/s]: Observer measurement: bandwidth of the climb-rate extended state observer (adaptive fuzzy on the shared plumbing) */
+#define FWMAVCONTROLLER_VR_ADAPTIVE_FUZZY.SHARED.OBSERVER_BANDWIDTH 1500u
+/* Real parameter: Braking-curve demand: fraction of the braking authority the curve plans with (adaptive fuzzy on the shared plumbing) */
+#define FWMAVCONTROLLER_VR_ADAPTIVE_FUZZY.SHARED.BRAKING_FRACTION 1501u
+/* Real parameter [1/s2]: Learned offset: learning rate on the sliding error (adaptive fuzzy on the shared plumbing) */
+#define FWMAVCONTROLLER_VR_ADAPTIVE_FUZZY.SHARED.OFFSET_RATE 1502u
+/* Real parameter [m/s2]: Learned offset: bound on the offset (adaptive fuzzy on the shared plumbing) */
+#define FWMAVCONTROLLER_VR_ADAPTIVE_FUZZY.SHARED.OFFSET_LIMIT 1503u
+/* Real parameter [m/s]: Learned offset: learns only while the sliding error and the reference rate are below this (adaptive fuzzy on the shared plumbing) */
+#define FWMAVCONTROLLER_VR_ADAPTIVE_FUZZY.SHARED.OFFSET_ZONE 1504u
+/* Real parameter [1/s]: Closing gain lambda: slope of the closing-speed demand near the target (adaptive fuzzy on the shared plumbing) */
+#define FWMAVCONTROLLER_VR_ADAPTIVE_FUZZY.SHARED.CLOSING_GAIN 1505u
+/* Real parameter [s/m]: Input scaling of the closing speeds lambda e_s and de/dt (adaptive fuzzy on the shared plumbing) */
+#define FWMAVCONTROLLER_VR_ADAPTIVE_FUZZY.SHARED.RATE_SCALE 1506u
+/* Real parameter [m/s2]: Slope of the initial surface per unit of scaled input (adaptive fuzzy on the shared plumbing) */
+#define FWMAVCONTROLLER_VR_ADAPTIVE_FUZZY.SHARED.OUTPUT_SCALE 1507u
+/* Real parameter: Multiplier on the FCM-derived set widths (adaptive fuzzy on the shared plumbing) */
+#define FWMAVCONTROLLER_VR_ADAPTIVE_FUZZY.SHARED.WIDTH_SCALE 1508u
+/* Real parameter [m/s2]: Bound on every rule consequent (adaptive fuzzy on the shared plumbing) */
+#define FWMAVCONTROLLER_VR_ADAPTIVE_FUZZY.SHARED.CONSEQUENT_LIMIT 1509u
+/* Real parameter [m/s]: Half-width of the zone around the sliding surface where the rules act and learn (adaptive fuzzy on the shared plumbing) */
+#define FWMAVCONTROLLER_VR_ADAPTIVE_FUZZY.SHARED.TEACH_LIMIT 1510u
+/* Real parameter: Extra loop gain beyond the zone, as a multiple of output_scale * rate_scale (adaptive fuzzy on the shared plumbing) */
+#define FWMAVCONTROLLER_VR_ADAPTIVE_FUZZY.SHARED.FAR_GAIN 1511u
+/* Real parameter [1/s2]: Consequent learning rate on the sliding error (adaptive fuzzy on the shared plumbing) */
+#define FWMAVCONTROLLER_VR_ADAPTIVE_FUZZY.SHARED.RATE_CONSEQUENT 1512u
+/* Real parameter [1/m]: Set-centre learning rate (adaptive fuzzy on the shared plumbing) */
+#define FWMAVCONTROLLER_VR_ADAPTIVE_FUZZY.SHARED.RATE_CENTRE 1513u
+/* Real parameter [1/m]: Set-width learning rate (adaptive fuzzy on the shared plumbing) */
+#define FWMAVCONTROLLER_VR_ADAPTIVE_FUZZY.SHARED.RATE_WIDTH 1514u
+/* Real parameter [rad/s]: Observer measurement: bandwidth of the climb-rate extended state observer (PID on the shared plumbing) */
+#define FWMAVCONTROLLER_VR_PID.SHARED.OBSERVER_BANDWIDTH 1600u
+/* Real parameter: Braking-curve demand: fraction of the braking authority the curve plans with (PID on the shared plumbing) */
+#define FWMAVCONTROLLER_VR_PID.SHARED.BRAKING_FRACTION 1601u
+/* Real parameter [1/s2]: Learned offset: learning rate on the sliding error (PID on the shared plumbing) */
+#define FWMAVCONTROLLER_VR_PID.SHARED.OFFSET_RATE 1602u
+/* Real parameter [m/s2]: Learned offset: bound on the offset (PID on the shared plumbing) */
+#define FWMAVCONTROLLER_VR_PID.SHARED.OFFSET_LIMIT 1603u
+/* Real parameter [m/s]: Learned offset: learns only while the sliding error and the reference rate are below this (PID on the shared plumbing) */
+#define FWMAVCONTROLLER_VR_PID.SHARED.OFFSET_ZONE 1604u
+/* Real parameter [1/s2]: PID proportional gain, (m/s2) of command per m of error (PID on the shared plumbing) */
+#define FWMAVCONTROLLER_VR_PID.SHARED.KP 1605u
+/* Real parameter [1/s3]: PID integral gain, (m/s2) per m.s of error (PID on the shared plumbing) */
+#define FWMAVCONTROLLER_VR_PID.SHARED.KI 1606u
+/* Real parameter [1/s]: PID derivative gain, (m/s2) per m/s of error rate (PID on the shared plumbing) */
+#define FWMAVCONTROLLER_VR_PID.SHARED.KD 1607u
+/* Real parameter [m/s2]: PID anti-windup: bound on the integral term (PID on the shared plumbing) */
+#define FWMAVCONTROLLER_VR_PID.SHARED.INTEGRAL_LIMIT 1608u
+/* Real parameter [rad/s]: Observer measurement: bandwidth of the climb-rate extended state observer (fixed fuzzy on the shared plumbing) */
+#define FWMAVCONTROLLER_VR_FIXED_FUZZY.SHARED.OBSERVER_BANDWIDTH 1700u
+/* Real parameter: Braking-curve demand: fraction of the braking authority the curve plans with (fixed fuzzy on the shared plumbing) */
+#define FWMAVCONTROLLER_VR_FIXED_FUZZY.SHARED.BRAKING_FRACTION 1701u
+/* Real parameter [1/s2]: Learned offset: learning rate on the sliding error (fixed fuzzy on the shared plumbing) */
+#define FWMAVCONTROLLER_VR_FIXED_FUZZY.SHARED.OFFSET_RATE 1702u
+/* Real parameter [m/s2]: Learned offset: bound on the offset (fixed fuzzy on the shared plumbing) */
+#define FWMAVCONTROLLER_VR_FIXED_FUZZY.SHARED.OFFSET_LIMIT 1703u
+/* Real parameter [m/s]: Learned offset: learns only while the sliding error and the reference rate are below this (fixed fuzzy on the shared plumbing) */
+#define FWMAVCONTROLLER_VR_FIXED_FUZZY.SHARED.OFFSET_ZONE 1704u
+/* Real parameter [1/s]: Closing gain lambda: slope of the closing-speed demand near the target (fixed fuzzy on the shared plumbing) */
+#define FWMAVCONTROLLER_VR_FIXED_FUZZY.SHARED.CLOSING_GAIN 1705u
+/* Real parameter [s/m]: Input scaling of the closing speeds lambda e_s and de/dt (fixed fuzzy on the shared plumbing) */
+#define FWMAVCONTROLLER_VR_FIXED_FUZZY.SHARED.RATE_SCALE 1706u
+/* Real parameter [m/s2]: Slope of the initial surface per unit of scaled input (fixed fuzzy on the shared plumbing) */
+#define FWMAVCONTROLLER_VR_FIXED_FUZZY.SHARED.OUTPUT_SCALE 1707u
+/* Real parameter: Multiplier on the FCM-derived set widths (fixed fuzzy on the shared plumbing) */
+#define FWMAVCONTROLLER_VR_FIXED_FUZZY.SHARED.WIDTH_SCALE 1708u
+/* Real parameter [m/s2]: Bound on every rule consequent (fixed fuzzy on the shared plumbing) */
+#define FWMAVCONTROLLER_VR_FIXED_FUZZY.SHARED.CONSEQUENT_LIMIT 1709u
+/* Real parameter [m/s]: Half-width of the zone around the sliding surface where the rules act and learn (fixed fuzzy on the shared plumbing) */
+#define FWMAVCONTROLLER_VR_FIXED_FUZZY.SHARED.TEACH_LIMIT 1710u
+/* Real parameter: Extra loop gain beyond the zone, as a multiple of output_scale * rate_scale (fixed fuzzy on the shared plumbing) */
+#define FWMAVCONTROLLER_VR_FIXED_FUZZY.SHARED.FAR_GAIN 1711u
+/* Real parameter: Braking-curve demand: fraction of the braking authority the curve plans with (ADRC on the shared plumbing) */
+#define FWMAVCONTROLLER_VR_ADRC.SHARED.BRAKING_FRACTION 1800u
+/* Real parameter [1/s2]: Learned offset: learning rate on the sliding error (ADRC on the shared plumbing) */
+#define FWMAVCONTROLLER_VR_ADRC.SHARED.OFFSET_RATE 1801u
+/* Real parameter [m/s2]: Learned offset: bound on the offset (ADRC on the shared plumbing) */
+#define FWMAVCONTROLLER_VR_ADRC.SHARED.OFFSET_LIMIT 1802u
+/* Real parameter [m/s]: Learned offset: learns only while the sliding error and the reference rate are below this (ADRC on the shared plumbing) */
+#define FWMAVCONTROLLER_VR_ADRC.SHARED.OFFSET_ZONE 1803u
+/* Real parameter [rad/s]: ADRC controller bandwidth w_c: both closed-loop poles at -w_c (ADRC on the shared plumbing) */
+#define FWMAVCONTROLLER_VR_ADRC.SHARED.CONTROLLER_BANDWIDTH 1804u
+/* Real parameter [rad/s]: ADRC extended state observer bandwidth w_o: all three observer poles at -w_o (ADRC on the shared plumbing) */
+#define FWMAVCONTROLLER_VR_ADRC.SHARED.OBSERVER_BANDWIDTH 1805u
+/* Real parameter: ADRC assumed gain from the command to the vertical acceleration (ADRC on the shared plumbing) */
+#define FWMAVCONTROLLER_VR_ADRC.SHARED.B0 1806u
+/* Real parameter [rad/s]: Observer measurement: bandwidth of the climb-rate extended state observer (paper fuzzy on the shared plumbing) */
+#define FWMAVCONTROLLER_VR_PAPER_FUZZY.SHARED.OBSERVER_BANDWIDTH 1900u
+/* Real parameter: Braking-curve demand: fraction of the braking authority the curve plans with (paper fuzzy on the shared plumbing) */
+#define FWMAVCONTROLLER_VR_PAPER_FUZZY.SHARED.BRAKING_FRACTION 1901u
+/* Real parameter [1/s2]: Learned offset: learning rate on the sliding error (paper fuzzy on the shared plumbing) */
+#define FWMAVCONTROLLER_VR_PAPER_FUZZY.SHARED.OFFSET_RATE 1902u
+/* Real parameter [m/s2]: Learned offset: bound on the offset (paper fuzzy on the shared plumbing) */
+#define FWMAVCONTROLLER_VR_PAPER_FUZZY.SHARED.OFFSET_LIMIT 1903u
+/* Real parameter [m/s]: Learned offset: learns only while the sliding error and the reference rate are below this (paper fuzzy on the shared plumbing) */
+#define FWMAVCONTROLLER_VR_PAPER_FUZZY.SHARED.OFFSET_ZONE 1904u
+/* Real parameter [1/m]: Input scaling of the error (paper fuzzy on the shared plumbing) */
+#define FWMAVCONTROLLER_VR_PAPER_FUZZY.SHARED.ERROR_SCALE 1905u
+/* Real parameter [s/m]: Input scaling of the error rate (paper fuzzy on the shared plumbing) */
+#define FWMAVCONTROLLER_VR_PAPER_FUZZY.SHARED.RATE_SCALE 1906u
+/* Real parameter [m/s2]: Slope of the initial surface per unit of scaled input (paper fuzzy on the shared plumbing) */
+#define FWMAVCONTROLLER_VR_PAPER_FUZZY.SHARED.OUTPUT_SCALE 1907u
+/* Real parameter: Multiplier on the FCM-derived set widths (paper fuzzy on the shared plumbing) */
+#define FWMAVCONTROLLER_VR_PAPER_FUZZY.SHARED.WIDTH_SCALE 1908u
+/* Real parameter [m/s2]: Bound on every rule consequent (paper fuzzy on the shared plumbing) */
+#define FWMAVCONTROLLER_VR_PAPER_FUZZY.SHARED.CONSEQUENT_LIMIT 1909u
+/* Real parameter [1/s3]: Consequent learning rate on the error (paper fuzzy on the shared plumbing) */
+#define FWMAVCONTROLLER_VR_PAPER_FUZZY.SHARED.RATE_CONSEQUENT 1910u
+/* Real parameter: Fraction of the way the sets move to each new FCM placement (paper fuzzy on the shared plumbing) */
+#define FWMAVCONTROLLER_VR_PAPER_FUZZY.SHARED.REPLACEMENT 1911u
 
 #endif /* FWMAVCONTROLLER_VALUE_REFERENCES_H */

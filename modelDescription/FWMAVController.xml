@@ -1,9 +1,18 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="FWMAVController" guid="{fe19d59f-bb9f-5992-8f9c-668adb1cbb0a}" description="Altitude controller of the four-wing flapping MAV: FCM-based adaptive fuzzy, PID or fixed fuzzy, with attitude hold and mixer" author="fwmav" version="0.1.0" generationTool="fwmav fmi2-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="FWMAVController" guid="{f21569f3-9705-5d5e-b662-de21ab649ddc}" description="Altitude controller of the four-wing flapping MAV: FCM-based adaptive fuzzy, PID, fixed fuzzy, ADRC or the paper&apos;s fuzzy law, on plain or shared plumbing, with attitude hold and mixer" author="fwmav" version="0.1.0" generationTool="fwmav fmi2-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="FWMAVController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
+    <Unit name="1/m">
+      <BaseUnit m="-1"/>
+    </Unit>
     <Unit name="1/s">
       <BaseUnit s="-1"/>
+    </Unit>
+    <Unit name="1/s2">
+      <BaseUnit s="-2"/>
+    </Unit>
+    <Unit name="1/s3">
+      <BaseUnit s="-3"/>
     </Unit>
     <Unit name="Hz">
       <BaseUnit s="-1"/>
@@ -92,7 +101,7 @@
       <Real unit="m"/>
     </ScalarVariable>
     <!-- Index 13 -->
-    <ScalarVariable name="error_rate" valueReference="105" description="de/dt as the active law sees it: filtered derivative of the error (PID), reference rate minus the observer climb rate (fuzzy)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="error_rate" valueReference="105" description="de/dt from the plumbing&apos;s measurement stage: a filtered derivative of the error (plain), the reference rate minus the observer&apos;s climb rate (shared)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- Index 14 -->
@@ -100,132 +109,416 @@
       <Real unit="m"/>
     </ScalarVariable>
     <!-- Index 15 -->
-    <ScalarVariable name="algorithm" valueReference="200" description="0 = FCM-based adaptive fuzzy, 1 = PID, 2 = fixed fuzzy (adaptation off)" causality="parameter" variability="fixed" initial="exact">
-      <Integer min="0" max="2" start="0"/>
+    <ScalarVariable name="law" valueReference="200" description="The altitude law: 0 = adaptive_fuzzy, 1 = pid, 2 = fixed_fuzzy, 3 = adrc, 4 = paper_fuzzy; its gains are the parameters &lt;law&gt;.&lt;plumbing&gt;.*" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="0" max="4" start="0"/>
     </ScalarVariable>
     <!-- Index 16 -->
+    <ScalarVariable name="plumbing" valueReference="202" description="The stages around the law: 0 = plain, 1 = shared (plain: e and a filtered de/dt in, a collective linear in degrees out; shared: climb-rate observer, braking-curve demand, lift-law inversion, learned offset)" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="0" max="1" start="1"/>
+    </ScalarVariable>
+    <!-- Index 17 -->
+    <ScalarVariable name="coupling_delay" valueReference="203" description="The master applies a command one communication step after the step that computed it (Jacobi coupling, as FMPy&apos;s SSP simulation, libcosim and fwmav do); the observers model that delay" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="true"/>
+    </ScalarVariable>
+    <!-- Index 18 -->
     <ScalarVariable name="reference" valueReference="201" description="0 = the altitude_ref input; 1 constant; 2 sine; 3 square; 4 10u(t-T); 5 5u(t)+5u(t-T); 6 -5u(t)+10u(t-T)" causality="parameter" variability="fixed" initial="exact">
       <Integer min="0" max="6" start="0"/>
     </ScalarVariable>
-    <!-- Index 17 -->
+    <!-- Index 19 -->
     <ScalarVariable name="ref_level" valueReference="300" description="Level of reference 1 (constant)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" start="10.0"/>
     </ScalarVariable>
-    <!-- Index 18 -->
+    <!-- Index 20 -->
     <ScalarVariable name="ref_amplitude" valueReference="301" description="Amplitude of references 2 (sine) and 3 (square)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" start="1.0"/>
     </ScalarVariable>
-    <!-- Index 19 -->
+    <!-- Index 21 -->
     <ScalarVariable name="ref_sine_frequency" valueReference="302" description="Frequency of reference 2 (sine)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="Hz" start="1.0"/>
     </ScalarVariable>
-    <!-- Index 20 -->
+    <!-- Index 22 -->
     <ScalarVariable name="ref_square_frequency" valueReference="303" description="Frequency of reference 3 (square)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="Hz" start="0.1"/>
     </ScalarVariable>
-    <!-- Index 21 -->
+    <!-- Index 23 -->
     <ScalarVariable name="ref_offset" valueReference="304" description="Offset of references 2 (sine) and 3 (square)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" start="0.0"/>
     </ScalarVariable>
-    <!-- Index 22 -->
+    <!-- Index 24 -->
     <ScalarVariable name="ref_step_time" valueReference="305" description="Step time T of references 4-6" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" start="20.0"/>
     </ScalarVariable>
-    <!-- Index 23 -->
-    <ScalarVariable name="hover_amplitude" valueReference="400" description="Hover-trim feedforward: the collective amplitude that holds the default vehicle at rest" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="deg" start="59.93729853309441"/>
-    </ScalarVariable>
-    <!-- Index 24 -->
-    <ScalarVariable name="amplitude_limit" valueReference="401" description="Actuator range [-limit, limit] of every output amplitude (at most 90)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="deg" start="90.0"/>
-    </ScalarVariable>
     <!-- Index 25 -->
-    <ScalarVariable name="actuator_time_constant" valueReference="402" description="Wing-amplitude lag the fuzzy law&apos;s climb-rate observer assumes (the plant&apos;s actuator_time_constant)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" start="0.05"/>
+    <ScalarVariable name="hover_amplitude" valueReference="400" description="Hover-trim feedforward: the collective amplitude that holds the vehicle at rest" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="deg" min="0.0" max="90.0" start="59.93729853309441"/>
     </ScalarVariable>
     <!-- Index 26 -->
-    <ScalarVariable name="pid_kp" valueReference="403" description="PID proportional gain, deg per m of error" causality="parameter" variability="fixed" initial="exact">
-      <Real start="42.68788104514949"/>
+    <ScalarVariable name="amplitude_limit" valueReference="401" description="Actuator range [-limit, limit] of every output amplitude" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="deg" min="0.0" max="90.0" start="90.0"/>
     </ScalarVariable>
     <!-- Index 27 -->
-    <ScalarVariable name="pid_ki" valueReference="404" description="PID integral gain, deg per m.s of error" causality="parameter" variability="fixed" initial="exact">
-      <Real start="170.7223378632324"/>
+    <ScalarVariable name="actuator_time_constant" valueReference="402" description="Wing-amplitude lag the observers assume (the plant&apos;s actuator_time_constant)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0.0" max="10.0" start="0.05"/>
     </ScalarVariable>
     <!-- Index 28 -->
-    <ScalarVariable name="pid_kd" valueReference="405" description="PID derivative gain, deg per m/s of error rate" causality="parameter" variability="fixed" initial="exact">
-      <Real start="14.478508945728725"/>
+    <ScalarVariable name="adaptive_fuzzy.plain.rate_filter_tau" valueReference="1000" description="Filtered-derivative measurement: time constant of the error-rate filter (adaptive fuzzy on the plain plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0.0" max="10.0" start="0.05"/>
     </ScalarVariable>
     <!-- Index 29 -->
-    <ScalarVariable name="pid_integral_limit" valueReference="406" description="PID anti-windup: bound on the integral term" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="deg" start="3.3634225953131516"/>
+    <ScalarVariable name="adaptive_fuzzy.plain.closing_gain" valueReference="1001" description="Closing gain lambda: slope of the closing-speed demand near the target (adaptive fuzzy on the plain plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s" min="0.0" max="1000.0" start="1.5"/>
     </ScalarVariable>
     <!-- Index 30 -->
-    <ScalarVariable name="pid_derivative_time_constant" valueReference="407" description="PID error-rate filter time constant" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" start="0.229964710181117"/>
+    <ScalarVariable name="adaptive_fuzzy.plain.rate_scale" valueReference="1002" description="Input scaling of the closing speeds lambda e_s and de/dt (adaptive fuzzy on the plain plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s/m" min="0.0" max="1000.0" start="0.25"/>
     </ScalarVariable>
     <!-- Index 31 -->
-    <ScalarVariable name="fuzzy_closing_gain" valueReference="408" description="Slope of the closing-speed demand f(e) near the target" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" start="3.0393049704211177"/>
+    <ScalarVariable name="adaptive_fuzzy.plain.output_scale" valueReference="1003" description="Slope of the initial surface per unit of scaled input (adaptive fuzzy on the plain plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s2" min="0.0" max="10000.0" start="40.0"/>
     </ScalarVariable>
     <!-- Index 32 -->
-    <ScalarVariable name="fuzzy_braking_fraction" valueReference="409" description="Fraction of the braking authority the demand f(e) plans with" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.999884033203125"/>
+    <ScalarVariable name="adaptive_fuzzy.plain.width_scale" valueReference="1004" description="Multiplier on the FCM-derived set widths (adaptive fuzzy on the plain plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.0" max="100.0" start="1.0"/>
     </ScalarVariable>
     <!-- Index 33 -->
-    <ScalarVariable name="fuzzy_rate_scale" valueReference="410" description="Fuzzy input scaling of the closing speeds f(e) and de/dt" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s/m" start="0.03468449862418342"/>
+    <ScalarVariable name="adaptive_fuzzy.plain.consequent_limit" valueReference="1005" description="Bound on every rule consequent (adaptive fuzzy on the plain plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s2" min="0.0" max="10000.0" start="100.0"/>
     </ScalarVariable>
     <!-- Index 34 -->
-    <ScalarVariable name="fuzzy_output_scale" valueReference="411" description="Slope of the initial fuzzy surface per unit of scaled input" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s2" start="146.26356707722957"/>
+    <ScalarVariable name="adaptive_fuzzy.plain.teach_limit" valueReference="1006" description="Half-width of the zone around the sliding surface where the rules act and learn (adaptive fuzzy on the plain plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" min="0.0" max="100.0" start="1.0"/>
     </ScalarVariable>
     <!-- Index 35 -->
-    <ScalarVariable name="fuzzy_consequent_limit" valueReference="412" description="Bound on every rule consequent" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s2" start="299.99999999999994"/>
+    <ScalarVariable name="adaptive_fuzzy.plain.far_gain" valueReference="1007" description="Extra loop gain beyond the zone, as a multiple of output_scale * rate_scale (adaptive fuzzy on the plain plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.0" max="1000.0" start="0.0"/>
     </ScalarVariable>
     <!-- Index 36 -->
-    <ScalarVariable name="fuzzy_width_scale" valueReference="413" description="Multiplier on the FCM-derived MF widths" causality="parameter" variability="fixed" initial="exact">
-      <Real start="3.2103212874620004"/>
+    <ScalarVariable name="adaptive_fuzzy.plain.rate_consequent" valueReference="1008" description="Consequent learning rate on the sliding error (adaptive fuzzy on the plain plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s2" min="0.0" max="1000000.0" start="0.5"/>
     </ScalarVariable>
     <!-- Index 37 -->
-    <ScalarVariable name="fuzzy_derivative_time_constant" valueReference="414" description="Time constant of the reference-rate filter" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" start="0.001"/>
+    <ScalarVariable name="adaptive_fuzzy.plain.rate_centre" valueReference="1009" description="Set-centre learning rate (adaptive fuzzy on the plain plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/m" min="0.0" max="1000.0" start="0.2"/>
     </ScalarVariable>
     <!-- Index 38 -->
-    <ScalarVariable name="fuzzy_observer_bandwidth" valueReference="415" description="Bandwidth of the climb-rate observer" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" start="13.61077730410844"/>
+    <ScalarVariable name="adaptive_fuzzy.plain.rate_width" valueReference="1010" description="Set-width learning rate (adaptive fuzzy on the plain plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/m" min="0.0" max="1000.0" start="0.1"/>
     </ScalarVariable>
     <!-- Index 39 -->
-    <ScalarVariable name="fuzzy_rate_consequent" valueReference="416" description="Consequent learning rate, (m/s2) per (m/s) per s" causality="parameter" variability="fixed" initial="exact">
-      <Real start="13.136079979284368"/>
+    <ScalarVariable name="pid.plain.rate_filter_tau" valueReference="1100" description="Filtered-derivative measurement: time constant of the error-rate filter (PID on the plain plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0.0" max="10.0" start="0.05"/>
     </ScalarVariable>
     <!-- Index 40 -->
-    <ScalarVariable name="fuzzy_rate_centre" valueReference="417" description="MF centre learning rate" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.31527626575157797"/>
+    <ScalarVariable name="pid.plain.kp" valueReference="1101" description="PID proportional gain, (m/s2) of command per m of error (PID on the plain plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s2" min="0.0" max="10000.0" start="8.0"/>
     </ScalarVariable>
     <!-- Index 41 -->
-    <ScalarVariable name="fuzzy_rate_width" valueReference="418" description="MF width learning rate" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.24506871411722003"/>
+    <ScalarVariable name="pid.plain.ki" valueReference="1102" description="PID integral gain, (m/s2) per m.s of error (PID on the plain plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s3" min="0.0" max="100000.0" start="2.0"/>
     </ScalarVariable>
     <!-- Index 42 -->
-    <ScalarVariable name="fuzzy_rate_bias" valueReference="419" description="Learning rate of the shared output offset, (m/s2) per (m/s) per s" causality="parameter" variability="fixed" initial="exact">
-      <Real start="15.418632673210041"/>
+    <ScalarVariable name="pid.plain.kd" valueReference="1103" description="PID derivative gain, (m/s2) per m/s of error rate (PID on the plain plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s" min="0.0" max="1000.0" start="5.0"/>
     </ScalarVariable>
     <!-- Index 43 -->
-    <ScalarVariable name="fuzzy_bias_limit" valueReference="420" description="Bound on the learned output offset" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s2" start="4.718800307545699"/>
+    <ScalarVariable name="pid.plain.integral_limit" valueReference="1104" description="PID anti-windup: bound on the integral term (PID on the plain plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s2" min="0.0" max="100.0" start="5.0"/>
     </ScalarVariable>
     <!-- Index 44 -->
-    <ScalarVariable name="fuzzy_teach_limit" valueReference="421" description="Width of the zone around the sliding surface: the law learns only while the sliding error is below this, the far-field term acts beyond it, and a reference moving this fast turns both off" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s" start="4.182033065000957"/>
+    <ScalarVariable name="fixed_fuzzy.plain.rate_filter_tau" valueReference="1200" description="Filtered-derivative measurement: time constant of the error-rate filter (fixed fuzzy on the plain plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0.0" max="10.0" start="0.05"/>
     </ScalarVariable>
     <!-- Index 45 -->
-    <ScalarVariable name="fuzzy_leakage" valueReference="422" description="Leakage of the learned parameters toward the initial rule base" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" start="0.0001"/>
+    <ScalarVariable name="fixed_fuzzy.plain.closing_gain" valueReference="1201" description="Closing gain lambda: slope of the closing-speed demand near the target (fixed fuzzy on the plain plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s" min="0.0" max="1000.0" start="1.5"/>
     </ScalarVariable>
     <!-- Index 46 -->
-    <ScalarVariable name="fuzzy_far_gain" valueReference="423" description="Extra loop gain on the sliding error&apos;s excess over fuzzy_teach_limit, as a multiple of fuzzy_output_scale * fuzzy_rate_scale, faded out as the reference rate approaches fuzzy_teach_limit" causality="parameter" variability="fixed" initial="exact">
-      <Real start="5.1611328125"/>
+    <ScalarVariable name="fixed_fuzzy.plain.rate_scale" valueReference="1202" description="Input scaling of the closing speeds lambda e_s and de/dt (fixed fuzzy on the plain plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s/m" min="0.0" max="1000.0" start="0.25"/>
+    </ScalarVariable>
+    <!-- Index 47 -->
+    <ScalarVariable name="fixed_fuzzy.plain.output_scale" valueReference="1203" description="Slope of the initial surface per unit of scaled input (fixed fuzzy on the plain plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s2" min="0.0" max="10000.0" start="40.0"/>
+    </ScalarVariable>
+    <!-- Index 48 -->
+    <ScalarVariable name="fixed_fuzzy.plain.width_scale" valueReference="1204" description="Multiplier on the FCM-derived set widths (fixed fuzzy on the plain plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.0" max="100.0" start="1.0"/>
+    </ScalarVariable>
+    <!-- Index 49 -->
+    <ScalarVariable name="fixed_fuzzy.plain.consequent_limit" valueReference="1205" description="Bound on every rule consequent (fixed fuzzy on the plain plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s2" min="0.0" max="10000.0" start="100.0"/>
+    </ScalarVariable>
+    <!-- Index 50 -->
+    <ScalarVariable name="fixed_fuzzy.plain.teach_limit" valueReference="1206" description="Half-width of the zone around the sliding surface where the rules act and learn (fixed fuzzy on the plain plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" min="0.0" max="100.0" start="1.0"/>
+    </ScalarVariable>
+    <!-- Index 51 -->
+    <ScalarVariable name="fixed_fuzzy.plain.far_gain" valueReference="1207" description="Extra loop gain beyond the zone, as a multiple of output_scale * rate_scale (fixed fuzzy on the plain plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.0" max="1000.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- Index 52 -->
+    <ScalarVariable name="adrc.plain.controller_bandwidth" valueReference="1300" description="ADRC controller bandwidth w_c: both closed-loop poles at -w_c (ADRC on the plain plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" min="0.0" max="1000.0" start="3.0"/>
+    </ScalarVariable>
+    <!-- Index 53 -->
+    <ScalarVariable name="adrc.plain.observer_bandwidth" valueReference="1301" description="ADRC extended state observer bandwidth w_o: all three observer poles at -w_o (ADRC on the plain plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" min="0.0" max="1000.0" start="12.0"/>
+    </ScalarVariable>
+    <!-- Index 54 -->
+    <ScalarVariable name="adrc.plain.b0" valueReference="1302" description="ADRC assumed gain from the command to the vertical acceleration (ADRC on the plain plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.0" max="100.0" start="1.0"/>
+    </ScalarVariable>
+    <!-- Index 55 -->
+    <ScalarVariable name="paper_fuzzy.plain.rate_filter_tau" valueReference="1400" description="Filtered-derivative measurement: time constant of the error-rate filter (paper fuzzy on the plain plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0.0" max="10.0" start="0.05"/>
+    </ScalarVariable>
+    <!-- Index 56 -->
+    <ScalarVariable name="paper_fuzzy.plain.error_scale" valueReference="1401" description="Input scaling of the error (paper fuzzy on the plain plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/m" min="0.0" max="1000.0" start="0.375"/>
+    </ScalarVariable>
+    <!-- Index 57 -->
+    <ScalarVariable name="paper_fuzzy.plain.rate_scale" valueReference="1402" description="Input scaling of the error rate (paper fuzzy on the plain plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s/m" min="0.0" max="1000.0" start="0.25"/>
+    </ScalarVariable>
+    <!-- Index 58 -->
+    <ScalarVariable name="paper_fuzzy.plain.output_scale" valueReference="1403" description="Slope of the initial surface per unit of scaled input (paper fuzzy on the plain plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s2" min="0.0" max="10000.0" start="40.0"/>
+    </ScalarVariable>
+    <!-- Index 59 -->
+    <ScalarVariable name="paper_fuzzy.plain.width_scale" valueReference="1404" description="Multiplier on the FCM-derived set widths (paper fuzzy on the plain plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.0" max="100.0" start="1.0"/>
+    </ScalarVariable>
+    <!-- Index 60 -->
+    <ScalarVariable name="paper_fuzzy.plain.consequent_limit" valueReference="1405" description="Bound on every rule consequent (paper fuzzy on the plain plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s2" min="0.0" max="10000.0" start="100.0"/>
+    </ScalarVariable>
+    <!-- Index 61 -->
+    <ScalarVariable name="paper_fuzzy.plain.rate_consequent" valueReference="1406" description="Consequent learning rate on the error (paper fuzzy on the plain plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s3" min="0.0" max="1000000.0" start="1.0"/>
+    </ScalarVariable>
+    <!-- Index 62 -->
+    <ScalarVariable name="paper_fuzzy.plain.replacement" valueReference="1407" description="Fraction of the way the sets move to each new FCM placement (paper fuzzy on the plain plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.0" max="1.0" start="0.5"/>
+    </ScalarVariable>
+    <!-- Index 63 -->
+    <ScalarVariable name="adaptive_fuzzy.shared.observer_bandwidth" valueReference="1500" description="Observer measurement: bandwidth of the climb-rate extended state observer (adaptive fuzzy on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" min="0.0" max="1000.0" start="10.0"/>
+    </ScalarVariable>
+    <!-- Index 64 -->
+    <ScalarVariable name="adaptive_fuzzy.shared.braking_fraction" valueReference="1501" description="Braking-curve demand: fraction of the braking authority the curve plans with (adaptive fuzzy on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.0" max="1.0" start="0.5"/>
+    </ScalarVariable>
+    <!-- Index 65 -->
+    <ScalarVariable name="adaptive_fuzzy.shared.offset_rate" valueReference="1502" description="Learned offset: learning rate on the sliding error (adaptive fuzzy on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s2" min="0.0" max="1000000.0" start="0.5"/>
+    </ScalarVariable>
+    <!-- Index 66 -->
+    <ScalarVariable name="adaptive_fuzzy.shared.offset_limit" valueReference="1503" description="Learned offset: bound on the offset (adaptive fuzzy on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s2" min="0.0" max="50.0" start="5.0"/>
+    </ScalarVariable>
+    <!-- Index 67 -->
+    <ScalarVariable name="adaptive_fuzzy.shared.offset_zone" valueReference="1504" description="Learned offset: learns only while the sliding error and the reference rate are below this (adaptive fuzzy on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" min="0.0" max="100.0" start="1.0"/>
+    </ScalarVariable>
+    <!-- Index 68 -->
+    <ScalarVariable name="adaptive_fuzzy.shared.closing_gain" valueReference="1505" description="Closing gain lambda: slope of the closing-speed demand near the target (adaptive fuzzy on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s" min="0.0" max="1000.0" start="1.5"/>
+    </ScalarVariable>
+    <!-- Index 69 -->
+    <ScalarVariable name="adaptive_fuzzy.shared.rate_scale" valueReference="1506" description="Input scaling of the closing speeds lambda e_s and de/dt (adaptive fuzzy on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s/m" min="0.0" max="1000.0" start="0.25"/>
+    </ScalarVariable>
+    <!-- Index 70 -->
+    <ScalarVariable name="adaptive_fuzzy.shared.output_scale" valueReference="1507" description="Slope of the initial surface per unit of scaled input (adaptive fuzzy on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s2" min="0.0" max="10000.0" start="40.0"/>
+    </ScalarVariable>
+    <!-- Index 71 -->
+    <ScalarVariable name="adaptive_fuzzy.shared.width_scale" valueReference="1508" description="Multiplier on the FCM-derived set widths (adaptive fuzzy on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.0" max="100.0" start="1.0"/>
+    </ScalarVariable>
+    <!-- Index 72 -->
+    <ScalarVariable name="adaptive_fuzzy.shared.consequent_limit" valueReference="1509" description="Bound on every rule consequent (adaptive fuzzy on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s2" min="0.0" max="10000.0" start="100.0"/>
+    </ScalarVariable>
+    <!-- Index 73 -->
+    <ScalarVariable name="adaptive_fuzzy.shared.teach_limit" valueReference="1510" description="Half-width of the zone around the sliding surface where the rules act and learn (adaptive fuzzy on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" min="0.0" max="100.0" start="1.0"/>
+    </ScalarVariable>
+    <!-- Index 74 -->
+    <ScalarVariable name="adaptive_fuzzy.shared.far_gain" valueReference="1511" description="Extra loop gain beyond the zone, as a multiple of output_scale * rate_scale (adaptive fuzzy on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.0" max="1000.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- Index 75 -->
+    <ScalarVariable name="adaptive_fuzzy.shared.rate_consequent" valueReference="1512" description="Consequent learning rate on the sliding error (adaptive fuzzy on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s2" min="0.0" max="1000000.0" start="0.5"/>
+    </ScalarVariable>
+    <!-- Index 76 -->
+    <ScalarVariable name="adaptive_fuzzy.shared.rate_centre" valueReference="1513" description="Set-centre learning rate (adaptive fuzzy on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/m" min="0.0" max="1000.0" start="0.2"/>
+    </ScalarVariable>
+    <!-- Index 77 -->
+    <ScalarVariable name="adaptive_fuzzy.shared.rate_width" valueReference="1514" description="Set-width learning rate (adaptive fuzzy on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/m" min="0.0" max="1000.0" start="0.1"/>
+    </ScalarVariable>
+    <!-- Index 78 -->
+    <ScalarVariable name="pid.shared.observer_bandwidth" valueReference="1600" description="Observer measurement: bandwidth of the climb-rate extended state observer (PID on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" min="0.0" max="1000.0" start="10.0"/>
+    </ScalarVariable>
+    <!-- Index 79 -->
+    <ScalarVariable name="pid.shared.braking_fraction" valueReference="1601" description="Braking-curve demand: fraction of the braking authority the curve plans with (PID on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.0" max="1.0" start="0.5"/>
+    </ScalarVariable>
+    <!-- Index 80 -->
+    <ScalarVariable name="pid.shared.offset_rate" valueReference="1602" description="Learned offset: learning rate on the sliding error (PID on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s2" min="0.0" max="1000000.0" start="0.5"/>
+    </ScalarVariable>
+    <!-- Index 81 -->
+    <ScalarVariable name="pid.shared.offset_limit" valueReference="1603" description="Learned offset: bound on the offset (PID on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s2" min="0.0" max="50.0" start="5.0"/>
+    </ScalarVariable>
+    <!-- Index 82 -->
+    <ScalarVariable name="pid.shared.offset_zone" valueReference="1604" description="Learned offset: learns only while the sliding error and the reference rate are below this (PID on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" min="0.0" max="100.0" start="1.0"/>
+    </ScalarVariable>
+    <!-- Index 83 -->
+    <ScalarVariable name="pid.shared.kp" valueReference="1605" description="PID proportional gain, (m/s2) of command per m of error (PID on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s2" min="0.0" max="10000.0" start="8.0"/>
+    </ScalarVariable>
+    <!-- Index 84 -->
+    <ScalarVariable name="pid.shared.ki" valueReference="1606" description="PID integral gain, (m/s2) per m.s of error (PID on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s3" min="0.0" max="100000.0" start="2.0"/>
+    </ScalarVariable>
+    <!-- Index 85 -->
+    <ScalarVariable name="pid.shared.kd" valueReference="1607" description="PID derivative gain, (m/s2) per m/s of error rate (PID on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s" min="0.0" max="1000.0" start="5.0"/>
+    </ScalarVariable>
+    <!-- Index 86 -->
+    <ScalarVariable name="pid.shared.integral_limit" valueReference="1608" description="PID anti-windup: bound on the integral term (PID on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s2" min="0.0" max="100.0" start="5.0"/>
+    </ScalarVariable>
+    <!-- Index 87 -->
+    <ScalarVariable name="fixed_fuzzy.shared.observer_bandwidth" valueReference="1700" description="Observer measurement: bandwidth of the climb-rate extended state observer (fixed fuzzy on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" min="0.0" max="1000.0" start="10.0"/>
+    </ScalarVariable>
+    <!-- Index 88 -->
+    <ScalarVariable name="fixed_fuzzy.shared.braking_fraction" valueReference="1701" description="Braking-curve demand: fraction of the braking authority the curve plans with (fixed fuzzy on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.0" max="1.0" start="0.5"/>
+    </ScalarVariable>
+    <!-- Index 89 -->
+    <ScalarVariable name="fixed_fuzzy.shared.offset_rate" valueReference="1702" description="Learned offset: learning rate on the sliding error (fixed fuzzy on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s2" min="0.0" max="1000000.0" start="0.5"/>
+    </ScalarVariable>
+    <!-- Index 90 -->
+    <ScalarVariable name="fixed_fuzzy.shared.offset_limit" valueReference="1703" description="Learned offset: bound on the offset (fixed fuzzy on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s2" min="0.0" max="50.0" start="5.0"/>
+    </ScalarVariable>
+    <!-- Index 91 -->
+    <ScalarVariable name="fixed_fuzzy.shared.offset_zone" valueReference="1704" description="Learned offset: learns only while the sliding error and the reference rate are below this (fixed fuzzy on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" min="0.0" max="100.0" start="1.0"/>
+    </ScalarVariable>
+    <!-- Index 92 -->
+    <ScalarVariable name="fixed_fuzzy.shared.closing_gain" valueReference="1705" description="Closing gain lambda: slope of the closing-speed demand near the target (fixed fuzzy on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s" min="0.0" max="1000.0" start="1.5"/>
+    </ScalarVariable>
+    <!-- Index 93 -->
+    <ScalarVariable name="fixed_fuzzy.shared.rate_scale" valueReference="1706" description="Input scaling of the closing speeds lambda e_s and de/dt (fixed fuzzy on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s/m" min="0.0" max="1000.0" start="0.25"/>
+    </ScalarVariable>
+    <!-- Index 94 -->
+    <ScalarVariable name="fixed_fuzzy.shared.output_scale" valueReference="1707" description="Slope of the initial surface per unit of scaled input (fixed fuzzy on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s2" min="0.0" max="10000.0" start="40.0"/>
+    </ScalarVariable>
+    <!-- Index 95 -->
+    <ScalarVariable name="fixed_fuzzy.shared.width_scale" valueReference="1708" description="Multiplier on the FCM-derived set widths (fixed fuzzy on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.0" max="100.0" start="1.0"/>
+    </ScalarVariable>
+    <!-- Index 96 -->
+    <ScalarVariable name="fixed_fuzzy.shared.consequent_limit" valueReference="1709" description="Bound on every rule consequent (fixed fuzzy on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s2" min="0.0" max="10000.0" start="100.0"/>
+    </ScalarVariable>
+    <!-- Index 97 -->
+    <ScalarVariable name="fixed_fuzzy.shared.teach_limit" valueReference="1710" description="Half-width of the zone around the sliding surface where the rules act and learn (fixed fuzzy on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" min="0.0" max="100.0" start="1.0"/>
+    </ScalarVariable>
+    <!-- Index 98 -->
+    <ScalarVariable name="fixed_fuzzy.shared.far_gain" valueReference="1711" description="Extra loop gain beyond the zone, as a multiple of output_scale * rate_scale (fixed fuzzy on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.0" max="1000.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- Index 99 -->
+    <ScalarVariable name="adrc.shared.braking_fraction" valueReference="1800" description="Braking-curve demand: fraction of the braking authority the curve plans with (ADRC on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.0" max="1.0" start="0.5"/>
+    </ScalarVariable>
+    <!-- Index 100 -->
+    <ScalarVariable name="adrc.shared.offset_rate" valueReference="1801" description="Learned offset: learning rate on the sliding error (ADRC on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s2" min="0.0" max="1000000.0" start="0.5"/>
+    </ScalarVariable>
+    <!-- Index 101 -->
+    <ScalarVariable name="adrc.shared.offset_limit" valueReference="1802" description="Learned offset: bound on the offset (ADRC on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s2" min="0.0" max="50.0" start="5.0"/>
+    </ScalarVariable>
+    <!-- Index 102 -->
+    <ScalarVariable name="adrc.shared.offset_zone" valueReference="1803" description="Learned offset: learns only while the sliding error and the reference rate are below this (ADRC on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" min="0.0" max="100.0" start="1.0"/>
+    </ScalarVariable>
+    <!-- Index 103 -->
+    <ScalarVariable name="adrc.shared.controller_bandwidth" valueReference="1804" description="ADRC controller bandwidth w_c: both closed-loop poles at -w_c (ADRC on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" min="0.0" max="1000.0" start="3.0"/>
+    </ScalarVariable>
+    <!-- Index 104 -->
+    <ScalarVariable name="adrc.shared.observer_bandwidth" valueReference="1805" description="ADRC extended state observer bandwidth w_o: all three observer poles at -w_o (ADRC on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" min="0.0" max="1000.0" start="12.0"/>
+    </ScalarVariable>
+    <!-- Index 105 -->
+    <ScalarVariable name="adrc.shared.b0" valueReference="1806" description="ADRC assumed gain from the command to the vertical acceleration (ADRC on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.0" max="100.0" start="1.0"/>
+    </ScalarVariable>
+    <!-- Index 106 -->
+    <ScalarVariable name="paper_fuzzy.shared.observer_bandwidth" valueReference="1900" description="Observer measurement: bandwidth of the climb-rate extended state observer (paper fuzzy on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" min="0.0" max="1000.0" start="10.0"/>
+    </ScalarVariable>
+    <!-- Index 107 -->
+    <ScalarVariable name="paper_fuzzy.shared.braking_fraction" valueReference="1901" description="Braking-curve demand: fraction of the braking authority the curve plans with (paper fuzzy on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.0" max="1.0" start="0.5"/>
+    </ScalarVariable>
+    <!-- Index 108 -->
+    <ScalarVariable name="paper_fuzzy.shared.offset_rate" valueReference="1902" description="Learned offset: learning rate on the sliding error (paper fuzzy on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s2" min="0.0" max="1000000.0" start="0.5"/>
+    </ScalarVariable>
+    <!-- Index 109 -->
+    <ScalarVariable name="paper_fuzzy.shared.offset_limit" valueReference="1903" description="Learned offset: bound on the offset (paper fuzzy on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s2" min="0.0" max="50.0" start="5.0"/>
+    </ScalarVariable>
+    <!-- Index 110 -->
+    <ScalarVariable name="paper_fuzzy.shared.offset_zone" valueReference="1904" description="Learned offset: learns only while the sliding error and the reference rate are below this (paper fuzzy on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" min="0.0" max="100.0" start="1.0"/>
+    </ScalarVariable>
+    <!-- Index 111 -->
+    <ScalarVariable name="paper_fuzzy.shared.error_scale" valueReference="1905" description="Input scaling of the error (paper fuzzy on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/m" min="0.0" max="1000.0" start="0.375"/>
+    </ScalarVariable>
+    <!-- Index 112 -->
+    <ScalarVariable name="paper_fuzzy.shared.rate_scale" valueReference="1906" description="Input scaling of the error rate (paper fuzzy on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s/m" min="0.0" max="1000.0" start="0.25"/>
+    </ScalarVariable>
+    <!-- Index 113 -->
+    <ScalarVariable name="paper_fuzzy.shared.output_scale" valueReference="1907" description="Slope of the initial surface per unit of scaled input (paper fuzzy on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s2" min="0.0" max="10000.0" start="40.0"/>
+    </ScalarVariable>
+    <!-- Index 114 -->
+    <ScalarVariable name="paper_fuzzy.shared.width_scale" valueReference="1908" description="Multiplier on the FCM-derived set widths (paper fuzzy on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.0" max="100.0" start="1.0"/>
+    </ScalarVariable>
+    <!-- Index 115 -->
+    <ScalarVariable name="paper_fuzzy.shared.consequent_limit" valueReference="1909" description="Bound on every rule consequent (paper fuzzy on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s2" min="0.0" max="10000.0" start="100.0"/>
+    </ScalarVariable>
+    <!-- Index 116 -->
+    <ScalarVariable name="paper_fuzzy.shared.rate_consequent" valueReference="1910" description="Consequent learning rate on the error (paper fuzzy on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s3" min="0.0" max="1000000.0" start="1.0"/>
+    </ScalarVariable>
+    <!-- Index 117 -->
+    <ScalarVariable name="paper_fuzzy.shared.replacement" valueReference="1911" description="Fraction of the way the sets move to each new FCM placement (paper fuzzy on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.0" max="1.0" start="0.5"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

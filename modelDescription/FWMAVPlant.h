@@ -2,7 +2,7 @@
 #ifndef FWMAVPLANT_VALUE_REFERENCES_H
 #define FWMAVPLANT_VALUE_REFERENCES_H
 
-#define FWMAVPLANT_GUID "{60d8ca18-e3ea-5d53-bf5b-47936fba8507}"
+#define FWMAVPLANT_GUID "{d88cd5b3-f1e5-5799-8f30-f1cfcd938b79}"
 
 /* Real input [deg]: Flapping amplitude (peak-to-peak) of wing 1 (front-left); negative reverses the stroke phase and the lift; clamped to [-90, 90] */
 #define FWMAVPLANT_VR_AMP_1 1u
@@ -44,7 +44,7 @@
 #define FWMAVPLANT_VR_PITCH 110u
 /* Real output [rad]: Yaw angle (ZYX Euler), positive = nose right */
 #define FWMAVPLANT_VR_YAW 111u
-/* Integer parameter: 0 = physics simulator; 1 = identified Takagi-Sugeno fuzzy model (inputs amp_1..4 only; wind and payload do not act) */
+/* Integer parameter: 0 = physics simulator; 1 = identified Takagi-Sugeno fuzzy model (mass, lift_scale, flap_frequency, actuator_time_constant and payload act through the lift-to-weight ratio at its amplitude inputs; wind does not act) */
 #define FWMAVPLANT_VR_MODEL 200u
 /* String parameter: model = 1: path of an identified-plant JSON file (from `fwmav identify`); empty = the model shipped in resources/identified_model.json */
 #define FWMAVPLANT_VR_MODEL_FILE 250u
@@ -124,5 +124,7 @@
 #define FWMAVPLANT_VR_H_MAX_INSTANTANEOUS 335u
 /* Real parameter [s]: Largest internal step, cycle-averaged mode */
 #define FWMAVPLANT_VR_H_MAX_CYCLE_AVERAGED 336u
+/* Real parameter: Multiplier on the lift coefficient of the selected fit (1 = the fit) */
+#define FWMAVPLANT_VR_LIFT_SCALE 337u
 
 #endif /* FWMAVPLANT_VALUE_REFERENCES_H */

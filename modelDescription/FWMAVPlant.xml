@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="FWMAVPlant" guid="{60d8ca18-e3ea-5d53-bf5b-47936fba8507}" description="Four-wing flapping-wing micro air vehicle: quasi-steady blade-element aerodynamics on a 6-DOF rigid body" author="fwmav" version="0.1.0" generationTool="fwmav fmi2-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="FWMAVPlant" guid="{d88cd5b3-f1e5-5799-8f30-f1cfcd938b79}" description="Four-wing flapping-wing micro air vehicle: quasi-steady blade-element aerodynamics on a 6-DOF rigid body" author="fwmav" version="0.1.0" generationTool="fwmav fmi2-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="FWMAVPlant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Hz">
@@ -133,7 +133,7 @@
       <Real unit="rad"/>
     </ScalarVariable>
     <!-- Index 21 -->
-    <ScalarVariable name="model" valueReference="200" description="0 = physics simulator; 1 = identified Takagi-Sugeno fuzzy model (inputs amp_1..4 only; wind and payload do not act)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="model" valueReference="200" description="0 = physics simulator; 1 = identified Takagi-Sugeno fuzzy model (mass, lift_scale, flap_frequency, actuator_time_constant and payload act through the lift-to-weight ratio at its amplitude inputs; wind does not act)" causality="parameter" variability="fixed" initial="exact">
       <Integer min="0" max="1" start="0"/>
     </ScalarVariable>
     <!-- Index 22 -->
@@ -291,6 +291,10 @@
     <!-- Index 60 -->
     <ScalarVariable name="h_max_cycle_averaged" valueReference="336" description="Largest internal step, cycle-averaged mode" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="1e-6" max="0.1" start="0.0025"/>
+    </ScalarVariable>
+    <!-- Index 61 -->
+    <ScalarVariable name="lift_scale" valueReference="337" description="Multiplier on the lift coefficient of the selected fit (1 = the fit)" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.01" max="10.0" start="1.0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -1,8 +1,9 @@
 //! `fwmav`: builds and packages the FMUs, and runs the project's experiments on them.
 
 use clap::{Parser, Subcommand};
-use fwmav::paper::{self, Algorithm, PlantKind, ReferenceSource};
-use fwmav::{describe, dist, identify, master::Fmu};
+use fwmav::paper::{self, Column, PlantKind, ReferenceSource};
+use fwmav::{describe, dist, identify};
+use mav_control::{Law, Plumbing};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -39,9 +40,19 @@ enum Command {
         /// An external reference instead: a CSV file of `t,z` rows (s, m), interpolated linearly.
         #[arg(long, conflicts_with = "reference")]
         reference_csv: Option<PathBuf>,
-        /// Only this controller.
-        #[arg(long, value_enum)]
-        controller: Option<Algorithm>,
+        /// Only this law (adaptive_fuzzy, pid, fixed_fuzzy, adrc, paper_fuzzy).
+        #[arg(long, value_parser = parse_law)]
+        law: Option<Law>,
+        /// Only this plumbing (plain, shared).
+        #[arg(long, value_parser = parse_plumbing)]
+        plumbing: Option<Plumbing>,
+        /// Fly this many of each law's seeded tunes (1 = the shipped gains only, no seed
+        /// spread; default: all).
+        #[arg(long, value_parser = clap::value_parser!(u16).range(1..))]
+        seeds: Option<u16>,
+        /// Worker threads (default: all cores).
+        #[arg(long)]
+        jobs: Option<usize>,
         /// Only this plant.
         #[arg(long, value_enum)]
         plant: Option<PlantKind>,
@@ -118,6 +129,23 @@ impl log::Log for StderrLog {
 
 static LOGGER: StderrLog = StderrLog;
 
+fn parse_law(s: &str) -> Result<Law, String> {
+    Law::from_slug(s).map_err(|e| e.to_string())
+}
+
+fn parse_plumbing(s: &str) -> Result<Plumbing, String> {
+    Plumbing::from_slug(s).map_err(|e| e.to_string())
+}
+
+/// `--jobs`, or every core.
+fn jobs_or_cores(jobs: Option<usize>) -> Result<usize, String> {
+    match jobs {
+        Some(0) => Err("--jobs must be at least 1".into()),
+        Some(n) => Ok(n),
+        None => Ok(std::thread::available_parallelism().map_or(1, |n| n.get())),
+    }
+}
+
 fn main() -> ExitCode {
     // Rust ignores SIGPIPE, which turns a closed pipe into a panic at the next print.
     unsafe { libc::signal(libc::SIGPIPE, libc::SIG_DFL) };
@@ -140,11 +168,7 @@ fn main() -> ExitCode {
                 &shipped[1].description,
             )?;
             dist::ensure(&dist_dir)?;
-            let jobs =
-                jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-            if jobs == 0 {
-                return Err("--jobs must be at least 1".into());
-            }
+            let jobs = jobs_or_cores(jobs)?;
             let opts = fwmav::sweep::Options {
                 out,
                 jobs,
@@ -176,7 +200,10 @@ fn main() -> ExitCode {
             out,
             reference,
             reference_csv,
-            controller,
+            law,
+            plumbing,
+            seeds,
+            jobs,
             plant,
             duration,
             no_plots,
@@ -193,19 +220,35 @@ fn main() -> ExitCode {
                 (Some(k), None) => vec![ReferenceSource::Paper(k as usize)],
                 (None, None) => (1..=6).map(ReferenceSource::Paper).collect(),
             };
+            let columns: Vec<Column> = Column::ALL
+                .into_iter()
+                .filter(|c| law.is_none_or(|l| c.law == l))
+                .filter(|c| plumbing.is_none_or(|p| c.plumbing == p))
+                .collect();
+            if columns.is_empty() {
+                return Err(format!(
+                    "the paper table has no column for {} on {}: its columns are {}",
+                    law.map_or("any law".into(), |l| l.to_string()),
+                    plumbing.map_or("any plumbing".into(), |p| p.to_string()),
+                    Column::ALL
+                        .map(|c| format!("{}/{}", c.law, c.plumbing))
+                        .join(", ")
+                ));
+            }
+            let jobs = jobs_or_cores(jobs)?;
             dist::ensure(&dist_dir)?;
             let setup = paper::Setup {
-                plant: Fmu::load(&dist_dir.join("FWMAVPlant.fmu"))?,
-                controller: Fmu::load(&dist_dir.join("FWMAVController.fmu"))?,
+                dist: dist_dir,
                 duration,
             };
             let opts = paper::Options {
                 out,
                 references,
-                algorithms: controller.map_or(Algorithm::ALL.to_vec(), |a| vec![a]),
+                columns,
                 plants: plant.map_or(PlantKind::ALL.to_vec(), |p| vec![p]),
-                duration,
+                ranks: seeds.map_or(usize::MAX, usize::from),
                 plots: !no_plots,
+                jobs,
             };
             paper::run(&setup, &opts)
         })(),

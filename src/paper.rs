@@ -6,9 +6,14 @@
 //! of the plant = `hover_amplitude` of the controller), and lasts the same time for every
 //! reference (40 s by default). RMSE is taken over the whole run: the root mean square of
 //! r(t) - z(t) at t = 0, h, ..., T - h.
+//!
+//! Every column (a law on a plumbing) is flown with the shipped gains and with each other
+//! seed's tune ([`mav_control::tuned`]); the spread of those RMSEs is the seed spread, and a
+//! difference within it is reported as a tie.
 
 use crate::master::{Drive, Fmu, Loop, Probe, StartValues};
 use crate::plot::{self, Series, COLORS};
+use mav_control::{ControllerConfig, Law, Plumbing};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -24,38 +29,44 @@ pub const PAPER: [(&str, f64, f64); 6] = [
     ("step -5u(t)+10u(t-20)", 0.6695, 0.7188),
 ];
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
-pub enum Algorithm {
-    Pid,
-    Fuzzy,
-    Fixed,
+/// A column of the paper table: a law on a plumbing.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Column {
+    pub law: Law,
+    pub plumbing: Plumbing,
 }
 
-impl Algorithm {
-    pub const ALL: [Algorithm; 3] = [Algorithm::Pid, Algorithm::Fuzzy, Algorithm::Fixed];
+impl Column {
+    /// The table's columns: the project's comparison on the shared plumbing (every law gets
+    /// every stage), then the paper's on the plain one (e and de/dt in, degrees out).
+    pub const ALL: [Column; 6] = [
+        Column::new(Law::Pid, Plumbing::Shared),
+        Column::new(Law::AdaptiveFuzzy, Plumbing::Shared),
+        Column::new(Law::FixedFuzzy, Plumbing::Shared),
+        Column::new(Law::Adrc, Plumbing::Shared),
+        Column::new(Law::Pid, Plumbing::Plain),
+        Column::new(Law::PaperFuzzy, Plumbing::Plain),
+    ];
 
-    /// The controller FMU's `algorithm` parameter.
-    pub fn code(self) -> i32 {
-        match self {
-            Algorithm::Fuzzy => 0,
-            Algorithm::Pid => 1,
-            Algorithm::Fixed => 2,
-        }
+    pub const fn new(law: Law, plumbing: Plumbing) -> Column {
+        Column { law, plumbing }
     }
 
-    pub fn label(self) -> &'static str {
-        match self {
-            Algorithm::Pid => "PID",
-            Algorithm::Fuzzy => "adaptive fuzzy",
-            Algorithm::Fixed => "fixed fuzzy",
-        }
+    pub fn label(self) -> String {
+        format!("{} ({})", self.law.label(), self.plumbing)
     }
 
-    pub fn slug(self) -> &'static str {
-        match self {
-            Algorithm::Pid => "pid",
-            Algorithm::Fuzzy => "fuzzy",
-            Algorithm::Fixed => "fixed_fuzzy",
+    pub fn slug(self) -> String {
+        format!("{}_{}", self.plumbing, self.law)
+    }
+
+    /// The paper's printed RMSE this column is compared with, if any: its PID for a PID,
+    /// its adaptive law for the two adaptive fuzzy laws.
+    fn paper_value(self, paper: (&str, f64, f64)) -> Option<f64> {
+        match self.law {
+            Law::Pid => Some(paper.1),
+            Law::AdaptiveFuzzy | Law::PaperFuzzy => Some(paper.2),
+            Law::FixedFuzzy | Law::Adrc => None,
         }
     }
 }
@@ -104,7 +115,7 @@ impl ReferenceSource {
         }
     }
 
-    fn slug(&self) -> String {
+    pub fn slug(&self) -> String {
         match self {
             ReferenceSource::Paper(k) => format!("ref{k}"),
             ReferenceSource::Table { name, .. } => name
@@ -185,15 +196,17 @@ pub fn interpolate(samples: &[(f64, f64)], t: f64) -> f64 {
 pub struct Run {
     pub plant: PlantKind,
     pub reference: String,
-    pub algorithm: Algorithm,
+    pub column: Column,
+    /// 0 for the shipped gains, k for the k-th next seed's tune.
+    pub rank: usize,
     /// Row per communication point: t, reference, altitude, amp_1..4, roll, pitch.
     pub rows: Vec<[f64; 9]>,
     pub rmse: f64,
 }
 
+/// The packaged FMUs and the run length.
 pub struct Setup {
-    pub plant: Fmu,
-    pub controller: Fmu,
+    pub dist: PathBuf,
     pub duration: f64,
 }
 
@@ -213,12 +226,13 @@ const ROW_SIGNALS: [(usize, &str); 8] = [
     (0, "pitch"),
 ];
 
-/// Everything of one closed-loop run but the FMUs: start values, length and what the master
-/// drives from outside.
+/// Everything of one closed-loop run but the FMUs: start values, length, communication step
+/// and what the master drives from outside.
 pub struct LoopSpec<'a> {
     pub plant: StartValues,
     pub controller: StartValues,
     pub duration: f64,
+    pub step: f64,
     pub drive: &'a mut dyn Drive,
 }
 
@@ -235,14 +249,15 @@ pub fn closed_loop(plant: &Fmu, controller: &Fmu, spec: LoopSpec) -> Result<Vec<
         .iter()
         .map(|&(f, n)| lp.probe(f, n))
         .collect::<Result<Vec<_>, _>>()?;
-    let steps = (spec.duration / STEP).round() as usize;
-    let raw = lp.run_with(STEP, steps, &probes, spec.drive)?;
+    let h = spec.step;
+    let steps = (spec.duration / h).round() as usize;
+    let raw = lp.run_with(h, steps, &probes, spec.drive)?;
     // reference_value after the step from t holds r(t): realign it with z(t).
     let rows: Vec<Row> = (0..steps)
         .map(|k| {
             let (now, next) = (&raw[k], &raw[k + 1]);
             [
-                k as f64 * STEP,
+                k as f64 * h,
                 next[0],
                 now[1],
                 now[2],
@@ -271,180 +286,388 @@ pub fn hover_trim(controller: &Fmu) -> Result<f64, String> {
         .ok_or_else(|| "FWMAVController declares no hover_amplitude start value".to_string())
 }
 
-impl Setup {
-    pub fn run(
-        &self,
-        plant: PlantKind,
-        reference: &ReferenceSource,
-        algorithm: Algorithm,
-    ) -> Result<Run, String> {
-        let plant_starts = StartValues {
-            integers: vec![("model".into(), plant.model())],
-            reals: vec![("amplitude_0".into(), hover_trim(&self.controller)?)],
-            ..Default::default()
-        };
-        let builtin = match reference {
+/// The controller's start values for a law on a plumbing with the gains of the `rank`-th
+/// seeded tune (0 = shipped, the FMU's own defaults).
+pub fn controller_starts(law: Law, plumbing: Plumbing, rank: usize) -> Result<StartValues, String> {
+    let mut starts = StartValues {
+        integers: vec![
+            ("law".into(), law.code()),
+            ("plumbing".into(), plumbing.code()),
+        ],
+        ..Default::default()
+    };
+    if rank > 0 {
+        let config = ControllerConfig::tuned_rank(law, plumbing, rank).ok_or_else(|| {
+            format!("the shipped tune of {law} on {plumbing} has no seed of rank {rank}")
+        })?;
+        starts.reals = fmu_controller::gain_starts(&config);
+    }
+    Ok(starts)
+}
+
+/// One run of the experiment through the FMUs `fmus` (plant, controller).
+fn fly(
+    fmus: &(Fmu, Fmu),
+    duration: f64,
+    plant: PlantKind,
+    reference: &ReferenceSource,
+    column: Column,
+    rank: usize,
+) -> Result<Run, String> {
+    let (plant_fmu, controller) = fmus;
+    let plant_starts = StartValues {
+        integers: vec![("model".into(), plant.model())],
+        reals: vec![("amplitude_0".into(), hover_trim(controller)?)],
+        ..Default::default()
+    };
+    let mut ctrl_starts = controller_starts(column.law, column.plumbing, rank)?;
+    ctrl_starts.integers.push((
+        "reference".into(),
+        match reference {
             ReferenceSource::Paper(k) => *k as i32,
             ReferenceSource::Table { .. } => 0,
-        };
-        let ctrl_starts = StartValues {
-            integers: vec![
-                ("algorithm".into(), algorithm.code()),
-                ("reference".into(), builtin),
-            ],
-            ..Default::default()
-        };
-        let mut table;
-        let mut none = crate::master::NoDrive;
-        let drive: &mut dyn Drive = match reference {
-            ReferenceSource::Paper(_) => &mut none,
-            ReferenceSource::Table { samples, .. } => {
-                table = TableReference {
-                    input: Probe {
-                        fmu: 1,
-                        vr: self.controller.vr("altitude_ref")?,
-                    },
-                    samples,
-                };
-                &mut table
-            }
-        };
-        let spec = LoopSpec {
-            plant: plant_starts,
-            controller: ctrl_starts,
-            duration: self.duration,
-            drive,
-        };
-        let rows = closed_loop(&self.plant, &self.controller, spec)?;
-        Ok(Run {
-            plant,
-            reference: reference.name(),
-            algorithm,
-            rmse: rmse(&rows),
-            rows,
-        })
-    }
+        },
+    ));
+    let mut table;
+    let mut none = crate::master::NoDrive;
+    let drive: &mut dyn Drive = match reference {
+        ReferenceSource::Paper(_) => &mut none,
+        ReferenceSource::Table { samples, .. } => {
+            table = TableReference {
+                input: Probe {
+                    fmu: 1,
+                    vr: controller.vr("altitude_ref")?,
+                },
+                samples,
+            };
+            &mut table
+        }
+    };
+    let spec = LoopSpec {
+        plant: plant_starts,
+        controller: ctrl_starts,
+        duration,
+        step: STEP,
+        drive,
+    };
+    let rows = closed_loop(plant_fmu, controller, spec)?;
+    Ok(Run {
+        plant,
+        reference: reference.name(),
+        column,
+        rank,
+        rmse: rmse(&rows),
+        rows,
+    })
 }
 
 pub struct Options {
     pub out: PathBuf,
     pub references: Vec<ReferenceSource>,
-    pub algorithms: Vec<Algorithm>,
+    pub columns: Vec<Column>,
     pub plants: Vec<PlantKind>,
-    pub duration: f64,
+    /// Seeded tunes per column (1 = only the shipped gains, no spread).
+    pub ranks: usize,
     pub plots: bool,
+    pub jobs: usize,
 }
 
 fn write_run_csv(dir: &Path, slug: &str, run: &Run) -> Result<(), String> {
-    let mut text = String::from("t,reference,altitude,amp_1,amp_2,amp_3,amp_4,roll,pitch\n");
-    for r in &run.rows {
-        let fields: Vec<String> = r.iter().map(|x| format!("{x}")).collect();
-        text.push_str(&fields.join(","));
-        text.push('\n');
-    }
     let path = dir.join(format!(
         "{}_{slug}_{}.csv",
         run.plant.name(),
-        run.algorithm.slug()
+        run.column.slug()
     ));
-    std::fs::write(&path, text).map_err(|e| format!("cannot write {}: {e}", path.display()))
+    let mut w = csv::Writer::from_path(&path)
+        .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+    let fail = |e: csv::Error| format!("cannot write {}: {e}", path.display());
+    w.write_record([
+        "t",
+        "reference",
+        "altitude",
+        "amp_1",
+        "amp_2",
+        "amp_3",
+        "amp_4",
+        "roll",
+        "pitch",
+    ])
+    .map_err(fail)?;
+    for r in &run.rows {
+        w.write_record(r.iter().map(|x| format!("{x}")))
+            .map_err(fail)?;
+    }
+    w.flush()
+        .map_err(|e| format!("cannot write {}: {e}", path.display()))
 }
+
+/// Runs `jobs` on `threads` workers, each with its own loaded FMUs; results in job order.
+fn fly_all(
+    setup: &Setup,
+    jobs: &[(PlantKind, &ReferenceSource, Column, usize)],
+    threads: usize,
+) -> Result<Vec<Result<Run, String>>, String> {
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let plant_path = setup.dist.join("FWMAVPlant.fmu");
+    let controller_path = setup.dist.join("FWMAVController.fmu");
+    let mut results: Vec<Option<Result<Run, String>>> = (0..jobs.len()).map(|_| None).collect();
+    let done = std::sync::Mutex::new(&mut results);
+    std::thread::scope(|scope| -> Result<(), String> {
+        let workers: Vec<_> = (0..threads.clamp(1, jobs.len().max(1)))
+            .map(|_| {
+                scope.spawn(|| -> Result<(), String> {
+                    let fmus = (Fmu::load(&plant_path)?, Fmu::load(&controller_path)?);
+                    loop {
+                        let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                        let Some(&(plant, reference, column, rank)) = jobs.get(i) else {
+                            return Ok(());
+                        };
+                        let r = fly(&fmus, setup.duration, plant, reference, column, rank);
+                        done.lock().unwrap_or_else(|e| e.into_inner())[i] = Some(r);
+                    }
+                })
+            })
+            .collect();
+        for w in workers {
+            w.join().unwrap_or_else(|e| std::panic::resume_unwind(e))?;
+        }
+        Ok(())
+    })?;
+    Ok(results
+        .into_iter()
+        .map(|r| r.unwrap_or_else(|| Err("not run".into())))
+        .collect())
+}
+
+/// RMSE of one column on one reference and plant: the shipped gains' and the seed spread
+/// (max - min over the seeded tunes; 0 with one).
+#[derive(Clone, Copy, Debug)]
+struct Cell {
+    rmse: f64,
+    spread: f64,
+    seeds: usize,
+}
+
+/// How `a` compares with `b` (lower RMSE wins): a difference within the larger of the two
+/// seed spreads is a tie.
+fn verdict(a: Cell, b: Cell) -> std::cmp::Ordering {
+    let d = a.rmse - b.rmse;
+    if d.abs() <= a.spread.max(b.spread) {
+        std::cmp::Ordering::Equal
+    } else if d < 0.0 {
+        std::cmp::Ordering::Less
+    } else {
+        std::cmp::Ordering::Greater
+    }
+}
+
+/// The comparisons the summary states: (plumbing, law, against).
+const CLAIMS: [(Plumbing, Law, Law); 4] = [
+    (Plumbing::Shared, Law::AdaptiveFuzzy, Law::Pid),
+    (Plumbing::Shared, Law::AdaptiveFuzzy, Law::FixedFuzzy),
+    (Plumbing::Shared, Law::AdaptiveFuzzy, Law::Adrc),
+    (Plumbing::Plain, Law::PaperFuzzy, Law::Pid),
+];
 
 pub fn run(setup: &Setup, opts: &Options) -> Result<(), String> {
     let runs_dir = opts.out.join("runs");
     std::fs::create_dir_all(&runs_dir)
         .map_err(|e| format!("cannot create {}: {e}", runs_dir.display()))?;
     let started = std::time::Instant::now();
-    let mut csv = String::from(
-        "reference,plant,pid_rmse,fuzzy_rmse,fixed_fuzzy_rmse,paper_pid_rmse,paper_fuzzy_rmse\n",
-    );
-    let mut table = String::new();
-    let _ = writeln!(
-        table,
-        "{:<24} {:<11} {:>9} {:>9} {:>9} | {:>9} {:>9}",
-        "reference", "plant", "PID", "adaptive", "fixed", "paper PID", "paper fuz"
-    );
-    let mut failures = Vec::new();
-    let mut simulated = 0usize;
-    let mut summary = String::new();
+    let mut jobs = Vec::new();
     for &plant in &opts.plants {
-        // (references with all three runs, adaptive below PID, adaptive below fixed fuzzy)
-        let mut wins = (0, 0, 0);
         for reference in &opts.references {
-            let mut runs = Vec::new();
-            for &algorithm in &opts.algorithms {
-                match setup.run(plant, reference, algorithm) {
-                    Ok(r) => {
-                        simulated += r.rows.len();
-                        write_run_csv(&runs_dir, &reference.slug(), &r)?;
-                        runs.push(r);
-                    }
-                    Err(e) => failures.push(format!(
-                        "{} plant, {}, {}: {e}",
-                        plant.name(),
-                        reference.name(),
-                        algorithm.label()
-                    )),
+            for &column in &opts.columns {
+                let seeds = mav_control::tuned::shipped()
+                    .ok()
+                    .and_then(|t| t.combination(column.law, column.plumbing))
+                    .map_or(1, |c| c.runs.len().max(1));
+                for rank in 0..opts.ranks.min(seeds).max(1) {
+                    jobs.push((plant, reference, column, rank));
                 }
             }
-            if runs.is_empty() {
-                continue;
+        }
+    }
+    let results = fly_all(setup, &jobs, opts.jobs)?;
+    let mut failures = Vec::new();
+    let mut simulated = 0usize;
+    let mut shipped: Vec<Run> = Vec::new();
+    let mut ranked: Vec<(PlantKind, String, Column, f64)> = Vec::new();
+    for ((plant, reference, column, rank), result) in jobs.iter().zip(results) {
+        match result {
+            Ok(r) => {
+                simulated += r.rows.len();
+                ranked.push((r.plant, r.reference.clone(), r.column, r.rmse));
+                if *rank == 0 {
+                    write_run_csv(&runs_dir, &reference.slug(), &r)?;
+                    shipped.push(r);
+                }
             }
-            let rmse = |a: Algorithm| runs.iter().find(|r| r.algorithm == a).map(|r| r.rmse);
-            if let (Some(p), Some(a), Some(f)) = (
-                rmse(Algorithm::Pid),
-                rmse(Algorithm::Fuzzy),
-                rmse(Algorithm::Fixed),
-            ) {
-                wins.0 += 1;
-                wins.1 += usize::from(a < p);
-                wins.2 += usize::from(a < f);
-            }
-            let fmt = |x: Option<f64>| x.map_or(String::new(), |x| format!("{x:.4}"));
-            let paper = match reference {
-                ReferenceSource::Paper(k) => Some(PAPER[k - 1]),
-                ReferenceSource::Table { .. } => None,
-            };
-            let f = [
+            Err(e) => failures.push(format!(
+                "{} plant, {}, {} (seed rank {rank}): {e}",
+                plant.name(),
                 reference.name(),
-                plant.name().to_owned(),
-                fmt(rmse(Algorithm::Pid)),
-                fmt(rmse(Algorithm::Fuzzy)),
-                fmt(rmse(Algorithm::Fixed)),
-                fmt(paper.map(|p| p.1)),
-                fmt(paper.map(|p| p.2)),
-            ];
-            let _ = writeln!(csv, "{}", f.join(","));
-            let _ = writeln!(
-                table,
-                "{:<24} {:<11} {:>9} {:>9} {:>9} | {:>9} {:>9}",
-                f[0], f[1], f[2], f[3], f[4], f[5], f[6]
-            );
-            if opts.plots {
-                plot_runs(&opts.out, plant, reference, &runs)?;
+                column.label()
+            )),
+        }
+    }
+    let cell = |plant: PlantKind, reference: &str, column: Column| -> Option<Cell> {
+        let first = shipped
+            .iter()
+            .find(|r| r.plant == plant && r.reference == reference && r.column == column)?;
+        let all: Vec<f64> = ranked
+            .iter()
+            .filter(|(p, rf, c, _)| *p == plant && rf == reference && *c == column)
+            .map(|r| r.3)
+            .collect();
+        let (lo, hi) = all
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
+                (a.min(x), b.max(x))
+            });
+        Some(Cell {
+            rmse: first.rmse,
+            spread: hi - lo,
+            seeds: all.len(),
+        })
+    };
+
+    let path = opts.out.join("rmse.csv");
+    let mut csv = csv::Writer::from_path(&path)
+        .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+    let fail = |e: csv::Error| format!("cannot write {}: {e}", path.display());
+    csv.write_record([
+        "reference",
+        "plant",
+        "plumbing",
+        "law",
+        "rmse",
+        "seed_spread",
+        "seeds",
+        "paper_rmse",
+    ])
+    .map_err(fail)?;
+    let mut table = String::new();
+    let fmt = |c: Option<Cell>| {
+        c.map_or(String::new(), |c| {
+            format!("{:.4} ({:.4})", c.rmse, c.spread)
+        })
+    };
+    let mut summary = String::new();
+    for plumbing in [Plumbing::Shared, Plumbing::Plain] {
+        let columns: Vec<Column> = opts
+            .columns
+            .iter()
+            .copied()
+            .filter(|c| c.plumbing == plumbing)
+            .collect();
+        if columns.is_empty() {
+            continue;
+        }
+        let paper_laws = if plumbing == Plumbing::Plain {
+            " | paper PID  paper fuzzy"
+        } else {
+            ""
+        };
+        let _ = writeln!(
+            table,
+            "\n{plumbing} plumbing: RMSE (m) and seed spread\n{:<24} {:<11}{}{paper_laws}",
+            "reference",
+            "plant",
+            columns
+                .iter()
+                .map(|c| format!(" {:>17}", c.law.label()))
+                .collect::<String>()
+        );
+        for &plant in &opts.plants {
+            for reference in &opts.references {
+                let name = reference.name();
+                let paper = match reference {
+                    ReferenceSource::Paper(k) => Some(PAPER[k - 1]),
+                    ReferenceSource::Table { .. } => None,
+                };
+                let mut line = format!("{name:<24} {:<11}", plant.name());
+                for &column in &columns {
+                    let c = cell(plant, &name, column);
+                    line += &format!(" {:>17}", fmt(c));
+                    if let Some(c) = c {
+                        let paper_rmse = paper
+                            .and_then(|p| column.paper_value(p))
+                            .map_or(String::new(), |x| format!("{x}"));
+                        csv.write_record([
+                            name.clone(),
+                            plant.name().into(),
+                            plumbing.slug().into(),
+                            column.law.slug().into(),
+                            format!("{}", c.rmse),
+                            format!("{}", c.spread),
+                            format!("{}", c.seeds),
+                            paper_rmse,
+                        ])
+                        .map_err(fail)?;
+                    }
+                }
+                if let (Some(p), Plumbing::Plain) = (paper, plumbing) {
+                    line += &format!(" | {:>9.4}  {:>11.4}", p.1, p.2);
+                }
+                let _ = writeln!(table, "{}", line.trim_end());
             }
         }
-        if wins.0 > 0 {
-            let _ = writeln!(
-                summary,
-                "{} plant: adaptive fuzzy below PID on {}/{n}, below fixed fuzzy on {}/{n} (full precision)",
-                plant.name(),
-                wins.1,
-                wins.2,
-                n = wins.0
-            );
+    }
+    csv.flush()
+        .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+    for (plumbing, law, other) in CLAIMS {
+        let (a, b) = (Column::new(law, plumbing), Column::new(other, plumbing));
+        for &plant in &opts.plants {
+            let mut counts = [0usize; 3];
+            for reference in &opts.references {
+                let name = reference.name();
+                if let (Some(x), Some(y)) = (cell(plant, &name, a), cell(plant, &name, b)) {
+                    counts[match verdict(x, y) {
+                        std::cmp::Ordering::Less => 0,
+                        std::cmp::Ordering::Equal => 1,
+                        std::cmp::Ordering::Greater => 2,
+                    }] += 1;
+                }
+            }
+            let n: usize = counts.iter().sum();
+            if n > 0 {
+                let _ = writeln!(
+                    summary,
+                    "{plumbing} plumbing, {} plant: {} below {} on {}/{n} by more than the seed spread, tied on {}, above on {}",
+                    plant.name(),
+                    law.label(),
+                    other.label(),
+                    counts[0],
+                    counts[1],
+                    counts[2]
+                );
+            }
+        }
+    }
+    if opts.plots {
+        for &plant in &opts.plants {
+            for reference in &opts.references {
+                let runs: Vec<&Run> = shipped
+                    .iter()
+                    .filter(|r| r.plant == plant && r.reference == reference.name())
+                    .collect();
+                if !runs.is_empty() {
+                    plot_runs(&opts.out, plant, reference, &runs)?;
+                }
+            }
         }
     }
     let elapsed = started.elapsed().as_secs_f64();
-    let path = opts.out.join("rmse.csv");
-    std::fs::write(&path, csv).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
     print!("{table}");
     if !summary.is_empty() {
         print!("\n{summary}");
     }
     println!(
-        "\n{} communication steps of two FMUs in {elapsed:.2} s (including CSV{}); wrote {} and runs/",
+        "\n(seed spread: max - min RMSE over the seeded tunes of each law; a difference within it is a tie)\n{} runs, {} communication steps of two FMUs on {} thread(s) in {elapsed:.2} s (including CSV{}); wrote {} and runs/",
+        jobs.len(),
         simulated,
+        opts.jobs,
         if opts.plots { " and plots" } else { "" },
         path.display()
     );
@@ -463,13 +686,13 @@ fn plot_runs(
     out: &Path,
     plant: PlantKind,
     reference: &ReferenceSource,
-    runs: &[Run],
+    runs: &[&Run],
 ) -> Result<(), String> {
     let reference_line: Vec<(f64, f64)> = runs[0].rows.iter().map(|r| (r[0], r[1])).collect();
     let traces: Vec<(String, Vec<(f64, f64)>)> = runs
         .iter()
         .map(|r| {
-            let label = format!("{} (RMSE {:.3} m)", r.algorithm.label(), r.rmse);
+            let label = format!("{} (RMSE {:.3} m)", r.column.label(), r.rmse);
             (label, r.rows.iter().map(|x| (x[0], x[2])).collect())
         })
         .collect();

@@ -15,12 +15,17 @@ fn dist(id: &str) -> Fmu {
 }
 
 #[test]
-fn each_algorithm_holds_3_m_on_the_physics_plant() {
+fn every_law_on_every_plumbing_holds_3_m_on_the_physics_plant() {
     let plant = dist("FWMAVPlant");
     let controller = dist("FWMAVController");
-    for algorithm in [0, 1, 2] {
+    for (law, plumbing) in [0, 1].into_iter().flat_map(|p| (0..5).map(move |l| (l, p))) {
+        let name = format!("law {law}, plumbing {plumbing}");
         let ctrl = StartValues {
-            integers: vec![("algorithm".into(), algorithm), ("reference".into(), 1)],
+            integers: vec![
+                ("law".into(), law),
+                ("plumbing".into(), plumbing),
+                ("reference".into(), 1),
+            ],
             reals: vec![("ref_level".into(), 3.0)],
             ..Default::default()
         };
@@ -39,11 +44,11 @@ fn each_algorithm_holds_3_m_on_the_physics_plant() {
         let worst = tail.iter().map(|r| (r[0] - 3.0).abs()).fold(0.0, f64::max);
         assert!(
             worst < 0.2,
-            "algorithm {algorithm}: |altitude - 3| up to {worst} m over the last 10 s"
+            "{name}: |altitude - 3| up to {worst} m over the last 10 s"
         );
         assert!(
             tail.iter().all(|r| r[1].abs() < 0.05),
-            "algorithm {algorithm}: level flight"
+            "{name}: level flight"
         );
     }
 }

@@ -33,16 +33,11 @@ fn every_example_spec_passes_the_checks() {
 
 #[test]
 fn grids_and_zips_expand_into_runs() {
-    let s = parse("[grid]\nalgorithm = [\"pid\", \"fuzzy\"]\nreference = [1, 2, 3]\n[zip]\n\"plant.mass\" = [0.03, 0.04]\n\"plant.flap_frequency\" = [21.0, 23.0]\n").unwrap();
+    let s = parse("[grid]\nlaw = [\"pid\", \"adaptive_fuzzy\"]\nreference = [1, 2, 3]\n[zip]\n\"plant.mass\" = [0.03, 0.04]\n\"plant.flap_frequency\" = [21.0, 23.0]\n").unwrap();
     assert_eq!(s.runs.len(), 2 * 3 * 2);
     assert_eq!(
         s.axes,
-        [
-            "algorithm",
-            "reference",
-            "plant.flap_frequency",
-            "plant.mass"
-        ]
+        ["law", "reference", "plant.flap_frequency", "plant.mass"]
     );
     let zipped: Vec<_> = s
         .runs
@@ -63,11 +58,11 @@ fn grids_and_zips_expand_into_runs() {
 fn bad_specs_are_refused_naming_the_key() {
     for (text, want) in [
         ("[grid]\n\"plant.mas\" = [1.0]\n", "plant.mas"),
-        ("[grid]\nalgorithm = [\"pd\"]\n", "algorithm"),
+        ("[grid]\nlaw = [\"pd\"]\n", "law"),
         ("[grid]\nreference = [7]\n", "reference"),
         ("[grid]\n\"plant.mass\" = [-1.0]\n", "plant.mass"),
         ("[grid]\n\"plant.model\" = [0.5]\n", "plant.model"),
-        ("[grid]\nalgorithm = []\n", "empty"),
+        ("[grid]\nlaw = []\n", "empty"),
         (
             "[zip]\n\"plant.mass\" = [0.03]\n\"plant.flap_frequency\" = [21.0, 22.0]\n",
             "equally long",
@@ -78,7 +73,7 @@ fn bad_specs_are_refused_naming_the_key() {
         ),
         ("durations = 3\n", "unknown field"),
         ("duration = -1\n", "duration"),
-        ("[grid]\n\"controller.algorithm\" = [1]\n", "use the key"),
+        ("[grid]\n\"controller.law\" = [1]\n", "use the key"),
         (
             "[grid]\nreference = [\"no-such-file.csv\"]\n",
             "no-such-file.csv",
@@ -121,7 +116,7 @@ fn a_sweep_resumes_and_records_failures() {
     // The second model file does not exist: that run fails, the others go on.
     std::fs::write(
         &spec,
-        "duration = 3.0\n[fixed]\nreference = 1\n\"controller.ref_level\" = 1.0\n[grid]\nalgorithm = [\"pid\", \"fuzzy\"]\n\"plant.model_file\" = [\"\", \"/no/such/model.json\"]\n\"plant.model\" = [1]\n",
+        "duration = 3.0\n[fixed]\nreference = 1\n\"controller.ref_level\" = 1.0\n[grid]\nlaw = [\"pid\", \"adaptive_fuzzy\"]\n\"plant.model_file\" = [\"\", \"/no/such/model.json\"]\n\"plant.model\" = [1]\n",
     )
     .unwrap();
     let out = dir.join("out");
@@ -164,5 +159,5 @@ fn a_sweep_resumes_and_records_failures() {
     );
     assert!(std::fs::read_to_string(out.join("summary.csv"))
         .unwrap()
-        .starts_with("axis,value,algorithm"));
+        .starts_with("axis,value,controller"));
 }

@@ -49,22 +49,47 @@ typedef enum {
 } fwmav_status;
 
 /**
- * Algorithm codes, as the FMU's `algorithm` parameter and the JSON `algorithm` field.
+ * Law codes, as the FMU's `law` parameter and the JSON `law` field (which also takes the
+ * names `"adaptive_fuzzy"`, `"pid"`, ...).
  */
 typedef enum {
   /**
    * Adaptive fuzzy (the default).
    */
-  FWMAV_ALGORITHM_ADAPTIVE_FUZZY = 0,
+  FWMAV_LAW_ADAPTIVE_FUZZY = 0,
   /**
    * PID.
    */
-  FWMAV_ALGORITHM_PID = 1,
+  FWMAV_LAW_PID = 1,
   /**
-   * Fixed fuzzy: the adaptive controller's initial rule base with learning off.
+   * Fixed fuzzy: the adaptive law's rule base with learning off, tuned on its own.
    */
-  FWMAV_ALGORITHM_FIXED_FUZZY = 2,
-} fwmav_algorithm;
+  FWMAV_LAW_FIXED_FUZZY = 2,
+  /**
+   * Linear active disturbance rejection control.
+   */
+  FWMAV_LAW_ADRC = 3,
+  /**
+   * The paper's fuzzy law as the paper states it.
+   */
+  FWMAV_LAW_PAPER_FUZZY = 4,
+} fwmav_law;
+
+/**
+ * Plumbing codes, as the FMU's `plumbing` parameter and the JSON `plumbing` field (names
+ * `"plain"`, `"shared"`).
+ */
+typedef enum {
+  /**
+   * e and a filtered de/dt in, a collective linear in degrees out.
+   */
+  FWMAV_PLUMBING_PLAIN = 0,
+  /**
+   * Climb-rate observer, braking-curve demand, lift-law inversion, learned offset (the
+   * default).
+   */
+  FWMAV_PLUMBING_SHARED = 1,
+} fwmav_plumbing;
 
 /**
  * Opaque controller handle. Not safe for concurrent calls on one handle; separate
@@ -131,10 +156,16 @@ typedef struct {
 } fwmav_command;
 
 /**
- * The fuzzy rule base as it is now: learned online under the adaptive fuzzy algorithm,
- * the initial (FCM-placed) one otherwise. Plus the PID integrator.
+ * What a controller has learned or integrated: the rule base of a fuzzy law as it is now
+ * (learned online by the adaptive laws, the initial FCM-placed one of the fixed law), the
+ * plumbing's learned offset and the PID integrator.
  */
 typedef struct {
+  /**
+   * 1 for the fuzzy laws; 0 for PID and ADRC, whose centres, widths and consequents are
+   * written as 0.
+   */
+  int has_rule_base;
   /**
    * `centres[k][i]`: centre of set i of input k (0 = error, 1 = error rate), scaled units.
    */
@@ -149,11 +180,11 @@ typedef struct {
    */
   double consequents[25];
   /**
-   * The learned offset added to every rule's output, m/s^2.
+   * The plumbing's learned output offset, m/s^2 (0 on the plain plumbing).
    */
   double output_offset;
   /**
-   * PID integrator state (integral of the error), m s; 0 unless the PID algorithm runs.
+   * PID integrator state (integral of the error), m s; 0 for the other laws.
    */
   double pid_integral;
 } fwmav_learned;
@@ -166,10 +197,12 @@ extern "C" {
  * Creates a controller from a JSON configuration.
  *
  * `config_json` is a NUL-terminated UTF-8 JSON object with any subset of the configuration
- * fields (missing ones take their defaults), e.g. `{"algorithm": 1, "pid": {"kp": 40}}`;
- * NULL or an empty string gives the default configuration (adaptive fuzzy). Unknown keys
- * are rejected. `algorithm` is 0 (adaptive fuzzy), 1 (PID), 2 (fixed fuzzy) or the name
- * "AdaptiveFuzzy", "Pid", "FixedFuzzy".
+ * fields, e.g. `{"law": "pid", "plumbing": "plain", "pid": {"kp": 12}}`: the shipped gains
+ * of that law on that plumbing with the given fields over them. NULL or an empty string
+ * gives the default configuration (adaptive fuzzy on the shared plumbing). Unknown keys are
+ * rejected. `law` is a `FWMAV_LAW_*` code or its name (`"adaptive_fuzzy"`, `"pid"`,
+ * `"fixed_fuzzy"`, `"adrc"`, `"paper_fuzzy"`), `plumbing` a `FWMAV_PLUMBING_*` code or
+ * `"plain"`, `"shared"`.
  *
  * On failure returns NULL and, if `err` is not NULL and `err_len` > 0, writes a
  * NUL-terminated message (truncated to `err_len` bytes) naming the problem; on success
@@ -183,11 +216,11 @@ extern "C" {
 fwmav_controller *fwmav_controller_new(const char *config_json, char *err, size_t err_len);
 
 /**
- * Creates a controller with the default configuration of one algorithm: 0 adaptive
- * fuzzy, 1 PID, 2 fixed fuzzy. Returns NULL for any other code.
+ * Creates a controller with the shipped gains of a law (`FWMAV_LAW_*`) on a plumbing
+ * (`FWMAV_PLUMBING_*`). Returns NULL for any other code.
  * Free the result with `fwmav_controller_free`.
  */
-fwmav_controller *fwmav_controller_new_default(int algorithm);
+fwmav_controller *fwmav_controller_new_default(int law, int plumbing);
 
 /**
  * Runs one control step of `dt` seconds toward the altitude `reference` (m) and writes
@@ -236,13 +269,20 @@ void fwmav_controller_free(fwmav_controller *controller);
 int fwmav_controller_learned(const fwmav_controller *controller, fwmav_learned *out);
 
 /**
- * The algorithm code of a controller (0 adaptive fuzzy, 1 PID, 2 fixed fuzzy), or
- * `FWMAV_ERR_NULL`.
+ * The law code of a controller (`FWMAV_LAW_*`), or `FWMAV_ERR_NULL`.
  *
  * # Safety
  * `controller` is NULL or a live handle.
  */
-int fwmav_controller_algorithm(const fwmav_controller *controller);
+int fwmav_controller_law(const fwmav_controller *controller);
+
+/**
+ * The plumbing code of a controller (`FWMAV_PLUMBING_*`), or `FWMAV_ERR_NULL`.
+ *
+ * # Safety
+ * `controller` is NULL or a live handle.
+ */
+int fwmav_controller_plumbing(const fwmav_controller *controller);
 
 /**
  * The library version, a static NUL-terminated string such as "0.1.0".

@@ -14,7 +14,6 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::ptr;
 
 use mav_control as mc;
-use serde_json::Value;
 
 /// Status codes of the functions that return `int`. An enum rather than `#define`s so C
 /// gets real constants (a macro `-1` misparses after a minus sign) that debuggers name.
@@ -57,17 +56,35 @@ pub const FWMAV_RULES: usize = 25;
 // compiler checks them here.
 const _: () = assert!(FWMAV_SETS == mc::SETS && FWMAV_RULES == mc::RULES);
 
-/// Algorithm codes, as the FMU's `algorithm` parameter and the JSON `algorithm` field.
+/// Law codes, as the FMU's `law` parameter and the JSON `law` field (which also takes the
+/// names `"adaptive_fuzzy"`, `"pid"`, ...).
 #[repr(C)]
 #[allow(non_camel_case_types)]
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum AlgorithmCode {
+pub enum LawCode {
     /// Adaptive fuzzy (the default).
-    FWMAV_ALGORITHM_ADAPTIVE_FUZZY = 0,
+    FWMAV_LAW_ADAPTIVE_FUZZY = 0,
     /// PID.
-    FWMAV_ALGORITHM_PID = 1,
-    /// Fixed fuzzy: the adaptive controller's initial rule base with learning off.
-    FWMAV_ALGORITHM_FIXED_FUZZY = 2,
+    FWMAV_LAW_PID = 1,
+    /// Fixed fuzzy: the adaptive law's rule base with learning off, tuned on its own.
+    FWMAV_LAW_FIXED_FUZZY = 2,
+    /// Linear active disturbance rejection control.
+    FWMAV_LAW_ADRC = 3,
+    /// The paper's fuzzy law as the paper states it.
+    FWMAV_LAW_PAPER_FUZZY = 4,
+}
+
+/// Plumbing codes, as the FMU's `plumbing` parameter and the JSON `plumbing` field (names
+/// `"plain"`, `"shared"`).
+#[repr(C)]
+#[allow(non_camel_case_types)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PlumbingCode {
+    /// e and a filtered de/dt in, a collective linear in degrees out.
+    FWMAV_PLUMBING_PLAIN = 0,
+    /// Climb-rate observer, braking-curve demand, lift-law inversion, learned offset (the
+    /// default).
+    FWMAV_PLUMBING_SHARED = 1,
 }
 
 /// Sensor values for one step. Angles in rad, rates in rad/s (FRD body frame), altitude in
@@ -142,11 +159,15 @@ impl From<&mc::Command> for Command {
     }
 }
 
-/// The fuzzy rule base as it is now: learned online under the adaptive fuzzy algorithm,
-/// the initial (FCM-placed) one otherwise. Plus the PID integrator.
+/// What a controller has learned or integrated: the rule base of a fuzzy law as it is now
+/// (learned online by the adaptive laws, the initial FCM-placed one of the fixed law), the
+/// plumbing's learned offset and the PID integrator.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Learned {
+    /// 1 for the fuzzy laws; 0 for PID and ADRC, whose centres, widths and consequents are
+    /// written as 0.
+    pub has_rule_base: c_int,
     /// `centres[k][i]`: centre of set i of input k (0 = error, 1 = error rate), scaled units.
     pub centres: [[f64; 5]; 2],
     /// `widths[k][i]`: Gaussian sigma of set i of input k, scaled units.
@@ -154,9 +175,9 @@ pub struct Learned {
     /// consequents[5 a + b]: output of the rule for error set a and rate set b: a net
     /// vertical acceleration, m/s^2.
     pub consequents: [f64; 25],
-    /// The learned offset added to every rule's output, m/s^2.
+    /// The plumbing's learned output offset, m/s^2 (0 on the plain plumbing).
     pub output_offset: f64,
-    /// PID integrator state (integral of the error), m s; 0 unless the PID algorithm runs.
+    /// PID integrator state (integral of the error), m s; 0 for the other laws.
     pub pid_integral: f64,
 }
 
@@ -191,49 +212,10 @@ unsafe fn write_err(err: *mut c_char, err_len: usize, msg: &str) {
     *err.add(n) = 0;
 }
 
-/// Rejects keys the configuration does not have: serde's defaults would otherwise drop a
-/// misspelt gain silently and fly with the default, which on a vehicle is worse than
-/// refusing to start. `reference` is the serialized default configuration, which has
-/// every key.
-fn check_keys(given: &Value, reference: &Value, path: &str) -> Result<(), String> {
-    if let (Value::Object(g), Value::Object(r)) = (given, reference) {
-        for (k, v) in g {
-            let p = if path.is_empty() {
-                k.clone()
-            } else {
-                format!("{path}.{k}")
-            };
-            match r.get(k) {
-                Some(rv) => check_keys(v, rv, &p)?,
-                None => return Err(format!("unknown configuration key `{p}`")),
-            }
-        }
-    }
-    Ok(())
-}
-
-/// Parses a configuration: a JSON object with any subset of `ControllerConfig`'s fields
-/// (the rest default). `algorithm` may be the enum name or the integer code the FMU uses.
+/// Parses a configuration: a JSON object with any subset of `ControllerConfig`'s fields,
+/// over the shipped gains of its `law` and `plumbing` (names or integer codes).
 pub fn parse_config(json: &str) -> Result<mc::ControllerConfig, String> {
-    if json.trim().is_empty() {
-        return Ok(mc::ControllerConfig::default());
-    }
-    let mut value: Value =
-        serde_json::from_str(json).map_err(|e| format!("configuration is not valid JSON: {e}"))?;
-    if !value.is_object() {
-        return Err("configuration must be a JSON object".into());
-    }
-    let reference = serde_json::to_value(mc::ControllerConfig::default())
-        .map_err(|e| format!("cannot serialize the default configuration: {e}"))?;
-    check_keys(&value, &reference, "")?;
-    if let Some(code) = value.get("algorithm").and_then(Value::as_i64) {
-        let code =
-            i32::try_from(code).map_err(|_| format!("algorithm code {code} out of range"))?;
-        let name = serde_json::to_value(mc::Algorithm::from_code(code)?)
-            .map_err(|e| format!("cannot serialize the algorithm: {e}"))?;
-        value["algorithm"] = name;
-    }
-    serde_json::from_value(value).map_err(|e| format!("invalid configuration: {e}"))
+    mc::ControllerConfig::from_json(json).map_err(|e| e.to_string())
 }
 
 fn into_handle(
@@ -252,10 +234,12 @@ fn into_handle(
 /// Creates a controller from a JSON configuration.
 ///
 /// `config_json` is a NUL-terminated UTF-8 JSON object with any subset of the configuration
-/// fields (missing ones take their defaults), e.g. `{"algorithm": 1, "pid": {"kp": 40}}`;
-/// NULL or an empty string gives the default configuration (adaptive fuzzy). Unknown keys
-/// are rejected. `algorithm` is 0 (adaptive fuzzy), 1 (PID), 2 (fixed fuzzy) or the name
-/// "AdaptiveFuzzy", "Pid", "FixedFuzzy".
+/// fields, e.g. `{"law": "pid", "plumbing": "plain", "pid": {"kp": 12}}`: the shipped gains
+/// of that law on that plumbing with the given fields over them. NULL or an empty string
+/// gives the default configuration (adaptive fuzzy on the shared plumbing). Unknown keys are
+/// rejected. `law` is a `FWMAV_LAW_*` code or its name (`"adaptive_fuzzy"`, `"pid"`,
+/// `"fixed_fuzzy"`, `"adrc"`, `"paper_fuzzy"`), `plumbing` a `FWMAV_PLUMBING_*` code or
+/// `"plain"`, `"shared"`.
 ///
 /// On failure returns NULL and, if `err` is not NULL and `err_len` > 0, writes a
 /// NUL-terminated message (truncated to `err_len` bytes) naming the problem; on success
@@ -279,7 +263,7 @@ pub unsafe extern "C" fn fwmav_controller_new(
                 .to_str()
                 .map_err(|e| format!("configuration is not valid UTF-8: {e}"))?
         };
-        mc::AltitudeController::new(parse_config(text)?)
+        mc::AltitudeController::new(parse_config(text)?).map_err(|e| e.to_string())
     });
     match into_handle(result) {
         Ok(handle) => {
@@ -293,17 +277,16 @@ pub unsafe extern "C" fn fwmav_controller_new(
     }
 }
 
-/// Creates a controller with the default configuration of one algorithm: 0 adaptive
-/// fuzzy, 1 PID, 2 fixed fuzzy. Returns NULL for any other code.
+/// Creates a controller with the shipped gains of a law (`FWMAV_LAW_*`) on a plumbing
+/// (`FWMAV_PLUMBING_*`). Returns NULL for any other code.
 /// Free the result with `fwmav_controller_free`.
 #[no_mangle]
-pub extern "C" fn fwmav_controller_new_default(algorithm: c_int) -> *mut Controller {
+pub extern "C" fn fwmav_controller_new_default(law: c_int, plumbing: c_int) -> *mut Controller {
     let result = catch_unwind(|| {
-        let algorithm = mc::Algorithm::from_code(algorithm)?;
-        mc::AltitudeController::new(mc::ControllerConfig {
-            algorithm,
-            ..mc::ControllerConfig::default()
-        })
+        let law = mc::Law::from_code(law).map_err(|e| e.to_string())?;
+        let plumbing = mc::Plumbing::from_code(plumbing).map_err(|e| e.to_string())?;
+        mc::AltitudeController::new(mc::ControllerConfig::tuned(law, plumbing))
+            .map_err(|e| e.to_string())
     });
     into_handle(result).unwrap_or(ptr::null_mut())
 }
@@ -395,12 +378,22 @@ pub unsafe extern "C" fn fwmav_controller_learned(
     let (Some(c), Some(out)) = (controller.as_ref(), out.as_mut()) else {
         return FWMAV_ERR_NULL.code();
     };
-    let learned = catch_unwind(AssertUnwindSafe(|| Learned {
-        centres: *c.inner.centres(),
-        widths: *c.inner.widths(),
-        consequents: *c.inner.consequents(),
-        output_offset: c.inner.output_offset(),
-        pid_integral: c.inner.pid_integral(),
+    let learned = catch_unwind(AssertUnwindSafe(|| {
+        let rules = c.inner.rule_base();
+        let none = mc::RuleBase {
+            centres: [[0.0; FWMAV_SETS]; 2],
+            widths: [[0.0; FWMAV_SETS]; 2],
+            consequents: [0.0; FWMAV_RULES],
+        };
+        let rb = rules.unwrap_or(&none);
+        Learned {
+            has_rule_base: c_int::from(rules.is_some()),
+            centres: rb.centres,
+            widths: rb.widths,
+            consequents: rb.consequents,
+            output_offset: c.inner.output_offset(),
+            pid_integral: c.inner.pid_integral(),
+        }
     }));
     match learned {
         Ok(l) => {
@@ -411,15 +404,26 @@ pub unsafe extern "C" fn fwmav_controller_learned(
     }
 }
 
-/// The algorithm code of a controller (0 adaptive fuzzy, 1 PID, 2 fixed fuzzy), or
-/// `FWMAV_ERR_NULL`.
+/// The law code of a controller (`FWMAV_LAW_*`), or `FWMAV_ERR_NULL`.
 ///
 /// # Safety
 /// `controller` is NULL or a live handle.
 #[no_mangle]
-pub unsafe extern "C" fn fwmav_controller_algorithm(controller: *const Controller) -> c_int {
+pub unsafe extern "C" fn fwmav_controller_law(controller: *const Controller) -> c_int {
     match controller.as_ref() {
-        Some(c) => c.inner.algorithm().code(),
+        Some(c) => c.inner.law().code(),
+        None => FWMAV_ERR_NULL.code(),
+    }
+}
+
+/// The plumbing code of a controller (`FWMAV_PLUMBING_*`), or `FWMAV_ERR_NULL`.
+///
+/// # Safety
+/// `controller` is NULL or a live handle.
+#[no_mangle]
+pub unsafe extern "C" fn fwmav_controller_plumbing(controller: *const Controller) -> c_int {
+    match controller.as_ref() {
+        Some(c) => c.inner.plumbing().code(),
         None => FWMAV_ERR_NULL.code(),
     }
 }
@@ -489,27 +493,38 @@ mod tests {
     }
 
     #[test]
-    fn partial_config_and_algorithm_codes() {
-        let h = new(Some(r#"{"algorithm": 1, "pid": {"kp": 40.0}}"#)).unwrap();
+    fn partial_config_and_law_codes() {
+        let h = new(Some(r#"{"law": 1, "plumbing": 0, "pid": {"kp": 40.0}}"#)).unwrap();
         let cfg = unsafe { (*h).inner().config().clone() };
-        assert_eq!(cfg.algorithm, mc::Algorithm::Pid);
+        assert_eq!((cfg.law, cfg.plumbing), (mc::Law::Pid, mc::Plumbing::Plain));
         assert_eq!(cfg.pid.kp, 40.0);
-        assert_eq!(cfg.pid.ki, mc::PidConfig::default().ki);
-        assert_eq!(unsafe { fwmav_controller_algorithm(h) }, 1);
+        let shipped = mc::ControllerConfig::tuned(mc::Law::Pid, mc::Plumbing::Plain);
+        assert_eq!(cfg.pid.ki, shipped.pid.ki);
+        assert_eq!(unsafe { fwmav_controller_law(h) }, 1);
+        assert_eq!(unsafe { fwmav_controller_plumbing(h) }, 0);
         unsafe { fwmav_controller_free(h) };
 
-        let h = new(Some(r#"{"algorithm": "FixedFuzzy"}"#)).unwrap();
-        assert_eq!(unsafe { fwmav_controller_algorithm(h) }, 2);
+        let h = new(Some(r#"{"law": "fixed_fuzzy"}"#)).unwrap();
+        assert_eq!(unsafe { fwmav_controller_law(h) }, 2);
+        assert_eq!(unsafe { fwmav_controller_plumbing(h) }, 1);
         unsafe { fwmav_controller_free(h) };
 
-        for code in 0..3 {
-            let h = fwmav_controller_new_default(code);
-            assert!(!h.is_null());
-            assert_eq!(unsafe { fwmav_controller_algorithm(h) }, code);
-            unsafe { fwmav_controller_free(h) };
+        for &law in mc::Law::ALL {
+            for &plumbing in mc::Plumbing::ALL {
+                let h = fwmav_controller_new_default(law.code(), plumbing.code());
+                assert!(!h.is_null());
+                assert_eq!(unsafe { fwmav_controller_law(h) }, law.code());
+                assert_eq!(unsafe { fwmav_controller_plumbing(h) }, plumbing.code());
+                assert_eq!(
+                    unsafe { (*h).inner().config() },
+                    &mc::ControllerConfig::tuned(law, plumbing)
+                );
+                unsafe { fwmav_controller_free(h) };
+            }
         }
-        assert!(fwmav_controller_new_default(3).is_null());
-        assert!(fwmav_controller_new_default(-1).is_null());
+        assert!(fwmav_controller_new_default(5, 1).is_null());
+        assert!(fwmav_controller_new_default(-1, 1).is_null());
+        assert!(fwmav_controller_new_default(0, 2).is_null());
     }
 
     #[test]
@@ -517,10 +532,11 @@ mod tests {
         let cases = [
             (r#"{"pid": {"kp": }"#, "not valid JSON"),
             ("[1, 2]", "must be a JSON object"),
-            (r#"{"pid": {"kpp": 1.0}}"#, "`pid.kpp`"),
-            (r#"{"hover_amplitud_deg": 50}"#, "`hover_amplitud_deg`"),
-            (r#"{"algorithm": 7}"#, "got 7"),
-            (r#"{"algorithm": "Bang"}"#, "Bang"),
+            (r#"{"pid": {"kpp": 1.0}}"#, "\"pid.kpp\""),
+            (r#"{"hover_amplitud_deg": 50}"#, "\"hover_amplitud_deg\""),
+            (r#"{"law": 7}"#, "law = 7"),
+            (r#"{"law": "Bang"}"#, "\"Bang\""),
+            (r#"{"plumbing": "pipes"}"#, "\"pipes\""),
             (r#"{"pid": {"kp": "fast"}}"#, "invalid configuration"),
             (r#"{"pid": {"kp": -1.0}}"#, "pid.kp"),
             (r#"{"amplitude_limit_deg": 120}"#, "amplitude_limit_deg"),
@@ -566,7 +582,7 @@ mod tests {
 
     #[test]
     fn null_pointers_are_reported_not_dereferenced() {
-        let h = fwmav_controller_new_default(0);
+        let h = fwmav_controller_new_default(0, 1);
         let m = meas(0.0);
         let mut out = Command::default();
         let mut l = Learned::default();
@@ -592,8 +608,9 @@ mod tests {
                 fwmav_controller_learned(h, ptr::null_mut()),
                 FWMAV_ERR_NULL.code()
             );
+            assert_eq!(fwmav_controller_law(ptr::null()), FWMAV_ERR_NULL.code());
             assert_eq!(
-                fwmav_controller_algorithm(ptr::null()),
+                fwmav_controller_plumbing(ptr::null()),
                 FWMAV_ERR_NULL.code()
             );
             fwmav_controller_reset(ptr::null_mut());
@@ -606,76 +623,88 @@ mod tests {
     /// through bad inputs and a reset.
     #[test]
     fn round_trip_matches_rust_controller() {
-        for code in 0..3 {
-            let algorithm = mc::Algorithm::from_code(code).unwrap();
-            let mut rust = mc::AltitudeController::new(mc::ControllerConfig {
-                algorithm,
-                ..Default::default()
-            })
-            .unwrap();
-            let h = fwmav_controller_new_default(code);
-            let mut z = 0.0;
-            for k in 0..300 {
-                let m = meas(z);
-                let r = if k < 150 { 1.0 } else { 0.3 };
-                let mut out = Command::default();
-                let status = unsafe { fwmav_controller_step(h, &m, r, 0.01, &mut out) };
-                assert_eq!(status, FWMAV_OK.code());
-                let want = rust.step(&m.to_rust(), r, 0.01);
-                assert_eq!(out, Command::from(&want), "algorithm {code}, step {k}");
-                z += 0.01 * (out.collective - mc::DEFAULT_HOVER_AMPLITUDE_DEG) * 0.05;
-                if k == 200 {
-                    unsafe { fwmav_controller_reset(h) };
-                    rust.reset();
+        for &plumbing in mc::Plumbing::ALL {
+            for &law in mc::Law::ALL {
+                let config = mc::ControllerConfig::tuned(law, plumbing);
+                let mut rust = mc::AltitudeController::new(config).unwrap();
+                let h = fwmav_controller_new_default(law.code(), plumbing.code());
+                let mut z = 0.0;
+                for k in 0..300 {
+                    let m = meas(z);
+                    let r = if k < 150 { 1.0 } else { 0.3 };
+                    let mut out = Command::default();
+                    let status = unsafe { fwmav_controller_step(h, &m, r, 0.01, &mut out) };
+                    assert_eq!(status, FWMAV_OK.code());
+                    let want = rust.step(&m.to_rust(), r, 0.01);
+                    assert_eq!(out, Command::from(&want), "{law}/{plumbing}, step {k}");
+                    z += 0.01 * (out.collective - mc::DEFAULT_HOVER_AMPLITUDE_DEG) * 0.05;
+                    if k == 200 {
+                        unsafe { fwmav_controller_reset(h) };
+                        rust.reset();
+                    }
                 }
-            }
 
-            let before = *rust.last_command();
-            let mut out = Command::default();
-            let bad = Measurement {
-                pitch: f64::NAN,
-                ..meas(z)
-            };
-            let s = unsafe { fwmav_controller_step(h, &bad, 1.0, 0.01, &mut out) };
-            assert_eq!(s, FWMAV_ERR_NONFINITE.code());
-            assert_eq!(out, Command::from(&before));
-            let s = unsafe { fwmav_controller_step(h, &meas(z), f64::INFINITY, 0.01, &mut out) };
-            assert_eq!(s, FWMAV_ERR_NONFINITE.code());
-            for dt in [0.0, -0.01, f64::NAN, f64::INFINITY] {
-                let s = unsafe { fwmav_controller_step(h, &meas(z), 1.0, dt, &mut out) };
-                assert_eq!(s, FWMAV_ERR_DT.code(), "dt {dt}");
+                let before = *rust.last_command();
+                let mut out = Command::default();
+                let bad = Measurement {
+                    pitch: f64::NAN,
+                    ..meas(z)
+                };
+                let s = unsafe { fwmav_controller_step(h, &bad, 1.0, 0.01, &mut out) };
+                assert_eq!(s, FWMAV_ERR_NONFINITE.code());
                 assert_eq!(out, Command::from(&before));
-            }
-            // The rejected steps left no trace: both still agree.
-            let s = unsafe { fwmav_controller_step(h, &meas(z), 1.0, 0.01, &mut out) };
-            assert_eq!(s, FWMAV_OK.code());
-            assert_eq!(
-                out,
-                Command::from(&rust.step(&meas(z).to_rust(), 1.0, 0.01))
-            );
+                let s =
+                    unsafe { fwmav_controller_step(h, &meas(z), f64::INFINITY, 0.01, &mut out) };
+                assert_eq!(s, FWMAV_ERR_NONFINITE.code());
+                for dt in [0.0, -0.01, f64::NAN, f64::INFINITY] {
+                    let s = unsafe { fwmav_controller_step(h, &meas(z), 1.0, dt, &mut out) };
+                    assert_eq!(s, FWMAV_ERR_DT.code(), "dt {dt}");
+                    assert_eq!(out, Command::from(&before));
+                }
+                // The rejected steps left no trace: both still agree.
+                let s = unsafe { fwmav_controller_step(h, &meas(z), 1.0, 0.01, &mut out) };
+                assert_eq!(s, FWMAV_OK.code());
+                assert_eq!(
+                    out,
+                    Command::from(&rust.step(&meas(z).to_rust(), 1.0, 0.01))
+                );
 
-            let mut l = Learned::default();
-            assert_eq!(
-                unsafe { fwmav_controller_learned(h, &mut l) },
-                FWMAV_OK.code()
-            );
-            assert_eq!(&l.centres, rust.centres());
-            assert_eq!(&l.widths, rust.widths());
-            assert_eq!(&l.consequents, rust.consequents());
-            assert_eq!(l.pid_integral, rust.pid_integral());
-            if algorithm == mc::Algorithm::AdaptiveFuzzy {
-                assert_ne!(rust.consequents(), &rust.initial_rule_base().consequents);
+                let mut l = Learned::default();
+                assert_eq!(
+                    unsafe { fwmav_controller_learned(h, &mut l) },
+                    FWMAV_OK.code()
+                );
+                match rust.rule_base() {
+                    Some(rb) => {
+                        assert_eq!(l.has_rule_base, 1);
+                        assert_eq!(l.centres, rb.centres);
+                        assert_eq!(l.widths, rb.widths);
+                        assert_eq!(l.consequents, rb.consequents);
+                    }
+                    None => {
+                        assert_eq!(l.has_rule_base, 0);
+                        assert!(l.consequents.iter().all(|&c| c == 0.0));
+                    }
+                }
+                assert_eq!(l.pid_integral, rust.pid_integral());
+                assert_eq!(l.output_offset, rust.output_offset());
+                if law == mc::Law::AdaptiveFuzzy {
+                    assert_ne!(rust.rule_base(), rust.initial_rule_base());
+                }
+                if law == mc::Law::Pid {
+                    assert_ne!(l.pid_integral, 0.0);
+                }
+                if plumbing == mc::Plumbing::Shared {
+                    assert_ne!(l.output_offset, 0.0, "{law}");
+                }
+                unsafe { fwmav_controller_free(h) };
             }
-            if algorithm == mc::Algorithm::Pid {
-                assert_ne!(l.pid_integral, 0.0);
-            }
-            unsafe { fwmav_controller_free(h) };
         }
     }
 
     #[test]
     fn poisoned_controller_holds_until_reset() {
-        let h = fwmav_controller_new_default(1);
+        let h = fwmav_controller_new_default(1, 0);
         let mut out = Command::default();
         unsafe {
             assert_eq!(
@@ -700,14 +729,32 @@ mod tests {
     }
 
     #[test]
-    fn algorithm_codes_match_the_rust_enum() {
-        use AlgorithmCode::*;
-        for (c, a) in [
-            (FWMAV_ALGORITHM_ADAPTIVE_FUZZY, mc::Algorithm::AdaptiveFuzzy),
-            (FWMAV_ALGORITHM_PID, mc::Algorithm::Pid),
-            (FWMAV_ALGORITHM_FIXED_FUZZY, mc::Algorithm::FixedFuzzy),
-        ] {
-            assert_eq!(c as i32, a.code());
+    fn law_and_plumbing_codes_match_the_rust_enums() {
+        use LawCode::*;
+        use PlumbingCode::*;
+        let laws = [
+            FWMAV_LAW_ADAPTIVE_FUZZY,
+            FWMAV_LAW_PID,
+            FWMAV_LAW_FIXED_FUZZY,
+            FWMAV_LAW_ADRC,
+            FWMAV_LAW_PAPER_FUZZY,
+        ];
+        assert_eq!(laws.len(), mc::Law::ALL.len());
+        for (c, l) in laws.iter().zip(mc::Law::ALL) {
+            assert_eq!(*c as i32, l.code());
+            assert!(
+                format!("{c:?}").ends_with(&l.slug().to_uppercase()),
+                "{c:?}"
+            );
+        }
+        let plumbings = [FWMAV_PLUMBING_PLAIN, FWMAV_PLUMBING_SHARED];
+        assert_eq!(plumbings.len(), mc::Plumbing::ALL.len());
+        for (c, p) in plumbings.iter().zip(mc::Plumbing::ALL) {
+            assert_eq!(*c as i32, p.code());
+            assert!(
+                format!("{c:?}").ends_with(&p.slug().to_uppercase()),
+                "{c:?}"
+            );
         }
     }
 

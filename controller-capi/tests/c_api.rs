@@ -11,29 +11,37 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use mav_control::{Algorithm, AltitudeController, ControllerConfig, Measurement};
+use mav_control::{AltitudeController, ControllerConfig, Law, Measurement, Plumbing};
 
 const CRATE_DIR: &str = env!("CARGO_MANIFEST_DIR");
 const STEPS: usize = 700;
+/// closed_loop.c flies one configuration per law, indexed by the law's code.
+const FLOWN: usize = 5;
 
 /// The configurations closed_loop.c flies, as it prints them, and what they must mean.
 fn expected_configs() -> Vec<(i32, &'static str, ControllerConfig)> {
-    let mut pid = ControllerConfig {
-        algorithm: Algorithm::Pid,
-        ..ControllerConfig::default()
-    };
-    pid.pid.kp = 45.0;
+    let mut pid = ControllerConfig::tuned(Law::Pid, Plumbing::Plain);
+    pid.pid.kp = 15.0;
     vec![
         (0, "", ControllerConfig::default()),
-        (1, r#"{"algorithm": 1, "pid": {"kp": 45.0}}"#, pid),
+        (1, r#"{"law": 1, "plumbing": 0, "pid": {"kp": 15.0}}"#, pid),
         (
             2,
-            r#"{"algorithm": "FixedFuzzy", "tilt_compensation": true}"#,
+            r#"{"law": "fixed_fuzzy", "tilt_compensation": true}"#,
             ControllerConfig {
-                algorithm: Algorithm::FixedFuzzy,
                 tilt_compensation: true,
-                ..ControllerConfig::default()
+                ..ControllerConfig::tuned(Law::FixedFuzzy, Plumbing::Shared)
             },
+        ),
+        (
+            3,
+            r#"{"law": "adrc", "plumbing": "plain"}"#,
+            ControllerConfig::tuned(Law::Adrc, Plumbing::Plain),
+        ),
+        (
+            4,
+            r#"{"law": 4, "plumbing": "shared"}"#,
+            ControllerConfig::tuned(Law::PaperFuzzy, Plumbing::Shared),
         ),
     ]
 }
@@ -139,9 +147,9 @@ fn expected_status(m: &Measurement, reference: f64, dt: f64) -> i32 {
 /// Replays the C program's output on Rust controllers and checks every value.
 fn check_output(out: &str) {
     let configs = expected_configs();
-    let mut ctl: Vec<Option<AltitudeController>> = vec![None, None, None];
-    let mut steps = [0usize; 3];
-    let (mut learned, mut resets) = ([false; 3], [false; 3]);
+    let mut ctl: Vec<Option<AltitudeController>> = vec![None; FLOWN];
+    let mut steps = [0usize; FLOWN];
+    let (mut learned, mut resets) = ([false; FLOWN], [false; FLOWN]);
     let mut errors = Vec::new();
     let mut statuses = Vec::new();
     let mut version = None;
@@ -151,8 +159,8 @@ fn check_output(out: &str) {
         match tag {
             "version" => version = Some(rest.to_owned()),
             "config" => {
-                let (alg, json) = rest.split_once(',').expect("config,<alg>,<json>");
-                let (code, want_json, config) = &configs[int(alg) as usize];
+                let (law, json) = rest.split_once(',').expect("config,<law>,<json>");
+                let (code, want_json, config) = &configs[int(law) as usize];
                 assert_eq!(json, *want_json, "closed_loop.c and this test disagree");
                 ctl[*code as usize] = Some(AltitudeController::new(config.clone()).unwrap());
             }
@@ -173,7 +181,7 @@ fn check_output(out: &str) {
                 let dt = num(f[9]);
                 let status = int(f[10]);
                 let want_status = expected_status(&m, reference, dt);
-                assert_eq!(status, want_status, "status, algorithm {a} step {k}");
+                assert_eq!(status, want_status, "status, law {a} step {k}");
                 let c = ctl[a].as_mut().expect("config line first");
                 let want = if want_status == 0 {
                     c.step(&m, reference, dt)
@@ -193,7 +201,7 @@ fn check_output(out: &str) {
                 for (i, (g, w)) in got.iter().zip(&want_vals).enumerate() {
                     assert!(
                         same(*g, *w),
-                        "algorithm {a} step {k} output {i}: C {g:e}, Rust {w:e}"
+                        "law {a} step {k} output {i}: C {g:e}, Rust {w:e}"
                     );
                 }
                 assert_eq!(int(f[18]), i32::from(want.saturated), "{line}");
@@ -207,23 +215,27 @@ fn check_output(out: &str) {
             }
             "learned" => {
                 let f: Vec<f64> = rest.split(',').map(num).collect();
-                assert_eq!(f.len(), 1 + 10 + 10 + 25 + 1 + 1, "{line}");
+                assert_eq!(f.len(), 2 + 10 + 10 + 25 + 1 + 1, "{line}");
                 let a = f[0] as usize;
                 let c = ctl[a].as_ref().unwrap();
-                let want: Vec<f64> = c
-                    .centres()
+                let zero = mav_control::RuleBase {
+                    centres: [[0.0; 5]; 2],
+                    widths: [[0.0; 5]; 2],
+                    consequents: [0.0; 25],
+                };
+                assert_eq!(f[1], f64::from(u8::from(c.rule_base().is_some())), "{line}");
+                let rb = c.rule_base().unwrap_or(&zero);
+                let want: Vec<f64> = rb
+                    .centres
                     .iter()
                     .flatten()
-                    .chain(c.widths().iter().flatten())
-                    .chain(c.consequents())
+                    .chain(rb.widths.iter().flatten())
+                    .chain(&rb.consequents)
                     .copied()
                     .chain([c.output_offset(), c.pid_integral()])
                     .collect();
-                for (i, (g, w)) in f[1..].iter().zip(&want).enumerate() {
-                    assert!(
-                        same(*g, *w),
-                        "algorithm {a} learned {i}: C {g:e}, Rust {w:e}"
-                    );
+                for (i, (g, w)) in f[2..].iter().zip(&want).enumerate() {
+                    assert!(same(*g, *w), "law {a} learned {i}: C {g:e}, Rust {w:e}");
                 }
                 learned[a] = true;
             }
@@ -237,24 +249,26 @@ fn check_output(out: &str) {
     }
 
     assert_eq!(version.as_deref(), Some(env!("CARGO_PKG_VERSION")));
-    assert_eq!(steps, [STEPS; 3]);
-    assert_eq!(learned, [true; 3]);
-    assert_eq!(resets, [true; 3]);
+    assert_eq!(steps, [STEPS; FLOWN]);
+    assert_eq!(learned, [true; FLOWN]);
+    assert_eq!(resets, [true; FLOWN]);
 
-    // The adaptive controller learned something and the others did not: the comparison
-    // above covered a moving rule base, not just a constant one.
+    // The adaptive laws learned something and the fixed one did not: the comparison above
+    // covered a moving rule base, not just a constant one.
     let c = ctl.iter().flatten().collect::<Vec<_>>();
     assert_ne!(c[0].rule_base(), c[0].initial_rule_base());
+    assert_ne!(c[4].rule_base(), c[4].initial_rule_base());
     assert_eq!(c[2].rule_base(), c[2].initial_rule_base());
     assert_ne!(c[1].pid_integral(), 0.0);
+    assert_ne!(c[0].output_offset(), 0.0);
 
     let want_errors = [
         (
             "malformed",
             &["not valid JSON", "trailing comma", "line 1 column 20"][..],
         ),
-        ("unknown_key", &["unknown configuration key `pid.kq`"][..]),
-        ("bad_algorithm", &["algorithm must be 0", "got 9"][..]),
+        ("unknown_key", &["unknown setting \"pid.kq\""][..]),
+        ("bad_law", &["law = 9", "4 = paper_fuzzy"][..]),
         ("out_of_range", &["amplitude_limit_deg", "120"][..]),
     ];
     assert_eq!(errors.len(), want_errors.len(), "{errors:?}");
@@ -274,7 +288,8 @@ fn check_output(out: &str) {
         ("step_negative_dt", FWMAV_ERR_DT),
         ("learned_null_controller", FWMAV_ERR_NULL),
         ("learned_null_out", FWMAV_ERR_NULL),
-        ("algorithm_null", FWMAV_ERR_NULL),
+        ("law_null", FWMAV_ERR_NULL),
+        ("plumbing_null", FWMAV_ERR_NULL),
     ];
     let want_statuses: Vec<(&str, i32)> =
         want_statuses.iter().map(|(n, s)| (*n, s.code())).collect();

@@ -2,22 +2,27 @@
 //!
 //! Outputs are computed in `fmi2DoStep` from the inputs at the start of the step (so they do
 //! not feed through within a step: `dependencies=""`). The FMU state is the whole controller,
-//! including everything the adaptive law learned.
+//! including everything the adaptive laws learned.
 
 mod variables;
 
 use fmi2_export::{Context, Model, ModelInfo, StepError, Values};
-use mav_control::{AltitudeController, Command, ControllerConfig, Measurement, Reference};
+use mav_control::controller::GENERAL_KNOBS;
+use mav_control::{
+    AltitudeController, Command, ControllerConfig, Law, Measurement, Plumbing, Reference,
+};
 use serde::{Deserialize, Serialize};
 use variables::vr;
 
-pub use variables::CONFIG_PARAMS;
+pub use variables::{combination_index, gain_knobs, gain_name, gain_starts};
 
 pub const MODEL_IDENTIFIER: &str = "FWMAVController";
 
 #[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub struct ControllerFmu {
     running: Option<Running>,
+    /// The warning about a communication step other than the tuned one was given.
+    step_warned: bool,
 }
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -27,15 +32,31 @@ struct Running {
     reference: Option<Reference>,
 }
 
+/// The selected law on the selected plumbing with the gain parameters of that combination
+/// (those of the others are not read).
 fn config_from(io: &Values) -> Result<ControllerConfig, String> {
-    let mut c = ControllerConfig {
-        algorithm: mav_control::controller::Algorithm::from_code(io.integer(vr::ALGORITHM))?,
-        ..ControllerConfig::default()
-    };
-    for (i, p) in CONFIG_PARAMS.iter().enumerate() {
-        (p.set)(&mut c, io.real(vr::config(i)));
+    let law = Law::from_code(io.integer(vr::LAW))?;
+    let plumbing = Plumbing::from_code(io.integer(vr::PLUMBING))?;
+    let mut c = ControllerConfig::tuned(law, plumbing);
+    c.coupling_delay = io.boolean(vr::COUPLING_DELAY);
+    for (i, k) in GENERAL_KNOBS.iter().enumerate() {
+        (k.set)(&mut c, io.real(vr::general(i)));
     }
-    c.validate()?;
+    let combination = combination_index(law, plumbing);
+    for (i, k) in gain_knobs(law, plumbing).into_iter().enumerate() {
+        (k.set)(&mut c, io.real(vr::gain(combination, i)));
+    }
+    c.validate().map_err(|e| {
+        // Name the FMU parameter, not the library's knob path.
+        let text = e.to_string();
+        match gain_knobs(law, plumbing)
+            .into_iter()
+            .find(|k| text.contains(k.path))
+        {
+            Some(k) => text.replace(k.path, &gain_name(law, plumbing, k)),
+            None => text,
+        }
+    })?;
     Ok(c)
 }
 
@@ -133,17 +154,20 @@ impl Model for ControllerFmu {
         Ok(())
     }
 
-    fn do_step(
-        &mut self,
-        t: f64,
-        h: f64,
-        io: &mut Values,
-        _ctx: &Context,
-    ) -> Result<(), StepError> {
+    fn do_step(&mut self, t: f64, h: f64, io: &mut Values, ctx: &Context) -> Result<(), StepError> {
         let running = self
             .running
             .as_mut()
             .ok_or_else(|| StepError::Error("the controller was not initialized".into()))?;
+        let tuned = mav_control::tuned::tuned_step();
+        if !self.step_warned && (h - tuned).abs() > 1e-6 * tuned {
+            self.step_warned = true;
+            ctx.warn(&format!(
+                "communication step {h} s: the shipped gains were tuned at {tuned} s; every law \
+                 discretises with the actual step, but its margins were measured at {tuned} s \
+                 (this warning is given once per instance)"
+            ));
+        }
         let r = running.reference_at(t, io);
         let command = running.controller.step(&measurement(io), r, h);
         write(io, &command, r);

@@ -1,7 +1,10 @@
-//! The variable table of FWMAVController, declared once.
+//! The variable table of FWMAVController, declared once. The gains are derived from the
+//! controller crate's knob tables: one parameter `<law>.<plumbing>.<knob>` per tuned knob of
+//! every law on every plumbing, starting at its shipped value.
 
 use fmi2_export::{ModelInfo, Start, VarType, Variable};
-use mav_control::ControllerConfig;
+use mav_control::controller::GENERAL_KNOBS;
+use mav_control::{ControllerConfig, Knob, Law, Plumbing};
 
 pub mod vr {
     pub const ALTITUDE_REF: u32 = 1;
@@ -13,68 +16,66 @@ pub mod vr {
     pub const ERROR: u32 = 104;
     pub const ERROR_RATE: u32 = 105;
     pub const REFERENCE_VALUE: u32 = 106;
-    pub const ALGORITHM: u32 = 200;
+    pub const LAW: u32 = 200;
     pub const REFERENCE: u32 = 201;
+    pub const PLUMBING: u32 = 202;
+    pub const COUPLING_DELAY: u32 = 203;
     pub const REF_LEVEL: u32 = 300;
     pub const REF_AMPLITUDE: u32 = 301;
     pub const REF_SINE_FREQUENCY: u32 = 302;
     pub const REF_SQUARE_FREQUENCY: u32 = 303;
     pub const REF_OFFSET: u32 = 304;
     pub const REF_STEP_TIME: u32 = 305;
-    const CONFIG_BASE: u32 = 400;
+    const GENERAL_BASE: u32 = 400;
+    const GAINS_BASE: u32 = 1000;
+    /// Value references per law and plumbing.
+    pub const GAINS_STRIDE: u32 = 100;
 
-    /// The value reference of `CONFIG_PARAMS[i]`.
-    pub const fn config(i: usize) -> u32 {
-        CONFIG_BASE + i as u32
+    /// The value reference of `GENERAL_KNOBS[i]`.
+    pub const fn general(i: usize) -> u32 {
+        GENERAL_BASE + i as u32
+    }
+
+    /// The value reference of the `i`-th tuned knob of the combination `combination`
+    /// ([`super::combination_index`]).
+    pub const fn gain(combination: usize, i: usize) -> u32 {
+        GAINS_BASE + GAINS_STRIDE * combination as u32 + i as u32
     }
 }
 
-/// A controller setting exposed as a Real parameter.
-pub struct ConfigParam {
-    pub name: &'static str,
-    pub unit: &'static str,
-    pub description: &'static str,
-    pub get: fn(&ControllerConfig) -> f64,
-    pub set: fn(&mut ControllerConfig, f64),
+/// The position of a law on a plumbing in the gain parameters (plumbing-major).
+pub fn combination_index(law: Law, plumbing: Plumbing) -> usize {
+    plumbing.code() as usize * Law::ALL.len() + law.code() as usize
 }
 
-macro_rules! config_params {
-    ($($name:literal, $unit:literal, $desc:literal, $($field:ident).+;)*) => {
-        pub const CONFIG_PARAMS: &[ConfigParam] = &[$(ConfigParam {
-            name: $name,
-            unit: $unit,
-            description: $desc,
-            get: |c| c.$($field).+,
-            set: |c, x| c.$($field).+ = x,
-        }),*];
-    };
+/// The parameters of a law on a plumbing: the tuned knobs, in their table order.
+pub fn gain_knobs(law: Law, plumbing: Plumbing) -> Vec<&'static Knob> {
+    ControllerConfig::knobs(law, plumbing)
+        .into_iter()
+        .filter(|k| k.is_tuned())
+        .collect()
 }
 
-config_params! {
-    "hover_amplitude", "deg", "Hover-trim feedforward: the collective amplitude that holds the default vehicle at rest", hover_amplitude_deg;
-    "amplitude_limit", "deg", "Actuator range [-limit, limit] of every output amplitude (at most 90)", amplitude_limit_deg;
-    "actuator_time_constant", "s", "Wing-amplitude lag the fuzzy law's climb-rate observer assumes (the plant's actuator_time_constant)", actuator_time_constant;
-    "pid_kp", "", "PID proportional gain, deg per m of error", pid.kp;
-    "pid_ki", "", "PID integral gain, deg per m.s of error", pid.ki;
-    "pid_kd", "", "PID derivative gain, deg per m/s of error rate", pid.kd;
-    "pid_integral_limit", "deg", "PID anti-windup: bound on the integral term", pid.integral_limit_deg;
-    "pid_derivative_time_constant", "s", "PID error-rate filter time constant", pid.derivative_time_constant;
-    "fuzzy_closing_gain", "1/s", "Slope of the closing-speed demand f(e) near the target", fuzzy.closing_gain;
-    "fuzzy_braking_fraction", "", "Fraction of the braking authority the demand f(e) plans with", fuzzy.braking_fraction;
-    "fuzzy_rate_scale", "s/m", "Fuzzy input scaling of the closing speeds f(e) and de/dt", fuzzy.rate_scale;
-    "fuzzy_output_scale", "m/s2", "Slope of the initial fuzzy surface per unit of scaled input", fuzzy.output_scale;
-    "fuzzy_consequent_limit", "m/s2", "Bound on every rule consequent", fuzzy.consequent_limit;
-    "fuzzy_width_scale", "", "Multiplier on the FCM-derived MF widths", fuzzy.width_scale;
-    "fuzzy_derivative_time_constant", "s", "Time constant of the reference-rate filter", fuzzy.derivative_time_constant;
-    "fuzzy_observer_bandwidth", "1/s", "Bandwidth of the climb-rate observer", fuzzy.observer_bandwidth;
-    "fuzzy_rate_consequent", "", "Consequent learning rate, (m/s2) per (m/s) per s", fuzzy.rate_consequent;
-    "fuzzy_rate_centre", "", "MF centre learning rate", fuzzy.rate_centre;
-    "fuzzy_rate_width", "", "MF width learning rate", fuzzy.rate_width;
-    "fuzzy_rate_bias", "", "Learning rate of the shared output offset, (m/s2) per (m/s) per s", fuzzy.rate_bias;
-    "fuzzy_bias_limit", "m/s2", "Bound on the learned output offset", fuzzy.bias_limit;
-    "fuzzy_teach_limit", "m/s", "Width of the zone around the sliding surface: the law learns only while the sliding error is below this, the far-field term acts beyond it, and a reference moving this fast turns both off", fuzzy.teach_limit;
-    "fuzzy_leakage", "1/s", "Leakage of the learned parameters toward the initial rule base", fuzzy.leakage;
-    "fuzzy_far_gain", "", "Extra loop gain on the sliding error's excess over fuzzy_teach_limit, as a multiple of fuzzy_output_scale * fuzzy_rate_scale, faded out as the reference rate approaches fuzzy_teach_limit", fuzzy.far_gain;
+/// `pid.plain.kp`.
+pub fn gain_name(law: Law, plumbing: Plumbing, knob: &Knob) -> String {
+    format!("{law}.{plumbing}.{}", knob.name)
+}
+
+/// The gain parameters (name, value) that give the FMU `config`'s law, plumbing and gains:
+/// what a master sets to fly another tune (a seed's result, a hand-edited gain).
+pub fn gain_starts(config: &ControllerConfig) -> Vec<(String, f64)> {
+    let (law, plumbing) = (config.law, config.plumbing);
+    gain_knobs(law, plumbing)
+        .into_iter()
+        .map(|k| (gain_name(law, plumbing, k), (k.get)(config)))
+        .collect()
+}
+
+fn knob_parameter(name: &str, vr: u32, knob: &Knob, start: f64, description: &str) -> Variable {
+    Variable::parameter(name, vr, Start::Real(start))
+        .unit(knob.unit)
+        .range(knob.min, knob.max)
+        .describe(description)
 }
 
 pub fn info() -> ModelInfo {
@@ -119,17 +120,37 @@ pub fn info() -> ModelInfo {
     v.push(
         Variable::output("error_rate", vr::ERROR_RATE, VarType::Real)
             .unit("m/s")
-            .describe("de/dt as the active law sees it: filtered derivative of the error (PID), reference rate minus the observer climb rate (fuzzy)"),
+            .describe("de/dt from the plumbing's measurement stage: a filtered derivative of the error (plain), the reference rate minus the observer's climb rate (shared)"),
     );
     v.push(
         Variable::output("reference_value", vr::REFERENCE_VALUE, VarType::Real)
             .unit("m")
             .describe("The altitude reference in use"),
     );
+    let laws = Law::ALL.len() as f64;
     v.push(
-        Variable::parameter("algorithm", vr::ALGORITHM, Start::Integer(0))
-            .range(0.0, 2.0)
-            .describe("0 = FCM-based adaptive fuzzy, 1 = PID, 2 = fixed fuzzy (adaptation off)"),
+        Variable::parameter("law", vr::LAW, Start::Integer(Law::default().code()))
+            .range(0.0, laws - 1.0)
+            .describe(&format!(
+                "The altitude law: {}; its gains are the parameters <law>.<plumbing>.*",
+                Law::allowed()
+            )),
+    );
+    v.push(
+        Variable::parameter(
+            "plumbing",
+            vr::PLUMBING,
+            Start::Integer(Plumbing::default().code()),
+        )
+        .range(0.0, Plumbing::ALL.len() as f64 - 1.0)
+        .describe(&format!(
+            "The stages around the law: {} (plain: e and a filtered de/dt in, a collective linear in degrees out; shared: climb-rate observer, braking-curve demand, lift-law inversion, learned offset)",
+            Plumbing::allowed()
+        )),
+    );
+    v.push(
+        Variable::parameter("coupling_delay", vr::COUPLING_DELAY, Start::Boolean(true))
+            .describe("The master applies a command one communication step after the step that computed it (Jacobi coupling, as FMPy's SSP simulation, libcosim and fwmav do); the observers model that delay"),
     );
     v.push(
         Variable::parameter("reference", vr::REFERENCE, Start::Integer(0))
@@ -188,22 +209,69 @@ pub fn info() -> ModelInfo {
         );
     }
     let defaults = ControllerConfig::default();
-    for (i, p) in CONFIG_PARAMS.iter().enumerate() {
-        v.push(
-            Variable::parameter(p.name, vr::config(i), Start::Real((p.get)(&defaults)))
-                .unit(p.unit)
-                .describe(p.description),
-        );
+    for (i, k) in GENERAL_KNOBS.iter().enumerate() {
+        v.push(knob_parameter(
+            k.name,
+            vr::general(i),
+            k,
+            (k.get)(&defaults),
+            k.description,
+        ));
+    }
+    for &plumbing in Plumbing::ALL {
+        for &law in Law::ALL {
+            let tuned = ControllerConfig::tuned(law, plumbing);
+            let c = combination_index(law, plumbing);
+            for (i, k) in gain_knobs(law, plumbing).into_iter().enumerate() {
+                v.push(knob_parameter(
+                    &gain_name(law, plumbing, k),
+                    vr::gain(c, i),
+                    k,
+                    (k.get)(&tuned),
+                    &format!(
+                        "{} ({} on the {} plumbing)",
+                        k.description,
+                        law.label(),
+                        plumbing
+                    ),
+                ));
+            }
+        }
     }
     ModelInfo {
         model_identifier: crate::MODEL_IDENTIFIER,
         model_name: "FWMAVController".into(),
-        description: "Altitude controller of the four-wing flapping MAV: FCM-based adaptive fuzzy, PID or fixed fuzzy, with attitude hold and mixer".into(),
+        description: "Altitude controller of the four-wing flapping MAV: FCM-based adaptive fuzzy, PID, fixed fuzzy, ADRC or the paper's fuzzy law, on plain or shared plumbing, with attitude hold and mixer".into(),
         author: "fwmav".into(),
         version: env!("CARGO_PKG_VERSION").into(),
         variables: v,
         needs_resources: false,
         default_stop_time: 40.0,
         default_step_size: 0.01,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_gain_has_a_value_reference_in_its_block_and_a_unit_the_layer_knows() {
+        for &plumbing in Plumbing::ALL {
+            for &law in Law::ALL {
+                let knobs = gain_knobs(law, plumbing);
+                assert!(knobs.len() < vr::GAINS_STRIDE as usize, "{law}/{plumbing}");
+                for k in knobs {
+                    assert!(
+                        k.unit.is_empty() || fmi2_export::unit(k.unit).is_some(),
+                        "{}: unit {:?}",
+                        k.path,
+                        k.unit
+                    );
+                }
+            }
+        }
+        // Description::new checks that value references and names are unique.
+        fmi2_export::Description::new(info()).expect("a valid variable table");
     }
 }

@@ -193,6 +193,89 @@ impl IdentifiedPlant {
     }
 }
 
+/// How the flown vehicle differs from the one the model was identified on (the default
+/// `PlantParams`), applied where the model can feel it, at its inputs. Lift goes as
+/// C_L f^2 a |a| against the weight (m + payload) g, so a vehicle with `lift_scale` k, flap
+/// frequency f and mass m behaves, to the model, like the identified one at amplitudes
+/// a sqrt(k (f / f0)^2 m0 / (m + payload)); an actuator slower than the identified one's adds
+/// a first-order lag of the difference (a faster one cannot be undone: the model's own lag
+/// stays). Wind has no such equivalent and does not act.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct VehicleChange {
+    /// k (f / f0)^2.
+    pub lift_ratio: f64,
+    /// m0, kg.
+    pub identified_mass: f64,
+    /// m, kg.
+    pub mass: f64,
+    /// s, the lag beyond the identified vehicle's.
+    pub extra_lag: f64,
+}
+
+impl VehicleChange {
+    /// The change from the identified vehicle to one with parameters `p`.
+    pub fn from_params(p: &mav_physics::PlantParams) -> Self {
+        let nominal = mav_physics::PlantParams::default();
+        let f = p.flap_frequency / nominal.flap_frequency;
+        VehicleChange {
+            lift_ratio: p.lift_scale * f * f,
+            identified_mass: nominal.mass,
+            mass: p.mass,
+            extra_lag: (p.actuator_time_constant - nominal.actuator_time_constant).max(0.0),
+        }
+    }
+
+    /// The amplitude factor with `payload` kg on board.
+    pub fn amplitude_factor(&self, payload: f64) -> f64 {
+        (self.lift_ratio * self.identified_mass / (self.mass + payload)).sqrt()
+    }
+}
+
+/// An identified plant flying a changed vehicle ([`VehicleChange`]).
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct IdentifiedVehicle {
+    pub plant: IdentifiedPlant,
+    pub change: VehicleChange,
+    /// The scaled amplitudes through the extra lag, deg.
+    lagged: [f64; 4],
+}
+
+impl IdentifiedVehicle {
+    /// `amp0` is where the actuators start (the input history of the model).
+    pub fn new(plant: IdentifiedPlant, change: VehicleChange, amp0: f64) -> Self {
+        IdentifiedVehicle {
+            plant,
+            change,
+            lagged: [amp0 * change.amplitude_factor(0.0); 4],
+        }
+    }
+
+    /// Advance by `h` (a whole number of sample times) with the amplitudes and payload held.
+    pub fn step(&mut self, amp_deg: [f64; 4], payload: f64, h: f64) -> Result<(), String> {
+        let ts = self.plant.sample_time();
+        let n = (h / ts).round();
+        if n < 1.0 || (n * ts - h).abs() > 1e-9 * h.max(1.0) {
+            return Err(format!(
+                "the identified model runs at its sample time {ts} s: use a communication step that is a whole multiple of it (got {h})"
+            ));
+        }
+        let k = self.change.amplitude_factor(payload);
+        let tau = self.change.extra_lag;
+        for _ in 0..n as usize {
+            for (l, a) in self.lagged.iter_mut().zip(amp_deg) {
+                let target = k * a;
+                *l = if tau > 0.0 {
+                    *l + ts / (tau + ts) * (target - *l)
+                } else {
+                    target
+                };
+            }
+            self.plant.step(self.lagged, ts)?;
+        }
+        Ok(())
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -227,5 +310,69 @@ mod tests {
         assert!(climb_over_one_second(&model, hover).abs() < 1e-6);
         // No sign change inside an interval below the trim.
         assert_eq!(model.hover_amplitude(0.0, hover - 5.0).expect("runs"), None);
+    }
+
+    fn flown(change: VehicleChange, amp: f64, payload: f64) -> IdentifiedVehicle {
+        let pose = Pose::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+        let plant = IdentifiedPlant::new(shipped(), pose, amp).expect("a valid start");
+        let mut v = IdentifiedVehicle::new(plant, change, amp);
+        for _ in 0..100 {
+            v.step([amp; 4], payload, 0.01).expect("a step");
+        }
+        v
+    }
+
+    #[test]
+    fn a_changed_vehicle_is_the_identified_one_at_scaled_amplitudes() {
+        let nominal = VehicleChange::from_params(&mav_physics::PlantParams::default());
+        assert_eq!(nominal.amplitude_factor(0.0), 1.0);
+        assert_eq!(nominal.extra_lag, 0.0);
+        let hover = shipped().hover_amplitude(0.0, 90.0).unwrap().unwrap();
+        // The nominal vehicle is the model itself, bit for bit.
+        let alone = climb_over_one_second(&shipped(), hover + 3.0);
+        let same = flown(nominal, hover + 3.0, 0.0);
+        assert_eq!(same.plant.pose().altitude().to_bits(), alone.to_bits());
+        // 25 % heavier: the same as flying the nominal one at a / sqrt(1.25); a payload of
+        // the same mass is the same change.
+        let p = mav_physics::PlantParams {
+            mass: 0.05,
+            ..Default::default()
+        };
+        let heavy = VehicleChange::from_params(&p);
+        let z = flown(heavy, hover, 0.0).plant.pose().altitude();
+        let want = climb_over_one_second(&shipped(), hover / 1.25f64.sqrt());
+        assert!((z - want).abs() < 1e-12, "{z} vs {want}");
+        assert!(z < 0.0, "sinks at the nominal trim");
+        let with_payload = flown(nominal, hover, 0.01).plant.pose().altitude();
+        assert!((with_payload - z).abs() < 1e-12);
+        // 10 % faster flapping is 21 % more lift.
+        let fast = VehicleChange::from_params(&mav_physics::PlantParams {
+            flap_frequency: 24.2,
+            ..Default::default()
+        });
+        assert!((fast.lift_ratio - 1.21).abs() < 1e-12);
+        // A slower actuator delays the response.
+        let slow = VehicleChange::from_params(&mav_physics::PlantParams {
+            actuator_time_constant: 0.1,
+            ..Default::default()
+        });
+        assert!((slow.extra_lag - 0.05).abs() < 1e-12);
+        let pose = Pose::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+        let start = |c| {
+            IdentifiedVehicle::new(
+                IdentifiedPlant::new(shipped(), pose, hover).unwrap(),
+                c,
+                hover,
+            )
+        };
+        let (mut quick, mut lagged) = (start(nominal), start(slow));
+        for _ in 0..20 {
+            quick.step([90.0; 4], 0.0, 0.01).unwrap();
+            lagged.step([90.0; 4], 0.0, 0.01).unwrap();
+        }
+        assert!(
+            lagged.plant.v_b()[2] > quick.plant.v_b()[2],
+            "climbs later (v_bz is down)"
+        );
     }
 }

@@ -8,7 +8,7 @@ pub mod identified;
 mod variables;
 
 use fmi2_export::{Context, Model, ModelInfo, StepError, Values};
-use identified::{IdentifiedPlant, PlantModel};
+use identified::{IdentifiedPlant, IdentifiedVehicle, PlantModel, VehicleChange};
 use mav_physics::{AeroMode, Plant, PlantInputs, PlantParams, Pose, PARAMS};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -27,7 +27,7 @@ pub struct PlantFmu {
     default_model: Option<PathBuf>,
     /// Clamping is reported once per instance, not at every step.
     clamp_reported: bool,
-    /// Wind or payload given to the identified model, which has no such inputs: said once.
+    /// Wind given to the identified model, which has no such input: said once.
     ignored_reported: bool,
 }
 
@@ -36,7 +36,7 @@ pub struct PlantFmu {
 #[derive(Clone, Debug, Serialize, Deserialize)]
 enum Running {
     Physics(Plant),
-    Identified(IdentifiedPlant),
+    Identified(IdentifiedVehicle),
 }
 
 fn load_model(path: &Path) -> Result<PlantModel, String> {
@@ -64,7 +64,8 @@ impl Running {
                     o.y, o.roll, o.pitch, o.yaw,
                 ]
             }
-            Running::Identified(p) => {
+            Running::Identified(vehicle) => {
+                let p = &vehicle.plant;
                 let (v, w, pose) = (p.v_b(), p.w_b(), p.pose());
                 let (roll, pitch, yaw) = pose.euler();
                 [
@@ -147,11 +148,12 @@ impl Model for PlantFmu {
                     0.0,
                     params.yaw_0.to_radians(),
                 );
-                Running::Identified(IdentifiedPlant::new(
-                    load_model(&file)?,
-                    pose,
+                let plant = IdentifiedPlant::new(load_model(&file)?, pose, params.amplitude_0)?;
+                Running::Identified(IdentifiedVehicle::new(
+                    plant,
+                    VehicleChange::from_params(&params),
                     params.amplitude_0,
-                )?)
+                ))
             }
             other => {
                 return Err(format!(
@@ -184,19 +186,19 @@ impl Model for PlantFmu {
         };
         let clamped = match running {
             Running::Physics(plant) => plant.step(&inputs, h).map_err(StepError::Error)?.clamped,
-            Running::Identified(plant) => {
+            Running::Identified(vehicle) => {
                 let limit = mav_physics::AMPLITUDE_LIMIT_DEG;
                 let amps = inputs.amp_deg.map(|a| a.clamp(-limit, limit));
-                let disturbed = inputs.wind.iter().any(|w| *w != 0.0) || inputs.payload != 0.0;
-                if disturbed && !self.ignored_reported {
+                if inputs.wind.iter().any(|w| *w != 0.0) && !self.ignored_reported {
                     self.ignored_reported = true;
                     ctx.warn(
-                        "wind and payload do not act on the identified model (model = 1); \
+                        "wind does not act on the identified model (model = 1); \
                          this warning is given once per instance",
                     );
                 }
-                plant.step(amps, h).map_err(StepError::Error)?;
-                amps != inputs.amp_deg
+                let payload = inputs.payload.max(0.0);
+                vehicle.step(amps, payload, h).map_err(StepError::Error)?;
+                amps != inputs.amp_deg || payload != inputs.payload
             }
         };
         if clamped && !self.clamp_reported {

@@ -90,7 +90,7 @@ pub fn info() -> ModelInfo {
     v.push(
         Variable::parameter("model", vr::MODEL, Start::Integer(0))
             .range(0.0, 1.0)
-            .describe("0 = physics simulator; 1 = identified Takagi-Sugeno fuzzy model (inputs amp_1..4 only; wind and payload do not act)"),
+            .describe("0 = physics simulator; 1 = identified Takagi-Sugeno fuzzy model (mass, lift_scale, flap_frequency, actuator_time_constant and payload act through the lift-to-weight ratio at its amplitude inputs; wind does not act)"),
     );
     v.push(
         Variable::parameter("model_file", vr::MODEL_FILE, Start::String(String::new())).describe(

@@ -1,19 +1,19 @@
-//! ns per controller step for each algorithm (not a timed test; target under 1 us).
+//! ns per controller step for each law on each plumbing (not a timed test; target under 1 us).
 //! cargo bench -p mav-control --bench step
 
 use std::hint::black_box;
 use std::time::Instant;
 
-use mav_control::{Algorithm, AltitudeController, ControllerConfig, Measurement};
+use mav_control::{AltitudeController, ControllerConfig, Law, Measurement, Plumbing};
 
 fn main() {
     const STEPS: usize = 2_000_000;
-    for alg in Algorithm::ALL {
-        let cfg = ControllerConfig {
-            algorithm: alg,
-            ..ControllerConfig::default()
-        };
-        let mut c = AltitudeController::new(cfg).expect("default config is valid");
+    for (&plumbing, &law) in Plumbing::ALL
+        .iter()
+        .flat_map(|p| Law::ALL.iter().map(move |l| (p, l)))
+    {
+        let cfg = ControllerConfig::tuned(law, plumbing);
+        let mut c = AltitudeController::new(cfg).expect("shipped config is valid");
         // A synthetic but varied measurement stream so the adaptation does real work.
         let mut m = Measurement::default();
         let mut acc = 0.0;
@@ -29,6 +29,6 @@ fn main() {
         }
         let ns = t0.elapsed().as_nanos() as f64 / STEPS as f64;
         black_box(acc);
-        println!("{:15} {:7.1} ns/step", alg.name(), ns);
+        println!("{:22} {:7.1} ns/step", format!("{law}/{plumbing}"), ns);
     }
 }

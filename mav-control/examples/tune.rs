@@ -1,147 +1,209 @@
-//! Tunes PID and adaptive fuzzy over the training set (never the paper's references) on the
-//! physics plant (cycle-averaged) and on the identified model, both coupled as the FMUs are
-//! in `fwmav paper` (hover-trim start, commands one step late), with the same budget, in two
-//! stages: one search per seed over `space_for`, the lowest training cost kept, then a
-//! compass refinement of that result over `space_for` plus `refinement_params` with a third of
-//! the budget. Then reports the training costs of PID, adaptive fuzzy and fixed fuzzy, and the
-//! six paper references as a held-out check.
+//! Tunes every law on every plumbing the same way: over the training set (never the paper's
+//! references) on the physics plant (cycle-averaged) and on the identified model, both coupled
+//! as the FMUs are in `fwmav paper` (hover-trim start, commands one step late), with the same
+//! budget and seeds. Per law and plumbing: one search per seed over `tuning::space` from the
+//! hand-placed starting point (`ControllerConfig::untuned`), each result refined by a compass
+//! search with a third of the budget; the runs sorted by training cost. Prints every run's
+//! cost and the paper references as a held-out check, with the spread over the seeds;
+//! `--write` stores the runs in `mav-control/tuned.json` (the shipped gains are rank 0).
 //!
-//! cargo run --release -p mav-control --example tune [budget] [seeds] [fuzzy|pid]
-//! (`seeds` is a comma-separated list; `fuzzy` or `pid` tunes that law alone, keeping the
-//! other's stored defaults)
+//! cargo run --release -p mav-control --example tune -- [--budget N] [--seeds 1,2,3,2024]
+//!     [--law L,L,..] [--plumbing P,P] [--write]
 
 #[path = "../tests/common/mod.rs"]
 mod common;
 
-use common::{print_paper_table, training_cases};
-use mav_control::tuning::{case_stats, refine, refinement_params, space_for, tune_best_of};
-use mav_control::{Algorithm, ControllerConfig};
+use std::collections::BTreeMap;
+use std::time::Instant;
+
+use common::{paper_rmse, training_cases};
+use mav_control::tuned::{TunedCombination, TunedRun, TunedTable, FORMAT, VERSION};
+use mav_control::tuning::{refine, space, tune_best_of};
+use mav_control::{ControllerConfig, Law, Plumbing, PAPER_REFERENCE_NAMES};
 
 const DT: f64 = 0.01;
+const TABLE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tuned.json");
 
-/// The hand-placed starting point of the search (not the stored defaults, so the command
-/// reproduces them).
-fn start_config() -> ControllerConfig {
-    let mut c = ControllerConfig::default();
-    c.pid.kp = 20.0;
-    c.pid.ki = 2.0;
-    c.pid.kd = 15.0;
-    c.pid.integral_limit_deg = 30.0;
-    c.pid.derivative_time_constant = 0.05;
-    c.fuzzy.closing_gain = 1.5;
-    c.fuzzy.braking_fraction = 0.5;
-    c.fuzzy.rate_scale = 0.25;
-    c.fuzzy.output_scale = 40.0;
-    c.fuzzy.derivative_time_constant = 0.001;
-    c.fuzzy.width_scale = 1.0;
-    c.fuzzy.observer_bandwidth = 10.0;
-    c.fuzzy.rate_consequent = 0.5;
-    c.fuzzy.rate_centre = 0.2;
-    c.fuzzy.rate_width = 0.1;
-    c.fuzzy.rate_bias = 0.5;
-    c.fuzzy.bias_limit = 5.0;
-    c.fuzzy.leakage = 1e-4;
-    c.fuzzy.teach_limit = 1.0;
-    c.fuzzy.far_gain = 0.0;
-    c
+struct Args {
+    budget: usize,
+    seeds: Vec<u64>,
+    laws: Vec<Law>,
+    plumbings: Vec<Plumbing>,
+    write: bool,
+}
+
+fn parse_list<T>(text: &str, one: impl Fn(&str) -> Result<T, String>) -> Result<Vec<T>, String> {
+    text.split(',').map(|s| one(s.trim())).collect()
+}
+
+fn parse_args() -> Result<Args, String> {
+    let mut a = Args {
+        budget: 1500,
+        seeds: vec![1, 2, 3, 2024],
+        laws: Law::ALL.to_vec(),
+        plumbings: Plumbing::ALL.to_vec(),
+        write: false,
+    };
+    let mut it = std::env::args().skip(1);
+    while let Some(flag) = it.next() {
+        let mut value = || it.next().ok_or(format!("{flag} needs a value"));
+        match flag.as_str() {
+            "--budget" => {
+                a.budget = value()?
+                    .parse()
+                    .ok()
+                    .filter(|&b| b >= 3)
+                    .ok_or("--budget must be an integer >= 3")?
+            }
+            "--seeds" => {
+                a.seeds = parse_list(&value()?, |s| {
+                    s.parse().map_err(|e| format!("seed {s:?}: {e}"))
+                })?
+            }
+            "--law" => a.laws = parse_list(&value()?, |s| Law::from_slug(s).map_err(String::from))?,
+            "--plumbing" => {
+                a.plumbings =
+                    parse_list(&value()?, |s| Plumbing::from_slug(s).map_err(String::from))?
+            }
+            "--write" => a.write = true,
+            other => return Err(format!("unknown argument {other:?}")),
+        }
+    }
+    if a.seeds.is_empty() {
+        return Err("--seeds needs at least one seed".into());
+    }
+    Ok(a)
 }
 
 fn main() {
-    let args: Vec<String> = std::env::args().collect();
-    let usage = "usage: tune [budget >= 3] [seed,seed,...] [fuzzy|pid]";
-    let budget: usize = match args.get(1).map(|s| s.parse::<usize>()) {
-        None => 200,
-        Some(Ok(b)) if b >= 3 => b,
-        Some(_) => {
-            eprintln!("budget must be an integer >= 3, got {:?}; {usage}", args[1]);
-            std::process::exit(2);
-        }
-    };
-    let seeds: Vec<u64> = match args.get(2) {
-        Some(list) => match list.split(',').map(str::parse).collect() {
-            Ok(seeds) => seeds,
-            Err(e) => {
-                eprintln!("seeds must be a comma-separated list of integers, got {list:?}: {e}");
-                std::process::exit(2);
-            }
-        },
-        None => vec![2024],
-    };
-    let cases = training_cases(ControllerConfig::default().hover_amplitude_deg);
-    let base = start_config();
-    // Each law's tuned part over the stored defaults of the other.
-    let mut combined = ControllerConfig::default();
-    let algs: Vec<Algorithm> = match args.get(3).map(String::as_str) {
-        Some("fuzzy") => vec![Algorithm::AdaptiveFuzzy],
-        Some("pid") => vec![Algorithm::Pid],
-        None => vec![Algorithm::Pid, Algorithm::AdaptiveFuzzy],
-        Some(other) => {
-            eprintln!("unknown law {other:?}: give fuzzy or pid, or nothing for both; {usage}");
-            std::process::exit(2);
-        }
-    };
-    for alg in algs {
-        let mut start = base.clone();
-        start.algorithm = alg;
-        let t0 = std::time::Instant::now();
-        let runs = tune_best_of(&start, &space_for(alg), &cases, budget, &seeds, DT);
-        for (seed, r) in &runs {
-            println!(
-                "{} seed {seed}: cost {:.4} -> {:.6} in {} evaluations",
-                alg.name(),
-                r.initial_cost,
-                r.cost,
-                r.evaluations
+    let args = match parse_args() {
+        Ok(a) => a,
+        Err(e) => {
+            eprintln!(
+                "tune: {e}\nusage: tune [--budget N] [--seeds 1,2,3] [--law pid,adrc] [--plumbing plain,shared] [--write]"
             );
+            std::process::exit(2);
         }
-        let (seed, first) = &runs[0];
-        println!(
-            "{}: kept seed {seed}, cost {:.6} ({:.1} s for {} searches)",
-            alg.name(),
-            first.cost,
-            t0.elapsed().as_secs_f64(),
-            runs.len()
-        );
-        let mut space = space_for(alg);
-        space.extend(refinement_params(alg));
-        let t1 = std::time::Instant::now();
-        let r = refine(&first.config, &space, &cases, budget / 3, DT);
-        println!(
-            "{}: refined to cost {:.6} in {} evaluations ({:.1} s)",
-            alg.name(),
-            r.cost,
-            r.evaluations,
-            t1.elapsed().as_secs_f64()
-        );
-        for (n, v) in &r.values {
-            println!("    {n} = {v:.6}");
-        }
-        if alg == Algorithm::Pid {
-            combined.pid = r.config.pid.clone();
-        } else {
-            combined.fuzzy = r.config.fuzzy.clone();
+    };
+    let hover = ControllerConfig::default().hover_amplitude_deg;
+    let cases = training_cases(hover);
+    let mut table = std::fs::read_to_string(TABLE)
+        .ok()
+        .and_then(|t| TunedTable::parse(&t).ok())
+        .unwrap_or_else(|| TunedTable {
+            format: FORMAT.into(),
+            version: VERSION,
+            command: String::new(),
+            step: DT,
+            budget: args.budget,
+            seeds: args.seeds.clone(),
+            combinations: Vec::new(),
+        });
+    let started = Instant::now();
+    for &plumbing in &args.plumbings {
+        for &law in &args.laws {
+            let t0 = Instant::now();
+            let start = ControllerConfig::untuned(law, plumbing);
+            let params = space(law, plumbing);
+            let first = tune_best_of(&start, &params, &cases, args.budget, &args.seeds, DT);
+            let refined: Vec<(u64, ControllerConfig, f64)> = std::thread::scope(|scope| {
+                let handles: Vec<_> = first
+                    .iter()
+                    .map(|(seed, r)| {
+                        let (cases, params) = (&cases, &params);
+                        scope.spawn(move || {
+                            let f = refine(&r.config, params, cases, args.budget / 3, DT);
+                            (*seed, f.config, f.cost)
+                        })
+                    })
+                    .collect();
+                handles
+                    .into_iter()
+                    .map(|h| h.join().unwrap_or_else(|e| std::panic::resume_unwind(e)))
+                    .collect()
+            });
+            let mut runs: Vec<TunedRun> = refined
+                .into_iter()
+                .map(|(seed, config, cost)| TunedRun {
+                    seed,
+                    cost,
+                    knobs: params
+                        .iter()
+                        .map(|p| (p.path().to_string(), (p.knob.get)(&config)))
+                        .collect::<BTreeMap<_, _>>(),
+                })
+                .collect();
+            runs.sort_by(|a, b| a.cost.total_cmp(&b.cost));
+            println!(
+                "{law}/{plumbing}: {} knobs, {:.0} s; training cost by seed: {}",
+                params.len(),
+                t0.elapsed().as_secs_f64(),
+                runs.iter()
+                    .map(|r| format!("{} {:.5}", r.seed, r.cost))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            );
+            print_spread(law, plumbing, &runs);
+            table
+                .combinations
+                .retain(|c| !(c.law == law && c.plumbing == plumbing));
+            table.combinations.push(TunedCombination {
+                law,
+                plumbing,
+                runs,
+            });
         }
     }
-    println!("\ntraining set RMSE per case (tuned defaults):");
-    for alg in Algorithm::ALL {
-        let mut c = combined.clone();
-        c.algorithm = alg;
-        let stats = case_stats(&c, &cases, DT).unwrap_or_default();
-        let n = stats.len().max(1) as f64;
-        let mean = stats.iter().map(|s| s.rmse).sum::<f64>() / n;
-        let slew = stats.iter().map(|s| s.mean_abs_slew).sum::<f64>() / n;
-        let list: Vec<String> = stats.iter().map(|s| format!("{:.4}", s.rmse)).collect();
-        println!(
-            "  {:15} mean RMSE {:.4} m, mean slew {:.0} deg/s  [{}]",
-            alg.name(),
-            mean,
-            slew,
-            list.join(", ")
-        );
-    }
-    print_paper_table(&combined);
-    println!(
-        "\nconfig (JSON):\n{}",
-        serde_json::to_string_pretty(&combined).unwrap_or_default()
+    table
+        .combinations
+        .sort_by_key(|c| (c.plumbing.code(), c.law.code()));
+    table.command = format!(
+        "cargo run --release -p mav-control --example tune -- --budget {} --seeds {} --write",
+        args.budget,
+        args.seeds
+            .iter()
+            .map(u64::to_string)
+            .collect::<Vec<_>>()
+            .join(",")
     );
+    table.budget = args.budget;
+    table.seeds = args.seeds.clone();
+    table.step = DT;
+    println!("all tunes: {:.0} s", started.elapsed().as_secs_f64());
+    if args.write {
+        let text = serde_json::to_string_pretty(&table).expect("a table serialises") + "\n";
+        if let Err(e) = TunedTable::parse(&text).and_then(|_| {
+            std::fs::write(TABLE, text).map_err(|e| format!("cannot write {TABLE}: {e}"))
+        }) {
+            eprintln!("tune: {e}");
+            std::process::exit(1);
+        }
+        println!("wrote {TABLE}");
+    }
+}
+
+/// The paper references with each seed's result: the shipped (rank 0) RMSE and the spread.
+fn print_spread(law: Law, plumbing: Plumbing, runs: &[TunedRun]) {
+    let per_run: Vec<_> = runs
+        .iter()
+        .map(|r| {
+            let mut c = ControllerConfig::untuned(law, plumbing);
+            r.apply(&mut c).expect("tuned knobs exist");
+            paper_rmse(&c)
+        })
+        .collect();
+    for p in 0..per_run[0].len() {
+        let cells: Vec<String> = (0..PAPER_REFERENCE_NAMES.len())
+            .map(|i| {
+                let xs: Vec<f64> = per_run.iter().map(|r| r[p].1[i]).collect();
+                let (lo, hi) = xs
+                    .iter()
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
+                        (a.min(x), b.max(x))
+                    });
+                format!("{:.4} (±{:.4})", xs[0], 0.5 * (hi - lo))
+            })
+            .collect();
+        println!("    {:10} {}", per_run[0][p].0, cells.join("  "));
+    }
 }

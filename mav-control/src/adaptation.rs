@@ -20,15 +20,17 @@
 //! makes g_c and g_s independent of the output units, and sigma is the leakage.
 //!
 //! # Shared offset
-//! The applied output is u + b, with one offset b common to every rule:
-//!   b' = g_b beta s - sigma b,  projected onto [-bias_limit, bias_limit].
-//! Its regressor is 1, so this is the same gradient step and adds the same kind of term,
-//! b~^2 / (2 g_b), to V below. A trim error (payload, lift gain, the identified model's
-//! offsets) is the same at every input, and b corrects it everywhere at once where each
-//! consequent would learn it only where its rule fires. With the loop closed an offset
-//! error db leaves s of about db / K, K = `output_scale` `rate_scale`, so b corrects it at
-//! the rate g_b / K (1/s); the same holds for a consequent with wbar_j = 1. The tuner keeps
-//! both below the closing gain (time-scale separation), which the argument below assumes.
+//! On the `shared` plumbing the applied output is u + b, with the offset b of
+//! [`crate::stages::LearnedOffset`] common to every rule (and available to every law):
+//!   b' = g_b w s - sigma b,  projected onto [-offset_limit, offset_limit],
+//! w fading it out near the edge of its zone. Its regressor is 1, so this is the same gradient
+//! step as a consequent's and adds the same kind of term, b~^2 / (2 g_b), to V below. A trim
+//! error (payload, lift gain, the identified model's offsets) is the same at every input, and
+//! b corrects it everywhere at once where each consequent would learn it only where its rule
+//! fires. With the loop closed an offset error db leaves s of about db / K (K the law's loop
+//! gain, `output_scale` `rate_scale` here), so b corrects it at the rate g_b / K (1/s); the
+//! same holds for a consequent with wbar_j = 1. The tuner keeps both below the closing gain
+//! (time-scale separation), which the argument below assumes.
 //!
 //! # Stability argument
 //! For the consequents (the linear-in-parameters part) this is L.-X. Wang's direct adaptive
@@ -89,13 +91,13 @@ use crate::fuzzy_controller::FuzzyConfig;
 use crate::partition::MIN_SEPARATION;
 use crate::rule_base::{Inference, RuleBase, SETS};
 
-/// The sliding error `s` bounded to the teach limit, with a continuous dead zone.
-pub fn teaching_signal(s: f64, law: &FuzzyConfig) -> f64 {
-    let s = s.clamp(-law.teach_limit, law.teach_limit);
-    if s.abs() <= law.dead_zone {
+/// The sliding error `s` bounded to `limit`, with a continuous dead zone of `dead_zone`.
+pub fn teaching_signal(s: f64, limit: f64, dead_zone: f64) -> f64 {
+    let s = s.clamp(-limit, limit);
+    if s.abs() <= dead_zone {
         0.0
     } else {
-        s - law.dead_zone.copysign(s)
+        s - dead_zone.copysign(s)
     }
 }
 
@@ -107,11 +109,16 @@ pub fn frozen(u: f64, s: f64, lo: f64, hi: f64) -> bool {
 /// Where the hand-over from the learned rule base to the supervisor starts, in |scaled input|.
 pub const ZONE_BLEND_START: f64 = 0.8;
 
+/// 1 for |x| up to [`ZONE_BLEND_START`], falling linearly to 0 at |x| = 1: the weight of
+/// learning at a position x within a zone of half-width 1.
+pub fn zone_fade(x: f64) -> f64 {
+    ((1.0 - x.abs()) / (1.0 - ZONE_BLEND_START)).clamp(0.0, 1.0)
+}
+
 /// Weight beta of the learned rule base at unclipped scaled inputs `raw` and sliding error
 /// `s`: 1 well inside the learning zone, 0 at and beyond its edge.
 pub fn learning_weight(raw: [f64; 2], s: f64, law: &FuzzyConfig) -> f64 {
-    let fade = |x: f64| ((1.0 - x.abs()) / (1.0 - ZONE_BLEND_START)).clamp(0.0, 1.0);
-    raw.iter().map(|&x| fade(x)).product::<f64>() * fade(s / law.teach_limit)
+    raw.iter().map(|&x| zone_fade(x)).product::<f64>() * zone_fade(s / law.teach_limit)
 }
 
 /// One Euler step of the law. `inf` is the learned rule base's inference, `beta` its weight

@@ -29,6 +29,16 @@ pub struct ClosingCurve {
 }
 
 impl ClosingCurve {
+    /// f(e) = gain e everywhere (no braking limit: the plain plumbing's demand). The largest
+    /// finite deceleration stands for none, so the curve serialises (JSON has no infinity).
+    pub fn linear(gain: f64) -> ClosingCurve {
+        ClosingCurve {
+            gain,
+            brake_climbing: f64::MAX,
+            brake_descending: f64::MAX,
+        }
+    }
+
     /// Closing speed demanded at error `e`, m/s, with the sign of e.
     pub fn demand(&self, e: f64) -> f64 {
         let a = if e >= 0.0 {
@@ -77,5 +87,8 @@ mod tests {
             c.demand(-30.0) > -c.demand(30.0),
             "descents brake on less authority"
         );
+        let l = ClosingCurve::linear(2.0);
+        assert_eq!(l.demand(1e6), 2e6);
+        assert_eq!(l.demand(-0.25), -0.5);
     }
 }

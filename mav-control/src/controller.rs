@@ -1,61 +1,27 @@
-//! The top-level altitude controller: algorithm selection, hover trim, tilt compensation,
+//! The top-level altitude controller: a law on a plumbing, hover trim, tilt compensation,
 //! attitude hold and mixer.
+//!
+//! One step: e = r - z; the measurement stage gives de/dt; the demand stage e_s; the law its
+//! command v (m/s^2); the offset stage adds its offset; v is clamped to what the actuator can
+//! realise and the output stage turns it into a collective, divided by the tilt factor, mixed
+//! with the attitude hold's differentials.
 
 use serde::{Deserialize, Serialize};
 
 use crate::attitude::{AttitudeConfig, AttitudeHold};
+use crate::error::ConfigError;
 use crate::filter::DerivativeFilter;
-use crate::fuzzy_controller::{FuzzyConfig, FuzzyController};
+use crate::knob::{self, knob, Knob};
+use crate::law::{Law, Plumbing};
+use crate::laws::{LawCore, LawInput};
 use crate::lift::LiftLaw;
 use crate::mixer::Mixer;
-use crate::observer::VerticalObserver;
-use crate::pid::{Pid, PidConfig};
-use crate::rule_base::{RuleBase, RULES, SETS};
+use crate::rule_base::RuleBase;
 use crate::signals::{Command, Measurement};
-
-/// Altitude algorithm; the integer codes are the FMU's `algorithm` parameter.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
-pub enum Algorithm {
-    #[default]
-    AdaptiveFuzzy,
-    Pid,
-    FixedFuzzy,
-}
-
-impl Algorithm {
-    pub const ALL: [Algorithm; 3] = [
-        Algorithm::AdaptiveFuzzy,
-        Algorithm::Pid,
-        Algorithm::FixedFuzzy,
-    ];
-
-    pub fn code(self) -> i32 {
-        match self {
-            Algorithm::AdaptiveFuzzy => 0,
-            Algorithm::Pid => 1,
-            Algorithm::FixedFuzzy => 2,
-        }
-    }
-
-    pub fn from_code(code: i32) -> Result<Self, String> {
-        match code {
-            0 => Ok(Algorithm::AdaptiveFuzzy),
-            1 => Ok(Algorithm::Pid),
-            2 => Ok(Algorithm::FixedFuzzy),
-            _ => Err(format!(
-                "algorithm must be 0 (adaptive fuzzy), 1 (PID) or 2 (fixed fuzzy), got {code}"
-            )),
-        }
-    }
-
-    pub fn name(self) -> &'static str {
-        match self {
-            Algorithm::AdaptiveFuzzy => "adaptive fuzzy",
-            Algorithm::Pid => "PID",
-            Algorithm::FixedFuzzy => "fixed fuzzy",
-        }
-    }
-}
+use crate::stages::{
+    DemandStage, LearnedOffset, OffsetPath, OutputMap, RateStage, StageConfig, Stages,
+};
+use crate::{adrc, fuzzy_controller, paper_fuzzy, pid, tuned};
 
 /// Hover amplitude of `mav_physics::PlantParams::default()` in the cycle-averaged mode
 /// (`hover_amplitude_cycle_averaged`), deg; a test keeps the two in step.
@@ -64,7 +30,8 @@ pub const DEFAULT_HOVER_AMPLITUDE_DEG: f64 = 59.937_298_533_094_41;
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct ControllerConfig {
-    pub algorithm: Algorithm,
+    pub law: Law,
+    pub plumbing: Plumbing,
     /// Collective amplitude that holds the vehicle at rest, deg (feedforward trim); the
     /// altitude law only supplies the increment.
     pub hover_amplitude_deg: f64,
@@ -74,29 +41,77 @@ pub struct ControllerConfig {
     /// does not drop when the vehicle tilts.
     pub tilt_compensation: bool,
     /// s, first-order lag of the wing amplitudes behind their commands (the plant's
-    /// `actuator_time_constant`); the fuzzy law's climb-rate observer models it.
+    /// `actuator_time_constant`), which the observers model.
     pub actuator_time_constant: f64,
-    pub pid: PidConfig,
-    pub fuzzy: FuzzyConfig,
+    /// The master applies a command one communication step after the step that computed it
+    /// (Jacobi coupling: every output is read at the end of a step and set before the next,
+    /// as FMPy's SSP simulation, libcosim and fwmav do); the observers model that delay.
+    /// False for a master that steps the controller before the plant within a step.
+    pub coupling_delay: bool,
+    pub stages: StageConfig,
+    pub pid: pid::PidConfig,
+    pub fuzzy: fuzzy_controller::FuzzyConfig,
+    pub adrc: adrc::AdrcConfig,
+    pub paper: paper_fuzzy::PaperFuzzyConfig,
     pub attitude: AttitudeConfig,
 }
 
+pub const GENERAL_KNOBS: &[Knob] = &[
+    knob!("hover_amplitude", hover_amplitude_deg, "deg", (> 0.0, 90.0), Fixed,
+        "Hover-trim feedforward: the collective amplitude that holds the vehicle at rest"),
+    knob!("amplitude_limit", amplitude_limit_deg, "deg", (> 0.0, 90.0), Fixed,
+        "Actuator range [-limit, limit] of every output amplitude"),
+    knob!(
+        "actuator_time_constant",
+        actuator_time_constant,
+        "s",
+        (0.0, 10.0),
+        Fixed,
+        "Wing-amplitude lag the observers assume (the plant's actuator_time_constant)"
+    ),
+];
+
 impl Default for ControllerConfig {
+    /// The shipped gains of the default law on the default plumbing.
     fn default() -> Self {
-        Self {
-            algorithm: Algorithm::AdaptiveFuzzy,
-            hover_amplitude_deg: DEFAULT_HOVER_AMPLITUDE_DEG,
-            amplitude_limit_deg: 90.0,
-            tilt_compensation: true,
-            actuator_time_constant: 0.05,
-            pid: PidConfig::default(),
-            fuzzy: FuzzyConfig::default(),
-            attitude: AttitudeConfig::default(),
-        }
+        ControllerConfig::tuned(Law::default(), Plumbing::default())
     }
 }
 
 impl ControllerConfig {
+    /// `law` on `plumbing` at the tuner's hand-placed starting point.
+    pub fn untuned(law: Law, plumbing: Plumbing) -> Self {
+        Self {
+            law,
+            plumbing,
+            hover_amplitude_deg: DEFAULT_HOVER_AMPLITUDE_DEG,
+            amplitude_limit_deg: 90.0,
+            tilt_compensation: true,
+            actuator_time_constant: 0.05,
+            coupling_delay: true,
+            stages: StageConfig::default(),
+            pid: pid::PidConfig::default(),
+            fuzzy: fuzzy_controller::FuzzyConfig::default(),
+            adrc: adrc::AdrcConfig::default(),
+            paper: paper_fuzzy::PaperFuzzyConfig::default(),
+            attitude: AttitudeConfig::default(),
+        }
+    }
+
+    /// `law` on `plumbing` with the shipped gains ([`crate::tuned`]); the starting point if
+    /// the shipped table has none for it.
+    pub fn tuned(law: Law, plumbing: Plumbing) -> Self {
+        Self::tuned_rank(law, plumbing, 0).unwrap_or_else(|| Self::untuned(law, plumbing))
+    }
+
+    /// `law` on `plumbing` with the gains of the `rank`-th best seeded tune (0 = shipped).
+    pub fn tuned_rank(law: Law, plumbing: Plumbing, rank: usize) -> Option<Self> {
+        let run = tuned::shipped().ok()?.run(law, plumbing, rank)?;
+        let mut c = Self::untuned(law, plumbing);
+        run.apply(&mut c).ok()?;
+        Some(c)
+    }
+
     /// The lift law of the vehicle this controller is trimmed for.
     pub fn lift_law(&self) -> LiftLaw {
         LiftLaw {
@@ -105,89 +120,210 @@ impl ControllerConfig {
         }
     }
 
-    pub fn validate(&self) -> Result<(), String> {
-        let l = self.amplitude_limit_deg;
-        if !(l.is_finite() && l > 0.0 && l <= 90.0) {
-            return Err(format!("amplitude_limit_deg must be in (0, 90], got {l}"));
+    /// The law's closing gain lambda, 1/s: near the target its error decays as exp(-lambda t)
+    /// on its sliding surface de/dt + lambda e = 0 (the demand stage plans with it).
+    pub fn closing_gain(&self) -> f64 {
+        match self.law {
+            Law::Pid => self.pid.closing_gain(),
+            Law::AdaptiveFuzzy | Law::FixedFuzzy => self.fuzzy.closing_gain,
+            Law::Adrc => self.adrc.closing_gain(),
+            Law::PaperFuzzy => self.paper.closing_gain(),
         }
-        let h = self.hover_amplitude_deg;
-        if !(h.is_finite() && h > 0.0 && h < l) {
-            return Err(format!(
-                "hover_amplitude_deg must be in (0, amplitude_limit_deg = {l}), got {h}"
-            ));
+    }
+
+    /// The law's gain from the sliding error to its command near the origin, 1/s (what a
+    /// learning rate on the output is measured against).
+    pub fn loop_gain(&self) -> f64 {
+        match self.law {
+            Law::Pid => self.pid.kd,
+            Law::AdaptiveFuzzy | Law::FixedFuzzy => self.fuzzy.loop_gain(),
+            Law::Adrc => self.adrc.loop_gain(),
+            Law::PaperFuzzy => self.paper.loop_gain(),
         }
-        let tau = self.actuator_time_constant;
-        if !(tau.is_finite() && tau >= 0.0) {
-            return Err(format!(
-                "actuator_time_constant must be finite and >= 0 s, got {tau}"
-            ));
+    }
+
+    /// The knobs the law and its plumbing read, stages first.
+    pub fn knobs(law: Law, plumbing: Plumbing) -> Vec<&'static Knob> {
+        let mut out = Stages::knobs(law, plumbing);
+        let tables: &[&'static [Knob]] = match law {
+            Law::Pid => &[pid::PID_KNOBS],
+            Law::FixedFuzzy => &[
+                fuzzy_controller::FUZZY_SURFACE_KNOBS,
+                fuzzy_controller::FUZZY_DESIGN_KNOBS,
+            ],
+            Law::AdaptiveFuzzy => &[
+                fuzzy_controller::FUZZY_SURFACE_KNOBS,
+                fuzzy_controller::FUZZY_LEARNING_KNOBS,
+                fuzzy_controller::FUZZY_DESIGN_KNOBS,
+            ],
+            Law::Adrc => &[adrc::ADRC_KNOBS],
+            Law::PaperFuzzy => &[paper_fuzzy::PAPER_KNOBS],
+        };
+        out.extend(tables.iter().flat_map(|t| t.iter()));
+        out
+    }
+
+    /// Every knob in range, and the rules between knobs.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        for k in knob::all() {
+            k.check(self)?;
         }
-        self.pid.validate()?;
-        self.fuzzy.validate()?;
-        self.attitude.validate()
+        let (l, h) = (self.amplitude_limit_deg, self.hover_amplitude_deg);
+        if h >= l {
+            return Err(ConfigError::Inconsistent(format!(
+                "hover_amplitude_deg ({h}) must be below amplitude_limit_deg ({l})"
+            )));
+        }
+        let s = &self.stages;
+        if s.offset_dead_zone >= s.offset_zone {
+            return Err(ConfigError::Inconsistent(format!(
+                "stages.offset_dead_zone ({}) must be below stages.offset_zone ({})",
+                s.offset_dead_zone, s.offset_zone
+            )));
+        }
+        self.fuzzy.check_consistency()?;
+        self.paper.check_consistency()?;
+        self.attitude.validate().map_err(ConfigError::Inconsistent)
+    }
+
+    /// Sets the knob at `path` (`"pid.kp"`), checking its range.
+    pub fn set(&mut self, path: &str, value: f64) -> Result<(), ConfigError> {
+        let k = knob::by_path(path)?;
+        let mut trial = self.clone();
+        (k.set)(&mut trial, value);
+        k.check(&trial)?;
+        *self = trial;
+        Ok(())
+    }
+
+    /// A configuration from JSON such as `{"law": "pid", "plumbing": "plain", "pid": {"kp":
+    /// 12}}`: the shipped gains of that law and plumbing (defaults when absent) with the
+    /// given fields over them. `law` and `plumbing` may be names or the FMU's integer codes;
+    /// unknown keys are refused (serde would drop them silently).
+    pub fn from_json(json: &str) -> Result<ControllerConfig, ConfigError> {
+        use serde_json::Value;
+        let bad = |why: String| ConfigError::Inconsistent(why);
+        let mut given: Value = if json.trim().is_empty() {
+            Value::Object(Default::default())
+        } else {
+            serde_json::from_str(json)
+                .map_err(|e| bad(format!("configuration is not valid JSON: {e}")))?
+        };
+        if !given.is_object() {
+            return Err(bad("the configuration must be a JSON object".into()));
+        }
+        fn pick<T>(
+            given: &mut Value,
+            key: &str,
+            code: fn(i32) -> Result<T, ConfigError>,
+            name: fn(&str) -> Result<T, ConfigError>,
+        ) -> Result<Option<T>, ConfigError> {
+            match given.get(key) {
+                None => Ok(None),
+                Some(Value::String(s)) => name(s).map(Some),
+                Some(v) => match v.as_i64().and_then(|c| i32::try_from(c).ok()) {
+                    Some(c) => code(c).map(Some),
+                    None => Err(ConfigError::Inconsistent(format!(
+                        "{key} must be a name or an integer code, got {v}"
+                    ))),
+                },
+            }
+        }
+        let law = pick(&mut given, "law", Law::from_code, Law::from_slug)?.unwrap_or_default();
+        let plumbing = pick(
+            &mut given,
+            "plumbing",
+            Plumbing::from_code,
+            Plumbing::from_slug,
+        )?
+        .unwrap_or_default();
+        let mut merged = serde_json::to_value(ControllerConfig::tuned(law, plumbing))
+            .map_err(|e| bad(e.to_string()))?;
+        given["law"] = Value::String(law.slug().into());
+        given["plumbing"] = Value::String(plumbing.slug().into());
+        merge(&mut merged, &given, "")?;
+        let config: ControllerConfig = serde_json::from_value(merged)
+            .map_err(|e| bad(format!("invalid configuration: {e}")))?;
+        config.validate()?;
+        Ok(config)
     }
 }
 
-/// Each law has its own error-rate filter constant (tuned with its gains); the active
-/// law's one is used, and `Command::error_rate` is that filter's output.
-fn rate_filter_tau(config: &ControllerConfig) -> f64 {
-    match config.algorithm {
-        Algorithm::Pid => config.pid.derivative_time_constant,
-        Algorithm::AdaptiveFuzzy | Algorithm::FixedFuzzy => config.fuzzy.derivative_time_constant,
+/// Writes `given` over `base`, refusing keys `base` does not have.
+fn merge(
+    base: &mut serde_json::Value,
+    given: &serde_json::Value,
+    path: &str,
+) -> Result<(), ConfigError> {
+    use serde_json::Value;
+    match (base, given) {
+        (Value::Object(b), Value::Object(g)) => {
+            for (k, v) in g {
+                let p = if path.is_empty() {
+                    k.clone()
+                } else {
+                    format!("{path}.{k}")
+                };
+                let slot = b.get_mut(k).ok_or_else(|| ConfigError::UnknownKnob {
+                    name: p.clone(),
+                    known: knob::all().map(|k| k.path).collect::<Vec<_>>().join(", "),
+                })?;
+                merge(slot, v, &p)?;
+            }
+            Ok(())
+        }
+        (b, g) => {
+            *b = g.clone();
+            Ok(())
+        }
     }
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct AltitudeController {
     config: ControllerConfig,
-    filter: DerivativeFilter,
-    observer: VerticalObserver,
-    /// Acceleration the fuzzy law commanded for the step now ending, m/s^2.
-    last_accel: f64,
-    /// That command through the actuator lag: what the observer assumes the wings gave.
-    applied_accel: f64,
-    pid: Pid,
-    fuzzy: FuzzyController,
+    stages: Stages,
+    rate: RateStage,
+    reference_filter: DerivativeFilter,
+    demand: DemandStage,
+    offset: LearnedOffset,
+    law: LawCore,
+    /// The last command, clamped, m/s^2.
+    last_command: f64,
+    /// The one before it: what a Jacobi master applied over the step now ending.
+    previous_command: f64,
+    /// That command through the actuator lag: what the observers assume the wings give.
+    applied: f64,
     attitude: AttitudeHold,
     mixer: Mixer,
     last: Command,
 }
 
 impl AltitudeController {
-    /// Validates the configuration and places the fuzzy sets (FCM, deterministic).
-    pub fn new(config: ControllerConfig) -> Result<Self, String> {
+    /// Validates the configuration and builds the law on its plumbing (placing the fuzzy
+    /// sets by FCM, deterministically).
+    pub fn new(config: ControllerConfig) -> Result<Self, ConfigError> {
         config.validate()?;
-        let fuzzy = FuzzyController::new(
-            config.fuzzy.clone(),
-            config.algorithm == Algorithm::AdaptiveFuzzy,
-            &config.lift_law(),
+        let stages = Stages::of(config.plumbing);
+        let lift = config.lift_law();
+        let authority = stages.output.range(&lift, 1.0);
+        let demand = DemandStage::new(
+            stages.demand,
+            config.closing_gain(),
+            authority,
+            &config.stages,
         );
-        Ok(Self::assemble(config, fuzzy))
-    }
-
-    /// As `new`, but starting the fuzzy law from a given rule base instead of the FCM one.
-    pub fn with_rule_base(config: ControllerConfig, rules: RuleBase) -> Result<Self, String> {
-        config.validate()?;
-        if !rules.is_finite() {
-            return Err("rule base must be finite".into());
-        }
-        let fuzzy = FuzzyController::with_rule_base(
-            config.fuzzy.clone(),
-            config.algorithm == Algorithm::AdaptiveFuzzy,
-            &config.lift_law(),
-            rules,
-        );
-        Ok(Self::assemble(config, fuzzy))
-    }
-
-    fn assemble(config: ControllerConfig, fuzzy: FuzzyController) -> Self {
+        let law = LawCore::new(&config, demand.curve(), authority);
         let mut c = Self {
-            filter: DerivativeFilter::new(rate_filter_tau(&config)),
-            observer: VerticalObserver::new(config.fuzzy.observer_bandwidth),
-            last_accel: 0.0,
-            applied_accel: 0.0,
-            pid: Pid::new(config.pid.clone()),
-            fuzzy,
+            stages,
+            rate: RateStage::new(stages.rate, &config.stages),
+            reference_filter: DerivativeFilter::new(config.stages.reference_filter_tau),
+            demand,
+            offset: LearnedOffset::default(),
+            law,
+            last_command: 0.0,
+            previous_command: 0.0,
+            applied: 0.0,
             attitude: AttitudeHold::new(config.attitude.clone()),
             mixer: Mixer {
                 limit_deg: config.amplitude_limit_deg,
@@ -196,7 +332,7 @@ impl AltitudeController {
             config,
         };
         c.last = c.idle_command();
-        c
+        Ok(c)
     }
 
     fn idle_command(&self) -> Command {
@@ -212,33 +348,30 @@ impl AltitudeController {
         &self.config
     }
 
-    pub fn algorithm(&self) -> Algorithm {
-        self.config.algorithm
+    pub fn law(&self) -> Law {
+        self.config.law
     }
 
-    /// Switches algorithm and resets the loop state (a mode change mid-flight must not
-    /// inherit another law's integrator).
-    pub fn set_algorithm(&mut self, algorithm: Algorithm) {
-        self.config.algorithm = algorithm;
-        self.fuzzy.learning = algorithm == Algorithm::AdaptiveFuzzy;
-        self.filter = DerivativeFilter::new(rate_filter_tau(&self.config));
-        self.reset();
+    pub fn plumbing(&self) -> Plumbing {
+        self.config.plumbing
     }
 
-    /// Clears filters and integrators and returns the fuzzy rule base to its initial
-    /// (FCM) state.
+    /// Clears filters, observers and integrators and returns a fuzzy rule base to its
+    /// initial (FCM) state.
     pub fn reset(&mut self) {
-        self.filter.reset();
-        self.observer.reset();
-        self.last_accel = 0.0;
-        self.applied_accel = 0.0;
-        self.pid.reset();
-        self.fuzzy.reset();
+        self.rate.reset();
+        self.reference_filter.reset();
+        self.offset.reset();
+        self.law.reset();
+        self.last_command = 0.0;
+        self.previous_command = 0.0;
+        self.applied = 0.0;
         self.last = self.idle_command();
     }
 
-    /// One control step. Non-finite measurements or reference repeat the last command
-    /// without touching any state, so a sensor glitch cannot poison the learned parameters.
+    /// One control step of `dt` seconds. Non-finite measurements or reference repeat the
+    /// last command without touching any state, so a sensor glitch cannot poison what the
+    /// laws have learned.
     pub fn step(&mut self, meas: &Measurement, reference: f64, dt: f64) -> Command {
         let finite = reference.is_finite()
             && meas.altitude.is_finite()
@@ -252,35 +385,52 @@ impl AltitudeController {
         }
         let e = reference - meas.altitude;
         let l = self.config.amplitude_limit_deg;
-        let trim = self.config.hover_amplitude_deg;
         let tilt = if self.config.tilt_compensation {
             1.0 / (meas.roll.cos() * meas.pitch.cos()).max(0.5).sqrt()
         } else {
             1.0
         };
-        let (level, saturated, de) = match self.config.algorithm {
-            Algorithm::Pid => {
-                let de = self.filter.update(e, dt);
-                let (lo, hi) = (-l / tilt - trim, l / tilt - trim);
-                let u = self.pid.update(e, de, dt, lo, hi);
-                (trim + u, u > hi || u < lo, de)
-            }
-            Algorithm::AdaptiveFuzzy | Algorithm::FixedFuzzy => {
-                // de/dt = r' - z': the reference rate by the derivative filter, the climb
-                // rate from the observer (see `observer` for why not the filtered error).
-                let tau = self.config.actuator_time_constant;
-                self.applied_accel += dt / (tau + dt) * (self.last_accel - self.applied_accel);
-                let climb = self.observer.update(meas.altitude, self.applied_accel, dt);
-                let ref_rate = self.filter.update(reference, dt);
-                self.fuzzy.reference_rate = ref_rate;
-                let de = ref_rate - climb;
-                let lift = self.config.lift_law();
-                let (lo, hi) = lift.acceleration_range(tilt);
-                let a = self.fuzzy.update(e, de, dt, lo, hi);
-                self.last_accel = a.clamp(lo, hi);
-                (lift.collective(self.last_accel), a > hi || a < lo, de)
-            }
+        let lift = self.config.lift_law();
+        let (lo, hi) = self.stages.output.range(&lift, tilt);
+        let tau = self.config.actuator_time_constant;
+        let acting = if self.config.coupling_delay {
+            self.previous_command
+        } else {
+            self.last_command
         };
+        self.applied += dt / (tau + dt) * (acting - self.applied);
+        let reference_rate = self.reference_filter.update(reference, dt);
+        let de = self
+            .rate
+            .update(e, meas.altitude, reference_rate, self.applied, dt);
+        let (demand, e_shaped) = self.demand.shape(e);
+        let input = LawInput {
+            e,
+            e_shaped,
+            demand,
+            de,
+            reference_rate,
+            altitude: meas.altitude,
+            applied: self.applied,
+            dt,
+            lo,
+            hi,
+        };
+        let mut v = self.law.update(&input);
+        if self.stages.offset == OffsetPath::Learned {
+            v += self.offset.step(
+                &self.config.stages,
+                de + demand,
+                reference_rate,
+                v,
+                lo,
+                hi,
+                dt,
+            );
+        }
+        self.previous_command = self.last_command;
+        self.last_command = v.clamp(lo, hi);
+        let level = self.stages.output.collective(&lift, self.last_command);
         let collective = (level * tilt).clamp(-l, l);
         let att = self.attitude.step(meas);
         self.last = Command {
@@ -288,7 +438,7 @@ impl AltitudeController {
             collective_deg: collective,
             error: e,
             error_rate: de,
-            saturated,
+            saturated: v > hi || v < lo,
         };
         self.last
     }
@@ -297,41 +447,39 @@ impl AltitudeController {
         &self.last
     }
 
-    /// The fuzzy rule base as it is now (learned under algorithm 0, fixed otherwise).
-    pub fn rule_base(&self) -> &RuleBase {
-        self.fuzzy.rule_base()
+    /// The rule base of a fuzzy law as it is now (learned by the adaptive laws).
+    pub fn rule_base(&self) -> Option<&RuleBase> {
+        self.law.rule_base()
     }
 
-    /// The fuzzy rule base as built (FCM placement and the PD-like surface).
-    pub fn initial_rule_base(&self) -> &RuleBase {
-        self.fuzzy.initial_rule_base()
+    /// The rule base of a fuzzy law as built (FCM placement and the PD-like surface).
+    pub fn initial_rule_base(&self) -> Option<&RuleBase> {
+        self.law.initial_rule_base()
     }
 
-    /// `centres[k][i]`: set i of input k (0 the closing-speed demand of the error, 1 the error
-    /// rate), scaled units.
-    pub fn centres(&self) -> &[[f64; SETS]; 2] {
-        &self.fuzzy.rule_base().centres
-    }
-
-    pub fn widths(&self) -> &[[f64; SETS]; 2] {
-        &self.fuzzy.rule_base().widths
-    }
-
-    /// `consequents[5 a + b]`: net vertical acceleration of the rule for sets a and b, m/s^2.
-    pub fn consequents(&self) -> &[f64; RULES] {
-        &self.fuzzy.rule_base().consequents
-    }
-
-    /// The fuzzy law's learned output offset, m/s^2 (0 unless algorithm 0 has learned one).
+    /// The learned output offset, m/s^2 (0 unless the plumbing learns one).
     pub fn output_offset(&self) -> f64 {
-        self.fuzzy.bias()
+        self.offset.value()
     }
 
+    /// The PID law's integral of the error, m s (0 for the other laws).
     pub fn pid_integral(&self) -> f64 {
-        self.pid.integral()
+        match &self.law {
+            LawCore::Pid(p) => p.integral(),
+            _ => 0.0,
+        }
     }
 
-    pub fn fuzzy(&self) -> &FuzzyController {
-        &self.fuzzy
+    pub fn law_core(&self) -> &LawCore {
+        &self.law
+    }
+
+    /// The command range the output stage realises at level attitude, m/s^2.
+    pub fn authority(&self) -> (f64, f64) {
+        self.stages.output.range(&self.config.lift_law(), 1.0)
+    }
+
+    pub fn output_map(&self) -> OutputMap {
+        self.stages.output
     }
 }

@@ -30,6 +30,13 @@ impl LiftLaw {
         (-GRAVITY * (q + 1.0), GRAVITY * (q - 1.0))
     }
 
+    /// d(net acceleration) / d(collective) at the hover trim, (m/s^2) per deg: 2 g / hover.
+    /// The linear output map divides by it, so a law's command means the same acceleration
+    /// near hover on either plumbing.
+    pub fn hover_slope(&self) -> f64 {
+        2.0 * GRAVITY / self.hover_deg
+    }
+
     /// The collective (deg, before tilt compensation) that gives net acceleration `accel`.
     pub fn collective(&self, accel: f64) -> f64 {
         let q = 1.0 + accel / GRAVITY;

@@ -56,6 +56,11 @@ impl VerticalObserver {
         self.state.map_or(0.0, |s| s[1])
     }
 
+    /// The lumped disturbance estimate d, m/s^2.
+    pub fn disturbance(&self) -> f64 {
+        self.state.map_or(0.0, |s| s[2])
+    }
+
     pub fn reset(&mut self) {
         self.state = None;
     }

@@ -191,19 +191,7 @@ fn compute(spec: &PartitionSpec) -> Partition {
     let mut centres = [[0.0; SETS]; 2];
     let mut widths = [[0.0; SETS]; 2];
     for k in 0..2 {
-        let mut sets = [(0.0, 0.0); SETS];
-        for (i, set) in sets.iter_mut().enumerate() {
-            let v = res.centres[(i, k)];
-            let (mut num, mut den) = (0.0, 0.0);
-            for (r, sample) in data.iter().enumerate() {
-                let um = res.memberships[(r, i)].powf(spec.fcm_exponent);
-                num += um * (sample[k] - v).powi(2);
-                den += um;
-            }
-            let sigma = if den > 0.0 { (num / den).sqrt() } else { 0.0 };
-            *set = (v, spec.width_scale * sigma);
-        }
-        sets.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let mut sets = cluster_sets(&data, &res, k, spec.fcm_exponent, spec.width_scale);
         symmetrise_and_normalise(&mut sets);
         for set in sets.iter_mut() {
             set.1 = set.1.clamp(spec.width_min, spec.width_max);
@@ -219,6 +207,32 @@ fn compute(spec: &PartitionSpec) -> Partition {
         widths,
         from_fcm: true,
     }
+}
+
+/// The sets of input `k` an FCM result gives, as MATLAB's genfis3 takes them: (centre,
+/// sigma) per cluster, sorted by centre, the centre the cluster centre's coordinate and sigma
+/// `width_scale` times the membership-weighted spread sqrt(sum u^m (x - v)^2 / sum u^m).
+pub fn cluster_sets(
+    data: &[[f64; 2]],
+    res: &fuzzy::FcmResult,
+    k: usize,
+    m: f64,
+    width_scale: f64,
+) -> [(f64, f64); SETS] {
+    let mut sets = [(0.0, 0.0); SETS];
+    for (i, set) in sets.iter_mut().enumerate() {
+        let v = res.centres[(i, k)];
+        let (mut num, mut den) = (0.0, 0.0);
+        for (r, sample) in data.iter().enumerate() {
+            let um = res.memberships[(r, i)].powf(m);
+            num += um * (sample[k] - v).powi(2);
+            den += um;
+        }
+        let sigma = if den > 0.0 { (num / den).sqrt() } else { 0.0 };
+        *set = (v, width_scale * sigma);
+    }
+    sets.sort_by(|a, b| a.0.total_cmp(&b.0));
+    sets
 }
 
 /// Mirrors the sorted sets about zero (set i and set 4 - i get the mean of their distances
@@ -250,7 +264,7 @@ fn symmetrise_and_normalise(sets: &mut [(f64, f64); SETS]) {
 /// Pushes sorted centres apart to at least MIN_SEPARATION, symmetrically about the middle
 /// of each crowded pair, and keeps them inside [-1, 1]: two sets projected onto the same
 /// coordinate would make their rules indistinguishable on that input.
-fn spread(sets: &mut [(f64, f64); SETS]) {
+pub fn spread(sets: &mut [(f64, f64); SETS]) {
     for _ in 0..SETS * 4 {
         let mut moved = false;
         for i in 0..SETS - 1 {
@@ -279,7 +293,10 @@ mod tests {
     #[test]
     fn a_cached_placement_is_the_computed_one_and_specs_do_not_share_entries() {
         let config = ControllerConfig::default();
-        let spec = config.fuzzy.partition_spec(&config.lift_law());
+        let spec = config.fuzzy.partition_spec(
+            &crate::closing::ClosingCurve::linear(config.fuzzy.closing_gain),
+            config.lift_law().acceleration_range(1.0),
+        );
         let first = place(&spec);
         assert!(first.from_fcm);
         assert_eq!(place(&spec), first);

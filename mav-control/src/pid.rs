@@ -1,58 +1,65 @@
-//! PID altitude law (algorithm 1): u = kp e + ki int(e) + kd de/dt on the filtered error
-//! rate, with conditional-integration anti-windup.
+//! PID law: v = kp e_s + ki int(e_s) + kd de/dt, a net vertical acceleration (m/s^2; the
+//! plumbing's output stage turns it into a collective), with conditional-integration
+//! anti-windup and a bound on the integral term.
 
 use serde::{Deserialize, Serialize};
+
+use crate::knob::{knob, Knob};
+use crate::laws::LawInput;
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct PidConfig {
-    /// deg per m.
+    /// 1/s^2: (m/s^2) per m of (shaped) error.
     pub kp: f64,
-    /// deg per (m s).
+    /// 1/s^3: (m/s^2) per m.s.
     pub ki: f64,
-    /// deg per (m/s).
+    /// 1/s: (m/s^2) per m/s of error rate.
     pub kd: f64,
-    /// Bound on |ki * integral|, deg: the integrator only has to cover trim errors, so it
-    /// never needs the whole actuator range.
-    pub integral_limit_deg: f64,
-    /// s, time constant of the error-rate filter.
-    pub derivative_time_constant: f64,
+    /// m/s^2, bound on |ki * integral|.
+    pub integral_limit: f64,
 }
 
 impl Default for PidConfig {
-    /// Tuned by `cargo run --release -p mav-control --example tune -- 3000 1,2,3,2024` (see
-    /// `tuning`: per seed 3000 closed-loop evaluations of the training set on the
-    /// cycle-averaged physics plant and the identified model, coupled as the FMUs are, never
-    /// the paper's references); seed 2024 kept, training cost 0.5402 m (the refinement finds
-    /// no better point).
+    /// The tuner's starting point (placed by hand: about 4 rad/s closed-loop bandwidth on
+    /// the double integrator); the shipped gains come from [`crate::tuned`].
     fn default() -> Self {
         Self {
-            kp: 42.68788104514949,
-            ki: 170.7223378632324,
-            kd: 14.478508945728725,
-            integral_limit_deg: 3.3634225953131516,
-            derivative_time_constant: 0.229964710181117,
+            kp: 8.0,
+            ki: 2.0,
+            kd: 5.0,
+            integral_limit: 5.0,
         }
     }
 }
 
+pub const PID_KNOBS: &[Knob] = &[
+    knob!("kp", pid.kp, "1/s2", (> 0.0, 1e4), Log(0.5, 500.0),
+        "PID proportional gain, (m/s2) of command per m of error"),
+    knob!(
+        "ki",
+        pid.ki,
+        "1/s3",
+        (0.0, 1e5),
+        Log(0.05, 500.0),
+        "PID integral gain, (m/s2) per m.s of error"
+    ),
+    knob!("kd", pid.kd, "1/s", (> 0.0, 1e3), Log(0.3, 50.0),
+        "PID derivative gain, (m/s2) per m/s of error rate"),
+    knob!(
+        "integral_limit",
+        pid.integral_limit,
+        "m/s2",
+        (0.0, 100.0),
+        Log(0.3, 20.0),
+        "PID anti-windup: bound on the integral term"
+    ),
+];
+
 impl PidConfig {
-    pub fn validate(&self) -> Result<(), String> {
-        for (name, v) in [
-            ("pid.kp", self.kp),
-            ("pid.ki", self.ki),
-            ("pid.kd", self.kd),
-            ("pid.integral_limit_deg", self.integral_limit_deg),
-            (
-                "pid.derivative_time_constant",
-                self.derivative_time_constant,
-            ),
-        ] {
-            if !(v.is_finite() && v >= 0.0) {
-                return Err(format!("{name} must be finite and >= 0, got {v}"));
-            }
-        }
-        Ok(())
+    /// kp / kd, 1/s: the decay rate of e on the surface kp e + kd de/dt = 0.
+    pub fn closing_gain(&self) -> f64 {
+        self.kp / self.kd
     }
 }
 
@@ -70,21 +77,20 @@ impl Pid {
         }
     }
 
-    /// Output increment over trim (deg, unclamped) for error `e`, filtered rate `de`.
-    /// `lo..hi` is the increment range the actuator can realise; while the output is pinned
-    /// at a limit the integrator only moves in the direction that leaves it, so a long
-    /// saturation leaves no wound-up state behind.
-    pub fn update(&mut self, e: f64, de: f64, dt: f64, lo: f64, hi: f64) -> f64 {
+    /// The command (m/s^2, unclamped). While it is beyond `lo..hi` the integrator only moves
+    /// in the direction that leaves the limit, so a long saturation leaves no wound-up state.
+    pub fn update(&mut self, x: &LawInput) -> f64 {
         let c = &self.config;
-        let pd = c.kp * e + c.kd * de;
-        let trial = self.integral + e * dt;
+        let e = x.e_shaped;
+        let pd = c.kp * e + c.kd * x.de;
+        let trial = self.integral + e * x.dt;
         let u_trial = pd + c.ki * trial;
-        let pushes_out = (u_trial > hi && e > 0.0) || (u_trial < lo && e < 0.0);
+        let pushes_out = (u_trial > x.hi && e > 0.0) || (u_trial < x.lo && e < 0.0);
         if !pushes_out {
             self.integral = trial;
         }
         if c.ki > 0.0 {
-            let imax = c.integral_limit_deg / c.ki;
+            let imax = c.integral_limit / c.ki;
             self.integral = self.integral.clamp(-imax, imax);
         } else {
             self.integral = 0.0;

@@ -55,7 +55,8 @@ impl RuleBase {
             }
         }
         let mut u = 0.0;
-        if sum > 0.0 {
+        // A subnormal sum would overflow 1 / sum.
+        if sum.is_normal() {
             let inv = 1.0 / sum;
             for (w, th) in wbar.iter_mut().zip(&self.consequents) {
                 *w *= inv;
@@ -63,8 +64,9 @@ impl RuleBase {
             }
         } else {
             // Every product underflowed: the input sits more than about 27 widths from
-            // every set (exp(-0.5 d^2) < 1e-308 per factor pair). Only narrow sets allow it;
-            // the nearest rule takes over so the output never becomes NaN.
+            // every set (exp(-0.5 d^2) < 1e-308 per factor pair). Only narrow sets allow it
+            // (the paper's law can crowd its sets where the last window's data was); the
+            // nearest rule takes over so the output never becomes NaN.
             let near = |k: usize| {
                 (0..SETS)
                     .min_by(|&i, &j| {

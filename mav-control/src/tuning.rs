@@ -1,14 +1,15 @@
 //! Hyper-parameter tuning by closed-loop simulation.
 //!
-//! Procedure (the same for every algorithm, with the same budget): a seeded random search over
-//! a box (log-uniform for the positive gains) for the first third of the budget, the starting
-//! configuration being the first sample, then compass searches (each coordinate +/- step, step
-//! halved after a sweep without improvement, stopping below 1e-4) from the best random samples
-//! in turn, best first, until the budget is spent. The shipped defaults take the best of four
-//! such searches with seeds 1, 2, 3 and 2024 ([`tune_best_of`]), for each law, then a compass
-//! search from that result with a third of the budget ([`refine`]) over the same space plus
-//! the law's [`refinement_params`]. Every
-//! evaluation flies the whole training set from rest. Cost = the mean over the training cases
+//! Procedure, the same for every law on every plumbing, with the same budget, seeds and
+//! training set: over the law's [`space`] (the tuned knobs of the law and of the stages it
+//! reads), a seeded random search over the box (log-uniform for the positive gains) for the
+//! first third of the budget, the starting configuration being the first sample, then compass
+//! searches (each coordinate +/- step, step halved after a sweep without improvement, stopping
+//! below 1e-4) from the best random samples in turn, best first, until the budget is spent.
+//! One such search runs per seed ([`tune_best_of`]); each seed's result is then refined by a
+//! compass search with a third of the budget ([`refine`]). The shipped gains are the lowest
+//! training cost; the other seeds' results are kept (see [`crate::tuned`]) to measure the
+//! seed-to-seed spread. Every evaluation flies the whole training set from rest. Cost = the mean over the training cases
 //! of each case's RMSE, with a penalty only for candidates whose actuator activity exceeds
 //! [`SLEW_LIMIT_DEG_PER_S`]; a non-finite run costs infinity.
 //!
@@ -23,7 +24,9 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::controller::{Algorithm, AltitudeController, ControllerConfig};
+use crate::controller::{AltitudeController, ControllerConfig};
+use crate::knob::{Knob, Search};
+use crate::law::{Law, Plumbing};
 use crate::reference::Reference;
 use crate::sim::{run, ControlledPlant, RunStats, SensorNoise};
 use fuzzy::SplitMix64;
@@ -38,168 +41,74 @@ pub struct TrainingCase<P> {
     pub noise: Option<SensorNoise>,
 }
 
-/// A tuned parameter: where it lives in the configuration and its search interval.
+/// A tuned parameter: a knob with a search interval, and the map between its value and
+/// the unit interval the search moves in.
 #[derive(Clone, Copy, Debug)]
 pub struct TunedParam {
-    pub name: &'static str,
-    pub get: fn(&ControllerConfig) -> f64,
-    pub set: fn(&mut ControllerConfig, f64),
-    pub lo: f64,
-    pub hi: f64,
-    /// Search in log space (lo > 0).
-    pub log: bool,
+    pub knob: &'static Knob,
 }
 
 impl TunedParam {
-    fn unit_of(&self, v: f64) -> f64 {
-        let u = if self.log {
-            (v.ln() - self.lo.ln()) / (self.hi.ln() - self.lo.ln())
-        } else {
-            (v - self.lo) / (self.hi - self.lo)
-        };
-        u.clamp(0.0, 1.0)
+    pub fn path(&self) -> &'static str {
+        self.knob.path
     }
 
-    fn value_at(&self, u: f64) -> f64 {
-        let u = u.clamp(0.0, 1.0);
-        if self.log {
-            (self.lo.ln() + u * (self.hi.ln() - self.lo.ln())).exp()
-        } else {
-            self.lo + u * (self.hi - self.lo)
+    /// The search variable: the value itself, or for a relative rate the ratio
+    /// rate / (closing gain x loop gain) (see [`Search::RelativeRate`]).
+    fn variable(&self, c: &ControllerConfig) -> f64 {
+        let v = (self.knob.get)(c);
+        match self.knob.search {
+            Search::RelativeRate(..) => v / (c.closing_gain() * c.loop_gain()),
+            _ => v,
         }
     }
-}
 
-macro_rules! param {
-    ($name:literal, $($field:ident).+, $lo:expr, $hi:expr, $log:expr) => {
-        TunedParam {
-            name: $name,
-            get: |c| c.$($field).+,
-            set: |c, v| c.$($field).+ = v,
-            lo: $lo,
-            hi: $hi,
-            log: $log,
-        }
-    };
-}
-
-/// The adaptation bandwidth of a rate on the fuzzy output (the consequents, the shared
-/// offset), 1/s per unit of the rate: with the loop closed, an output error da leaves a
-/// sliding error of about da / K, K = `output_scale` `rate_scale` (1/s), which the law
-/// integrates at the rate, so the error decays at rate / K.
-fn adaptation_bandwidth_per_rate(c: &ControllerConfig) -> f64 {
-    1.0 / c.fuzzy.loop_gain()
-}
-
-/// A learning rate on the fuzzy output searched as the ratio of its adaptation bandwidth to
-/// the closing gain, in [1e-3, 1]: the stability argument of `adaptation` needs the learning
-/// slower than the loop it corrects (time-scale separation), and a ratio keeps every
-/// candidate on the right side of that whatever the gains it is paired with. Set after the
-/// gains it depends on (the space is applied in order).
-macro_rules! relative_rate {
-    ($name:literal, $field:ident) => {
-        TunedParam {
-            name: $name,
-            get: |c| c.fuzzy.$field * adaptation_bandwidth_per_rate(c) / c.fuzzy.closing_gain,
-            set: |c, v| {
-                c.fuzzy.$field = v * c.fuzzy.closing_gain / adaptation_bandwidth_per_rate(c)
-            },
-            lo: 1e-3,
-            hi: 1.0,
-            log: true,
-        }
-    };
-}
-
-/// PID gains and derivative filter (5 parameters).
-pub fn pid_space() -> Vec<TunedParam> {
-    vec![
-        param!("pid.kp", pid.kp, 1.0, 300.0, true),
-        param!("pid.ki", pid.ki, 0.1, 300.0, true),
-        param!("pid.kd", pid.kd, 1.0, 150.0, true),
-        param!(
-            "pid.integral_limit_deg",
-            pid.integral_limit_deg,
-            2.0,
-            60.0,
-            true
-        ),
-        param!(
-            "pid.derivative_time_constant",
-            pid.derivative_time_constant,
-            0.01,
-            0.3,
-            true
-        ),
-    ]
-}
-
-/// Fuzzy closing curve, scaling gains, set overlap, observer bandwidth, consequent bound and
-/// learning rates (13 parameters; the reference-rate filter and the leakage are design
-/// choices, see `FuzzyConfig`). The fixed fuzzy controller is the same controller with the
-/// learning off; tuning it alone would search the first seven.
-pub fn fuzzy_space() -> Vec<TunedParam> {
-    vec![
-        param!("fuzzy.closing_gain", fuzzy.closing_gain, 0.3, 30.0, true),
-        param!(
-            "fuzzy.braking_fraction",
-            fuzzy.braking_fraction,
-            0.05,
-            1.0,
-            false
-        ),
-        param!("fuzzy.rate_scale", fuzzy.rate_scale, 0.005, 3.0, true),
-        param!("fuzzy.output_scale", fuzzy.output_scale, 2.0, 300.0, true),
-        param!("fuzzy.width_scale", fuzzy.width_scale, 0.5, 4.0, true),
-        param!(
-            "fuzzy.observer_bandwidth",
-            fuzzy.observer_bandwidth,
-            2.0,
-            40.0,
-            true
-        ),
-        param!(
-            "fuzzy.consequent_limit",
-            fuzzy.consequent_limit,
-            20.0,
-            300.0,
-            true
-        ),
-        relative_rate!("fuzzy.rate_consequent, relative", rate_consequent),
-        param!("fuzzy.rate_centre", fuzzy.rate_centre, 0.005, 2.0, true),
-        param!("fuzzy.rate_width", fuzzy.rate_width, 0.005, 2.0, true),
-        relative_rate!("fuzzy.rate_bias, relative", rate_bias),
-        param!("fuzzy.bias_limit", fuzzy.bias_limit, 0.1, 20.0, true),
-        param!("fuzzy.teach_limit", fuzzy.teach_limit, 0.05, 5.0, true),
-    ]
-}
-
-/// Parameters the refinement ([`refine`]) adds to [`space_for`]: terms added to a law after its
-/// first search was settled. The first stage leaves them at the start configuration's value,
-/// 0 (off) in the tune example, and the refinement searches them from there. Adding a
-/// dimension to the random phase reshuffles which basins the seeds find, so an extension is
-/// judged by what it adds to the settled tune.
-pub fn refinement_params(algorithm: Algorithm) -> Vec<TunedParam> {
-    match algorithm {
-        Algorithm::Pid => Vec::new(),
-        Algorithm::AdaptiveFuzzy | Algorithm::FixedFuzzy => {
-            vec![param!("fuzzy.far_gain", fuzzy.far_gain, 0.0, 20.0, false)]
-        }
-    }
-}
-
-/// The search space for an algorithm.
-pub fn space_for(algorithm: Algorithm) -> Vec<TunedParam> {
-    match algorithm {
-        Algorithm::Pid => pid_space(),
-        Algorithm::AdaptiveFuzzy | Algorithm::FixedFuzzy => {
-            let mut s = fuzzy_space();
-            if algorithm == Algorithm::FixedFuzzy {
-                s.truncate(7);
+    fn unit_of(&self, c: &ControllerConfig) -> f64 {
+        let v = self.variable(c);
+        let u = match self.knob.search {
+            Search::Fixed => 0.0,
+            Search::Linear(lo, hi) => (v - lo) / (hi - lo),
+            Search::Log(lo, hi) | Search::RelativeRate(lo, hi) => {
+                (v.ln() - lo.ln()) / (hi.ln() - lo.ln())
             }
-            s
+        };
+        if u.is_finite() {
+            u.clamp(0.0, 1.0)
+        } else {
+            0.0
         }
     }
+
+    /// Sets the knob to the point `u` of its interval; a relative rate after the gains it is
+    /// relative to (the space keeps them last).
+    fn set_unit(&self, c: &mut ControllerConfig, u: f64) {
+        let u = u.clamp(0.0, 1.0);
+        let log = |lo: f64, hi: f64| (lo.ln() + u * (hi.ln() - lo.ln())).exp();
+        let v = match self.knob.search {
+            Search::Fixed => return,
+            Search::Linear(lo, hi) => lo + u * (hi - lo),
+            Search::Log(lo, hi) => log(lo, hi),
+            Search::RelativeRate(lo, hi) => log(lo, hi) * c.closing_gain() * c.loop_gain(),
+        };
+        (self.knob.set)(c, v);
+    }
+}
+
+/// The search space of a law on a plumbing: every tuned knob the two read
+/// ([`ControllerConfig::knobs`]), the relative rates last. Every law gets the knobs of the
+/// stages it reads, so no law gets a tuned stage another is denied.
+pub fn space(law: Law, plumbing: Plumbing) -> Vec<TunedParam> {
+    let knobs: Vec<&'static Knob> = ControllerConfig::knobs(law, plumbing)
+        .into_iter()
+        .filter(|k| k.is_tuned())
+        .collect();
+    let relative = |k: &&Knob| matches!(k.search, Search::RelativeRate(..));
+    knobs
+        .iter()
+        .filter(|k| !relative(k))
+        .chain(knobs.iter().filter(|k| relative(k)))
+        .map(|&knob| TunedParam { knob })
+        .collect()
 }
 
 /// The training references (none of them one of the paper's six), each with its duration;
@@ -432,8 +341,7 @@ pub fn tune<P: ControlledPlant + Clone>(
 }
 
 /// The compass search alone, from `base` (a previous tune), over `space` with at most
-/// `budget` evaluations: the second stage of the shipped procedure, for every law alike,
-/// over [`space_for`] plus [`refinement_params`].
+/// `budget` evaluations: the second stage of the shipped procedure, for every law alike.
 pub fn refine<P: ControlledPlant + Clone>(
     base: &ControllerConfig,
     space: &[TunedParam],
@@ -457,7 +365,7 @@ fn search<P: ControlledPlant + Clone>(
     let make = |x: &[f64]| {
         let mut c = base.clone();
         for (p, &u) in space.iter().zip(x) {
-            (p.set)(&mut c, p.value_at(u));
+            p.set_unit(&mut c, u);
         }
         c
     };
@@ -465,7 +373,7 @@ fn search<P: ControlledPlant + Clone>(
     let mut evals = 1usize;
     let mut best = Incumbent {
         cost: initial_cost,
-        x: space.iter().map(|p| p.unit_of((p.get)(base))).collect(),
+        x: space.iter().map(|p| p.unit_of(base)).collect(),
         history: vec![(0, initial_cost)],
     };
     let mut samples: Vec<(f64, Vec<f64>)> = Vec::new();
@@ -526,7 +434,7 @@ fn search<P: ControlledPlant + Clone>(
     let config = make(&best.x);
     let values = space
         .iter()
-        .map(|p| (p.name.to_string(), (p.get)(&config)))
+        .map(|p| (p.path().to_string(), (p.knob.get)(&config)))
         .collect();
     TuneResult {
         config,

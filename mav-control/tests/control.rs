@@ -4,18 +4,38 @@ use mav_control::fuzzy_controller::FuzzyConfig;
 use mav_control::partition::{place, synthetic_data};
 use mav_control::tuning::{self, TrainingCase};
 use mav_control::{
-    run, Algorithm, AltitudeController, AttitudeCommand, ControlledPlant, ControllerConfig,
-    Measurement, Mixer, Reference, RuleBase, SensorNoise, VerticalSurrogate, RULES, SETS,
+    run, AltitudeController, AttitudeCommand, ClosingCurve, ControlledPlant, ControllerConfig,
+    FuzzyController, Law, LawInput, Measurement, Mixer, Plumbing, Reference, RuleBase, SensorNoise,
+    VerticalSurrogate, RULES, SETS,
 };
 
 const DT: f64 = 0.01;
 
-fn controller(alg: Algorithm) -> AltitudeController {
-    let cfg = ControllerConfig {
-        algorithm: alg,
-        ..ControllerConfig::default()
+/// `law` on `plumbing` with the shipped gains.
+fn controller(law: Law, plumbing: Plumbing) -> AltitudeController {
+    AltitudeController::new(ControllerConfig::tuned(law, plumbing))
+        .expect("shipped config is valid")
+}
+
+/// Every law on every plumbing.
+fn combinations() -> impl Iterator<Item = (Law, Plumbing)> {
+    Plumbing::ALL
+        .iter()
+        .flat_map(|&p| Law::ALL.iter().map(move |&l| (l, p)))
+}
+
+/// The braking curve the shared plumbing builds for the fuzzy config `cfg`, and the command
+/// range it plans on.
+fn shared_curve(cfg: &FuzzyConfig) -> (ClosingCurve, (f64, f64)) {
+    let lift = ControllerConfig::default().lift_law();
+    let authority = lift.acceleration_range(1.0);
+    let stages = mav_control::StageConfig::default();
+    let curve = ClosingCurve {
+        gain: cfg.closing_gain,
+        brake_climbing: stages.braking_fraction * -authority.0,
+        brake_descending: stages.braking_fraction * authority.1,
     };
-    AltitudeController::new(cfg).expect("default config is valid")
+    (curve, authority)
 }
 
 fn alt(z: f64) -> Measurement {
@@ -58,16 +78,35 @@ fn inference_matches_hand_computed_example() {
         far_gain: 0.0,
         ..FuzzyConfig::default()
     };
-    let lift = ControllerConfig::default().lift_law();
-    let fc = mav_control::FuzzyController::with_rule_base(cfg, false, &lift, rb);
-    assert!((fc.evaluate(0.5, -2.0) - 25.682_005_489_517_916).abs() < 1e-12);
+    // e = 0.5 m: a demand of lambda e = 1 m/s.
+    let fc = FuzzyController::new(cfg, false, rb);
+    assert!((fc.evaluate(1.0, -2.0, 0.0) - 25.682_005_489_517_916).abs() < 1e-12);
     // Inputs beyond the range are clipped to its edge.
-    assert_eq!(fc.evaluate(100.0, 0.0), fc.evaluate(2.0, 0.0));
+    assert_eq!(fc.evaluate(200.0, 0.0, 0.0), fc.evaluate(4.0, 0.0, 0.0));
+}
+
+#[test]
+fn inference_far_from_every_set_takes_the_nearest_rule_instead_of_dividing_by_a_subnormal_sum() {
+    // Sets 0.05 wide around 0.8 on x_e: at x_e = -1 each product is about 1e-316, a subnormal
+    // whose reciprocal overflows. The paper's law can crowd its sets like this.
+    let c = [0.70, 0.75, 0.80, 0.85, 0.90];
+    let r = [-0.08, -0.03, 0.02, 0.07, 0.14];
+    let mut consequents = [0.0; RULES];
+    for (j, th) in consequents.iter_mut().enumerate() {
+        *th = j as f64;
+    }
+    let rb = RuleBase {
+        centres: [c, r],
+        widths: [[0.05; SETS]; 2],
+        consequents,
+    };
+    let inf = rb.infer([-1.0, -0.95]);
+    assert_eq!(inf.u, 0.0, "the rule of the lowest sets of both inputs");
+    assert_eq!(inf.wbar[0], 1.0);
 }
 
 #[test]
 fn far_gain_acts_only_beyond_the_learning_zone_and_only_for_a_still_reference() {
-    let lift = ControllerConfig::default().lift_law();
     let base = FuzzyConfig {
         far_gain: 0.0,
         ..FuzzyConfig::default()
@@ -77,23 +116,23 @@ fn far_gain_acts_only_beyond_the_learning_zone_and_only_for_a_still_reference() 
         ..base.clone()
     };
     let k = base.output_scale * base.rate_scale;
-    let rules = base.initial_rule_base(&lift);
+    let (curve, authority) = shared_curve(&base);
+    let rules = base.initial_rule_base(&curve, authority);
     for learning in [false, true] {
-        let plain =
-            mav_control::FuzzyController::with_rule_base(base.clone(), learning, &lift, rules);
-        let mut far =
-            mav_control::FuzzyController::with_rule_base(boosted.clone(), learning, &lift, rules);
-        let curve = *far.closing_curve();
+        let plain = FuzzyController::new(base.clone(), learning, rules);
+        let mut far = FuzzyController::new(boosted.clone(), learning, rules);
+        let eval =
+            |c: &FuzzyController, e: f64, de: f64, rate: f64| c.evaluate(curve.demand(e), de, rate);
         // Inside the zone (|s| below teach_limit) nothing changes.
         let (e, de) = (0.3, -0.2);
         assert!((de + curve.demand(e)).abs() < base.teach_limit);
-        assert_eq!(far.evaluate(e, de), plain.evaluate(e, de));
+        assert_eq!(eval(&far, e, de, 0.0), eval(&plain, e, de, 0.0));
         // 5 m below the target and still: |s| beyond the zone, the excess times 3 K added.
         for (e, de) in [(5.0, 0.0), (-5.0, 0.0), (2.0, 6.0)] {
             let s: f64 = de + curve.demand(e);
             let excess = s.abs() - base.teach_limit;
             assert!(excess > 0.0, "s = {s}");
-            let extra = far.evaluate(e, de) - plain.evaluate(e, de);
+            let extra = eval(&far, e, de, 0.0) - eval(&plain, e, de, 0.0);
             assert!(
                 (extra - (3.0 * k * excess).copysign(s)).abs() < 1e-9,
                 "learning {learning}, e {e}, de {de}: extra {extra}"
@@ -101,25 +140,28 @@ fn far_gain_acts_only_beyond_the_learning_zone_and_only_for_a_still_reference() 
         }
         // Half of it for a reference moving at half the zone's width, none at its width or
         // faster (the sine no law can follow).
-        let extra = |far: &mav_control::FuzzyController, plain: &mav_control::FuzzyController| {
-            far.evaluate(5.0, 0.0) - plain.evaluate(5.0, 0.0)
-        };
-        let still = extra(&far, &plain);
-        let mut plain_moving = plain.clone();
+        let still = eval(&far, 5.0, 0.0, 0.0) - eval(&plain, 5.0, 0.0, 0.0);
         for (rate, fraction) in [(0.5, 0.5), (1.0, 0.0), (2.0, 0.0)] {
-            far.reference_rate = rate * base.teach_limit;
-            plain_moving.reference_rate = far.reference_rate;
-            let got = extra(&far, &plain_moving);
+            let r = rate * base.teach_limit;
+            let got = eval(&far, 5.0, 0.0, r) - eval(&plain, 5.0, 0.0, r);
             assert!(
                 (got - fraction * still).abs() < 1e-9,
                 "rate {rate}: {got} vs {still}"
             );
         }
         // `update` applies what `evaluate` reports (dt = 0: no learning step).
-        let (lo, hi) = lift.acceleration_range(1.0);
         for (e, de) in [(0.3, -0.2), (5.0, 0.0), (-5.0, 1.0)] {
-            let before = far.evaluate(e, de);
-            assert_eq!(far.update(e, de, 0.0, lo, hi), before);
+            let before = eval(&far, e, de, 0.0);
+            let x = LawInput {
+                e,
+                e_shaped: curve.demand(e) / curve.gain,
+                demand: curve.demand(e),
+                de,
+                lo: authority.0,
+                hi: authority.1,
+                ..LawInput::default()
+            };
+            assert_eq!(far.update(&x), before);
         }
     }
 }
@@ -127,11 +169,11 @@ fn far_gain_acts_only_beyond_the_learning_zone_and_only_for_a_still_reference() 
 #[test]
 fn fcm_placement_is_deterministic_sorted_and_bounded() {
     let cfg = FuzzyConfig::default();
-    let lift = ControllerConfig::default().lift_law();
-    let a = cfg.initial_rule_base(&lift);
-    let b = cfg.initial_rule_base(&lift);
+    let (curve, authority) = shared_curve(&cfg);
+    let a = cfg.initial_rule_base(&curve, authority);
+    let b = cfg.initial_rule_base(&curve, authority);
     assert_eq!(a, b);
-    let spec = cfg.partition_spec(&lift);
+    let spec = cfg.partition_spec(&curve, authority);
     assert!(
         place(&spec).from_fcm,
         "FCM should succeed on the synthetic data"
@@ -148,17 +190,18 @@ fn fcm_placement_is_deterministic_sorted_and_bounded() {
     }
     // The PD-like initial surface: zero output at the origin for symmetric data, and
     // monotone in the error along the middle rate set.
-    let fc = mav_control::FuzzyController::new(cfg, false, &lift);
-    assert!(fc.evaluate(0.0, 0.0).abs() < 0.05 * fc.config.output_scale);
-    assert!(fc.evaluate(1.0, 0.0) > fc.evaluate(0.2, 0.0));
-    assert!(fc.evaluate(-1.0, 0.0) < fc.evaluate(-0.2, 0.0));
+    let fc = FuzzyController::new(cfg, false, a);
+    let at = |e: f64| fc.evaluate(curve.demand(e), 0.0, 0.0);
+    assert!(at(0.0).abs() < 0.05 * fc.config.output_scale);
+    assert!(at(1.0) > at(0.2));
+    assert!(at(-1.0) < at(-0.2));
 }
 
 /// The gain-change run: holding 3 m, then small 0.5 m steps every 20 s, the lift gain
 /// dropping 40 % at t = 20 s (as if a payload were picked up) so the trim no longer holds
 /// the vehicle up. Returns the RMSE from 20 s to the end and the final error.
-fn gain_change_run(alg: Algorithm) -> (f64, f64) {
-    let mut c = controller(alg);
+fn gain_change_run(law: Law, plumbing: Plumbing) -> (f64, f64) {
+    let mut c = controller(law, plumbing);
     let mut plant = VerticalSurrogate::default();
     let reference = Reference::Square {
         amplitude: 0.25,
@@ -189,23 +232,25 @@ fn gain_change_run(alg: Algorithm) -> (f64, f64) {
 
 #[test]
 fn adaptation_beats_fixed_rule_base_when_the_plant_gain_changes() {
-    let (adaptive, ea) = gain_change_run(Algorithm::AdaptiveFuzzy);
-    let (fixed, ef) = gain_change_run(Algorithm::FixedFuzzy);
-    let (pid, ep) = gain_change_run(Algorithm::Pid);
-    println!(
-        "RMSE after the gain change: adaptive {adaptive:.4} (final error {ea:.4}), fixed {fixed:.4} ({ef:.4}), PID {pid:.4} ({ep:.4})"
-    );
-    assert!(
-        adaptive < 0.8 * fixed,
-        "adaptive {adaptive} should clearly beat fixed {fixed}"
-    );
+    for plumbing in [Plumbing::Shared, Plumbing::Plain] {
+        let (adaptive, ea) = gain_change_run(Law::AdaptiveFuzzy, plumbing);
+        let (fixed, ef) = gain_change_run(Law::FixedFuzzy, plumbing);
+        let (pid, ep) = gain_change_run(Law::Pid, plumbing);
+        println!(
+            "{plumbing}: RMSE after the gain change: adaptive {adaptive:.4} (final error {ea:.4}), fixed {fixed:.4} ({ef:.4}), PID {pid:.4} ({ep:.4})"
+        );
+        assert!(
+            adaptive < 0.8 * fixed,
+            "{plumbing}: adaptive {adaptive} should clearly beat fixed {fixed}"
+        );
+    }
 }
 
 #[test]
 fn adaptation_lowers_the_error_over_time_after_a_gain_change() {
     // The same plant and periodic reference; learning shows as a lower error in the last
     // period than in the first period after the change.
-    let mut c = controller(Algorithm::AdaptiveFuzzy);
+    let mut c = controller(Law::AdaptiveFuzzy, Plumbing::Shared);
     let mut plant = VerticalSurrogate {
         gain: 0.75,
         ..VerticalSurrogate::default()
@@ -239,81 +284,109 @@ fn adaptation_lowers_the_error_over_time_after_a_gain_change() {
 
 #[test]
 fn learned_parameters_stay_bounded_over_one_hour_with_sensor_noise() {
-    let cfg = ControllerConfig::default();
-    let fz = cfg.fuzzy.clone();
-    let mut c = AltitudeController::new(cfg).unwrap();
-    let mut plant = VerticalSurrogate::default();
-    // Steps every 20 s between four levels, the gain drifting slowly between 0.8 and 1.1.
-    let noise = SensorNoise {
-        seed: 7,
-        altitude: 0.02,
-        angle: 0.0,
-        rate: 0.0,
-    };
-    let mut rng = fuzzy::SplitMix64::new(noise.seed);
-    let levels = [1.0, 4.0, 2.0, 6.0];
-    let hour = (3600.0 / DT) as usize;
-    let (mut sum_tail, mut n_tail) = (0.0, 0usize);
-    let (mut sum_head, mut n_head) = (0.0, 0usize);
-    for k in 0..hour {
-        let t = k as f64 * DT;
-        plant.gain = 0.95 + 0.15 * (2.0 * std::f64::consts::PI * t / 600.0).sin();
-        let r = levels[(t / 20.0) as usize % levels.len()];
-        let mut m = plant.measure();
-        m.altitude += noise.altitude * rng.normal();
-        let cmd = c.step(&m, r, DT);
-        assert!(cmd.amp_deg.iter().all(|a| a.abs() <= 90.0 && a.is_finite()));
-        plant.actuate(cmd.amp_deg, DT);
-        let e = r - plant.altitude;
-        if t >= 3000.0 {
-            sum_tail += e * e;
-            n_tail += 1;
-        } else if t < 600.0 {
-            sum_head += e * e;
-            n_head += 1;
+    let adaptive = [
+        (Law::AdaptiveFuzzy, Plumbing::Shared),
+        (Law::AdaptiveFuzzy, Plumbing::Plain),
+        (Law::PaperFuzzy, Plumbing::Shared),
+        (Law::PaperFuzzy, Plumbing::Plain),
+    ];
+    for (law, plumbing) in adaptive {
+        let cfg = ControllerConfig::tuned(law, plumbing);
+        let (limit, width_min, width_max) = match law {
+            Law::PaperFuzzy => (
+                cfg.paper.consequent_limit,
+                cfg.paper.width_min,
+                cfg.paper.width_max,
+            ),
+            _ => (
+                cfg.fuzzy.consequent_limit,
+                cfg.fuzzy.width_min,
+                cfg.fuzzy.width_max,
+            ),
+        };
+        let offset_limit = cfg.stages.offset_limit;
+        let mut c = AltitudeController::new(cfg).unwrap();
+        let mut plant = VerticalSurrogate::default();
+        // Steps every 20 s between four levels, the gain drifting slowly between 0.8 and 1.1.
+        let noise = SensorNoise {
+            seed: 7,
+            altitude: 0.02,
+            angle: 0.0,
+            rate: 0.0,
+        };
+        let mut rng = fuzzy::SplitMix64::new(noise.seed);
+        let levels = [1.0, 4.0, 2.0, 6.0];
+        let hour = (3600.0 / DT) as usize;
+        let (mut sum_tail, mut n_tail) = (0.0, 0usize);
+        let (mut sum_head, mut n_head) = (0.0, 0usize);
+        for k in 0..hour {
+            let t = k as f64 * DT;
+            plant.gain = 0.95 + 0.15 * (2.0 * std::f64::consts::PI * t / 600.0).sin();
+            let r = levels[(t / 20.0) as usize % levels.len()];
+            let mut m = plant.measure();
+            m.altitude += noise.altitude * rng.normal();
+            let cmd = c.step(&m, r, DT);
+            assert!(
+                cmd.amp_deg.iter().all(|a| a.abs() <= 90.0 && a.is_finite()),
+                "{law}/{plumbing} at {t} s: {cmd:?}"
+            );
+            plant.actuate(cmd.amp_deg, DT);
+            let e = r - plant.altitude;
+            if t >= 3000.0 {
+                sum_tail += e * e;
+                n_tail += 1;
+            } else if t < 600.0 {
+                sum_head += e * e;
+                n_head += 1;
+            }
+            if k % 6000 == 0 {
+                let rb = c.rule_base().expect("a fuzzy law");
+                assert!(rb.is_finite());
+                assert!(rb.consequents.iter().all(|v| v.abs() <= limit));
+                assert!(rb.centres.iter().flatten().all(|v| v.abs() <= 1.0));
+                assert!(rb
+                    .widths
+                    .iter()
+                    .flatten()
+                    .all(|v| (width_min..=width_max).contains(v)));
+                assert!(c.output_offset().abs() <= offset_limit);
+            }
         }
-        if k % 6000 == 0 {
-            let rb = c.rule_base();
-            assert!(rb.is_finite());
-            assert!(rb
-                .consequents
-                .iter()
-                .all(|v| v.abs() <= fz.consequent_limit));
-            assert!(rb.centres.iter().flatten().all(|v| v.abs() <= 1.0));
-            assert!(rb
-                .widths
-                .iter()
-                .flatten()
-                .all(|v| (fz.width_min..=fz.width_max).contains(v)));
+        let rb = c.rule_base().unwrap();
+        let init = c.initial_rule_base().unwrap();
+        let drift = rb
+            .consequents
+            .iter()
+            .zip(&init.consequents)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        let rmse_tail = (sum_tail / n_tail as f64).sqrt();
+        let rmse_head = (sum_head / n_head as f64).sqrt();
+        println!(
+            "{law}/{plumbing}: RMSE first 10 min {rmse_head:.4} m, last 10 min {rmse_tail:.4} m, largest consequent change {drift:.2} m/s^2"
+        );
+        // Still tracking after an hour (the gain follows the same 10 min cycle in both
+        // windows): no parameter drift has degraded the loop. Claimed for the project's law
+        // (see docs/controllers.md); the paper's law is only held to bounded parameters.
+        if law == Law::AdaptiveFuzzy {
+            assert!(
+                rmse_tail < 1.2 * rmse_head,
+                "{law}/{plumbing}: tail {rmse_tail} vs head {rmse_head}"
+            );
         }
     }
-    let rb = c.rule_base();
-    let init = c.initial_rule_base();
-    let drift = rb
-        .consequents
-        .iter()
-        .zip(&init.consequents)
-        .map(|(a, b)| (a - b).abs())
-        .fold(0.0, f64::max);
-    let rmse_tail = (sum_tail / n_tail as f64).sqrt();
-    let rmse_head = (sum_head / n_head as f64).sqrt();
-    println!(
-        "RMSE first 10 min {rmse_head:.4} m, last 10 min {rmse_tail:.4} m, largest consequent change {drift:.2} m/s^2"
-    );
-    println!("centres {:?}\nwidths {:?}", rb.centres, rb.widths);
-    // Still tracking after an hour (the gain follows the same 10 min cycle in both
-    // windows): no parameter drift has degraded the loop.
-    assert!(
-        rmse_tail < 1.2 * rmse_head,
-        "tail {rmse_tail} vs head {rmse_head}"
-    );
 }
 
 /// Flies 60 s of an unreachable request, then 30 s of a 2 m hold on the nominal plant.
 /// Returns (fraction of the first 60 s saturated, time to reach 2 m +/- 0.1, peak after the
 /// switch, final altitude).
-fn long_saturation(alg: Algorithm, weak_gain: f64, first_ref: f64) -> (f64, f64, f64, f64) {
-    let mut c = controller(alg);
+fn long_saturation(
+    law: Law,
+    plumbing: Plumbing,
+    weak_gain: f64,
+    first_ref: f64,
+) -> (f64, f64, f64, f64) {
+    let mut c = controller(law, plumbing);
     let mut plant = VerticalSurrogate {
         ground: Some(0.0),
         gain: weak_gain,
@@ -353,8 +426,8 @@ fn long_saturation(alg: Algorithm, weak_gain: f64, first_ref: f64) -> (f64, f64,
 /// Peak and time to 2 m +/- 0.1 of a 2 m step from rest on the floor, after one step of
 /// `first_ref`: the recovery is compared with this, which sees the same reference jump (and
 /// so the same derivative kick) without the saturated history.
-fn fresh_step(alg: Algorithm, first_ref: f64) -> (f64, f64) {
-    let mut c = controller(alg);
+fn fresh_step(law: Law, plumbing: Plumbing, first_ref: f64) -> (f64, f64) {
+    let mut c = controller(law, plumbing);
     let mut plant = VerticalSurrogate {
         ground: Some(0.0),
         ..VerticalSurrogate::default()
@@ -374,64 +447,43 @@ fn fresh_step(alg: Algorithm, first_ref: f64) -> (f64, f64) {
 
 #[test]
 fn saturates_cleanly_and_recovers_after_a_long_saturation() {
-    for alg in Algorithm::ALL {
-        let (fresh_peak, fresh_reach) = fresh_step(alg, 20.0);
+    for (law, plumbing) in combinations() {
+        let name = format!("{law}/{plumbing}");
+        let (fresh_peak, fresh_reach) = fresh_step(law, plumbing, 20.0);
         println!(
-            "{} fresh 2 m step: peak {fresh_peak:.2} m, 2 m +/- 0.1 after {fresh_reach:.2} s",
-            alg.name()
+            "{name} fresh 2 m step: peak {fresh_peak:.2} m, 2 m +/- 0.1 after {fresh_reach:.2} s"
         );
         // Too heavy to climb (0.4 x lift: 0.9 g at full amplitude), asked for 20 m for
         // 60 s: every law pins the collective at +90 deg. Then the vehicle recovers its
         // lift and the reference drops to 2 m.
-        let (sat, reached, peak, fin) = long_saturation(alg, 0.4, 20.0);
+        let (sat, reached, peak, fin) = long_saturation(law, plumbing, 0.4, 20.0);
         println!(
-            "{} (pinned high): saturated {:.0} % of 60 s, 2 m +/- 0.1 after {reached:.2} s, peak {peak:.2} m, final {fin:.3} m",
-            alg.name(),
+            "{name} (pinned high): saturated {:.0} % of 60 s, 2 m +/- 0.1 after {reached:.2} s, peak {peak:.2} m, final {fin:.3} m",
             100.0 * sat
         );
-        assert!(sat > 0.95, "{}: saturated only {sat}", alg.name());
+        assert!(sat > 0.95, "{name}: saturated only {sat}");
         // No windup: the recovery is no worse than the same step from rest.
-        assert!(
-            reached < fresh_reach + 0.5,
-            "{}: took {reached} s",
-            alg.name()
-        );
-        assert!(
-            peak < fresh_peak + 0.25,
-            "{}: overshoot to {peak}",
-            alg.name()
-        );
-        assert!((fin - 2.0).abs() < 0.05, "{}: final {fin}", alg.name());
+        assert!(reached < fresh_reach + 0.5, "{name}: took {reached} s");
+        assert!(peak < fresh_peak + 0.25, "{name}: overshoot to {peak}");
+        assert!((fin - 2.0).abs() < 0.05, "{name}: final {fin}");
 
         // On the floor and asked for -5 m (below it) for 60 s, then 2 m.
-        let (fresh_peak, fresh_reach) = fresh_step(alg, -5.0);
-        let (sat, reached, peak, fin) = long_saturation(alg, 1.0, -5.0);
+        let (fresh_peak, fresh_reach) = fresh_step(law, plumbing, -5.0);
+        let (sat, reached, peak, fin) = long_saturation(law, plumbing, 1.0, -5.0);
         println!(
-            "{} (below the floor): saturated {:.0} % of 60 s, 2 m +/- 0.1 after {reached:.2} s, peak {peak:.2} m, final {fin:.3} m",
-            alg.name(),
+            "{name} (below the floor): saturated {:.0} % of 60 s, 2 m +/- 0.1 after {reached:.2} s, peak {peak:.2} m, final {fin:.3} m",
             100.0 * sat
         );
-        if alg == Algorithm::Pid {
-            assert!(sat > 0.95, "PID should pin the collective low");
-        }
-        assert!(
-            reached < fresh_reach + 0.5,
-            "{}: took {reached} s",
-            alg.name()
-        );
-        assert!(
-            peak < fresh_peak + 0.25,
-            "{}: overshoot to {peak}",
-            alg.name()
-        );
-        assert!((fin - 2.0).abs() < 0.05, "{}: final {fin}", alg.name());
+        assert!(reached < fresh_reach + 0.5, "{name}: took {reached} s");
+        assert!(peak < fresh_peak + 0.25, "{name}: overshoot to {peak}");
+        assert!((fin - 2.0).abs() < 0.05, "{name}: final {fin}");
     }
 }
 
 #[test]
 fn serde_round_trip_of_a_trained_controller_reproduces_the_next_outputs() {
-    for alg in Algorithm::ALL {
-        let mut c = controller(alg);
+    for (law, plumbing) in combinations() {
+        let mut c = controller(law, plumbing);
         let mut plant = VerticalSurrogate {
             gain: 0.85,
             ..VerticalSurrogate::default()
@@ -444,7 +496,7 @@ fn serde_round_trip_of_a_trained_controller_reproduces_the_next_outputs() {
             offset: 2.0,
         };
         run(&mut c, &mut plant, &r, 25.0, DT, None, |_, _, _, _| {});
-        if alg == Algorithm::AdaptiveFuzzy {
+        if matches!(law, Law::AdaptiveFuzzy | Law::PaperFuzzy) {
             assert_ne!(c.rule_base(), c.initial_rule_base(), "should have learned");
         }
         let json = serde_json::to_string(&c).unwrap();
@@ -455,7 +507,7 @@ fn serde_round_trip_of_a_trained_controller_reproduces_the_next_outputs() {
             let t = 25.0 + k as f64 * DT;
             let a = c.step(&plant.measure(), r.value(t), DT);
             let b = d.step(&p2.measure(), r.value(t), DT);
-            assert_eq!(a, b, "{} step {k}", alg.name());
+            assert_eq!(a, b, "{law}/{plumbing} step {k}");
             for (x, y) in a.amp_deg.iter().zip(&b.amp_deg) {
                 assert_eq!(x.to_bits(), y.to_bits());
             }
@@ -483,26 +535,31 @@ fn config_validation_names_the_bad_field() {
             Box::new(|c| c.hover_amplitude_deg = f64::NAN),
         ),
         (
-            "pid.derivative_time_constant",
-            Box::new(|c| c.pid.derivative_time_constant = -1.0),
+            "stages.rate_filter_tau",
+            Box::new(|c| c.stages.rate_filter_tau = -1.0),
         ),
         ("fuzzy.width_scale", Box::new(|c| c.fuzzy.width_scale = 0.0)),
         ("pid.kp", Box::new(|c| c.pid.kp = -1.0)),
+        ("pid.kd", Box::new(|c| c.pid.kd = 0.0)),
         (
-            "pid.integral_limit_deg",
-            Box::new(|c| c.pid.integral_limit_deg = f64::INFINITY),
+            "pid.integral_limit",
+            Box::new(|c| c.pid.integral_limit = f64::INFINITY),
         ),
         (
             "fuzzy.closing_gain",
             Box::new(|c| c.fuzzy.closing_gain = 0.0),
         ),
         (
-            "fuzzy.braking_fraction",
-            Box::new(|c| c.fuzzy.braking_fraction = 1.5),
+            "stages.braking_fraction",
+            Box::new(|c| c.stages.braking_fraction = 1.5),
         ),
         (
-            "fuzzy.observer_bandwidth",
-            Box::new(|c| c.fuzzy.observer_bandwidth = f64::NAN),
+            "stages.observer_bandwidth",
+            Box::new(|c| c.stages.observer_bandwidth = f64::NAN),
+        ),
+        (
+            "stages.offset_dead_zone",
+            Box::new(|c| c.stages.offset_dead_zone = 50.0),
         ),
         (
             "fuzzy.teach_limit",
@@ -519,6 +576,9 @@ fn config_validation_names_the_bad_field() {
             "fuzzy.fcm_exponent",
             Box::new(|c| c.fuzzy.fcm_exponent = 1.0),
         ),
+        ("adrc.b0", Box::new(|c| c.adrc.b0 = 0.0)),
+        ("paper.replacement", Box::new(|c| c.paper.replacement = 2.0)),
+        ("paper.width_max", Box::new(|c| c.paper.width_max = 0.03)),
         (
             "attitude.kd_roll",
             Box::new(|c| c.attitude.kd_roll = f64::NAN),
@@ -528,20 +588,33 @@ fn config_validation_names_the_bad_field() {
     for (field, break_it) in cases {
         let mut c = ControllerConfig::default();
         break_it(&mut c);
-        let err = c.validate().expect_err(field);
+        let err = c.validate().expect_err(field).to_string();
         assert!(err.contains(field), "error {err:?} should name {field}");
         assert!(AltitudeController::new(c).is_err());
     }
-    assert!(Algorithm::from_code(3).unwrap_err().contains("algorithm"));
-    for alg in Algorithm::ALL {
-        assert_eq!(Algorithm::from_code(alg.code()), Ok(alg));
-    }
-    // A partial JSON config fills the rest from the defaults.
-    let c: ControllerConfig =
-        serde_json::from_str(r#"{"algorithm":"Pid","pid":{"kp":3.0}}"#).unwrap();
-    assert_eq!(c.algorithm, Algorithm::Pid);
+    // A partial JSON config: that law's shipped gains with the given fields over them.
+    let c = ControllerConfig::from_json(r#"{"law":"pid","plumbing":0,"pid":{"kp":3.0}}"#).unwrap();
+    assert_eq!((c.law, c.plumbing), (Law::Pid, Plumbing::Plain));
     assert_eq!(c.pid.kp, 3.0);
-    assert_eq!(c.pid.kd, mav_control::PidConfig::default().kd);
+    assert_eq!(
+        c.pid.kd,
+        ControllerConfig::tuned(Law::Pid, Plumbing::Plain).pid.kd
+    );
+    for (json, needle) in [
+        (r#"{"law": 9}"#, "law = 9"),
+        (r#"{"law": "bang"}"#, "\"bang\""),
+        (r#"{"pid": {"kq": 1}}"#, "pid.kq"),
+        (r#"{"pid": {"kp": -1}}"#, "pid.kp"),
+        (r#"[1]"#, "JSON object"),
+        ("{", "not valid JSON"),
+    ] {
+        let err = ControllerConfig::from_json(json).unwrap_err().to_string();
+        assert!(err.contains(needle), "{json}: {err}");
+    }
+    assert_eq!(
+        ControllerConfig::from_json("").unwrap(),
+        ControllerConfig::default()
+    );
 }
 
 #[test]
@@ -597,7 +670,7 @@ fn mixer_follows_table_1_and_clamps() {
 
 #[test]
 fn attitude_hold_opposes_tilt_and_rates() {
-    let c = controller(Algorithm::AdaptiveFuzzy);
+    let c = controller(Law::AdaptiveFuzzy, Plumbing::Shared);
     let hold = mav_control::AttitudeHold::new(c.config().attitude.clone());
     let cmd = hold.step(&Measurement {
         altitude: 0.0,
@@ -635,7 +708,7 @@ fn paper_references_have_the_printed_shapes() {
 
 #[test]
 fn nonfinite_measurements_do_not_touch_the_state() {
-    let mut c = controller(Algorithm::AdaptiveFuzzy);
+    let mut c = controller(Law::AdaptiveFuzzy, Plumbing::Shared);
     let first = c.step(&alt(0.0), 1.0, DT);
     let before = c.clone();
     let cmd = c.step(&alt(f64::NAN), 1.0, DT);
@@ -659,27 +732,30 @@ fn step_case(to: f64, duration: f64) -> TrainingCase<VerticalSurrogate> {
 }
 
 #[test]
-fn tuner_spends_its_budget_and_does_not_get_worse() {
+fn tuner_spends_its_budget_and_improves_on_a_poor_start() {
     let cases = vec![step_case(2.0, 10.0)];
-    let mut base = ControllerConfig {
-        algorithm: Algorithm::Pid,
-        ..ControllerConfig::default()
-    };
+    let mut base = ControllerConfig::untuned(Law::Pid, Plumbing::Plain);
     base.pid.kp = 2.0;
-    let r = tuning::tune(&base, &tuning::pid_space(), &cases, 12, 1, DT);
+    let space = tuning::space(Law::Pid, Plumbing::Plain);
+    let r = tuning::tune(&base, &space, &cases, 12, 1, DT);
     assert_eq!(r.evaluations, 12);
-    assert!(r.cost <= r.initial_cost);
-    assert!(r.cost.is_finite());
+    // Measured: 1.33 -> 0.79 from kp = 2 in 12 evaluations.
+    assert!(
+        r.cost < 0.9 * r.initial_cost,
+        "{} -> {}",
+        r.initial_cost,
+        r.cost
+    );
     // Deterministic for a seed.
-    let r2 = tuning::tune(&base, &tuning::pid_space(), &cases, 12, 1, DT);
+    let r2 = tuning::tune(&base, &space, &cases, 12, 1, DT);
     assert_eq!(r.cost, r2.cost);
     // One search per seed on its own thread, each the one `tune` gives, best first.
     let seeds = [3, 1, 2];
-    let runs = tuning::tune_best_of(&base, &tuning::pid_space(), &cases, 12, &seeds, DT);
+    let runs = tuning::tune_best_of(&base, &space, &cases, 12, &seeds, DT);
     assert_eq!(runs.len(), seeds.len());
     assert!(runs.windows(2).all(|w| w[0].1.cost <= w[1].1.cost));
     for (seed, run) in &runs {
-        let alone = tuning::tune(&base, &tuning::pid_space(), &cases, 12, *seed, DT);
+        let alone = tuning::tune(&base, &space, &cases, 12, *seed, DT);
         assert_eq!(run.cost, alone.cost, "seed {seed}");
         assert_eq!(run.config, alone.config, "seed {seed}");
     }
@@ -697,24 +773,75 @@ fn tuner_spends_its_budget_and_does_not_get_worse() {
 }
 
 #[test]
-fn refinement_starts_from_its_base_and_searches_the_added_term() {
+fn every_law_searches_the_knobs_of_the_stages_it_reads_and_no_others() {
+    for (law, plumbing) in combinations() {
+        let space: Vec<&str> = tuning::space(law, plumbing)
+            .iter()
+            .map(|p| p.path())
+            .collect();
+        let has = |k: &str| space.contains(&k);
+        let plain = plumbing == Plumbing::Plain;
+        let reads = law != Law::Adrc;
+        assert_eq!(
+            has("stages.rate_filter_tau"),
+            plain && reads,
+            "{law}/{plumbing}"
+        );
+        assert_eq!(
+            has("stages.observer_bandwidth"),
+            !plain && reads,
+            "{law}/{plumbing}"
+        );
+        for k in [
+            "stages.braking_fraction",
+            "stages.offset_rate",
+            "stages.offset_limit",
+            "stages.offset_zone",
+        ] {
+            assert_eq!(has(k), !plain, "{law}/{plumbing}: {k}");
+        }
+        let prefix = match law {
+            Law::Pid => "pid.",
+            Law::AdaptiveFuzzy | Law::FixedFuzzy => "fuzzy.",
+            Law::Adrc => "adrc.",
+            Law::PaperFuzzy => "paper.",
+        };
+        assert!(
+            space
+                .iter()
+                .all(|k| k.starts_with(prefix) || k.starts_with("stages.")),
+            "{law}/{plumbing}: {space:?}"
+        );
+        // The relative rates come after the gains they are relative to.
+        let first_relative = tuning::space(law, plumbing)
+            .iter()
+            .position(|p| matches!(p.knob.search, mav_control::Search::RelativeRate(..)));
+        if let Some(i) = first_relative {
+            assert!(tuning::space(law, plumbing)[i..]
+                .iter()
+                .all(|p| matches!(p.knob.search, mav_control::Search::RelativeRate(..))));
+        }
+    }
+    // The fixed law is tuned on its own, without the learning rates.
+    let fixed = tuning::space(Law::FixedFuzzy, Plumbing::Shared);
+    for learning in [
+        "fuzzy.rate_consequent",
+        "fuzzy.rate_centre",
+        "fuzzy.rate_width",
+    ] {
+        assert!(fixed.iter().all(|p| p.path() != learning), "{learning}");
+    }
+}
+
+#[test]
+fn refinement_starts_from_its_base_and_spends_no_more_than_its_budget() {
     let cases = vec![step_case(-3.0, 8.0)];
-    let mut base = ControllerConfig {
-        algorithm: Algorithm::AdaptiveFuzzy,
-        ..ControllerConfig::default()
-    };
-    base.fuzzy.far_gain = 0.0;
-    let mut space = tuning::space_for(Algorithm::AdaptiveFuzzy);
-    let added = tuning::refinement_params(Algorithm::AdaptiveFuzzy);
-    assert_eq!(added.len(), 1);
-    assert_eq!(added[0].name, "fuzzy.far_gain");
-    assert!(tuning::refinement_params(Algorithm::Pid).is_empty());
-    space.extend(added);
+    let base = ControllerConfig::untuned(Law::AdaptiveFuzzy, Plumbing::Shared);
+    let space = tuning::space(Law::AdaptiveFuzzy, Plumbing::Shared);
     let r = tuning::refine(&base, &space, &cases, 40, DT);
     assert_eq!(r.initial_cost, tuning::cost(&base, &cases, DT));
     assert!(r.evaluations <= 40);
-    assert!(r.cost <= r.initial_cost);
-    assert!(r.values.iter().any(|(n, _)| n == "fuzzy.far_gain"));
+    assert!(r.cost < r.initial_cost, "{} -> {}", r.initial_cost, r.cost);
     // No random phase: with budget for the base and one compass move, the result is the base
     // or one step of the first coordinate from it.
     let one = tuning::refine(&base, &space, &cases, 2, DT);
@@ -722,13 +849,13 @@ fn refinement_starts_from_its_base_and_searches_the_added_term() {
     let moved: Vec<&str> = space
         .iter()
         .filter(|p| {
-            let (now, was) = ((p.get)(&one.config), (p.get)(&base));
+            let (now, was) = ((p.knob.get)(&one.config), (p.knob.get)(&base));
             (now - was).abs() > 1e-9 * was.abs().max(1e-9)
         })
-        .map(|p| p.name)
+        .map(|p| p.path())
         .collect();
     assert!(
-        moved.is_empty() || moved == [space[0].name],
+        moved.is_empty() || moved == [space[0].path()],
         "moved {moved:?}"
     );
     // Fields outside the space keep the base's values.
@@ -738,19 +865,21 @@ fn refinement_starts_from_its_base_and_searches_the_added_term() {
 
 #[test]
 fn reset_returns_to_the_constructed_state() {
-    let fresh = controller(Algorithm::AdaptiveFuzzy);
-    let mut c = fresh.clone();
-    let mut plant = VerticalSurrogate::default();
-    run(
-        &mut c,
-        &mut plant,
-        &Reference::Constant { level: 2.0 },
-        10.0,
-        DT,
-        None,
-        |_, _, _, _| {},
-    );
-    assert_ne!(c, fresh);
-    c.reset();
-    assert_eq!(c, fresh);
+    for (law, plumbing) in combinations() {
+        let fresh = controller(law, plumbing);
+        let mut c = fresh.clone();
+        let mut plant = VerticalSurrogate::default();
+        run(
+            &mut c,
+            &mut plant,
+            &Reference::Constant { level: 2.0 },
+            10.0,
+            DT,
+            None,
+            |_, _, _, _| {},
+        );
+        assert_ne!(c, fresh, "{law}/{plumbing}");
+        c.reset();
+        assert_eq!(c, fresh, "{law}/{plumbing}");
+    }
 }

@@ -3,17 +3,27 @@
 mod common;
 
 use common::PhysicsPlant;
-use mav_control::{run, Algorithm, AltitudeController, ControllerConfig, Reference, RunStats};
+use mav_control::{run, AltitudeController, ControllerConfig, Law, Plumbing, Reference, RunStats};
 use mav_physics::{hover_amplitude_cycle_averaged, AeroMode, PlantParams};
 
 const DT: f64 = 0.01;
 
-fn fly(alg: Algorithm, plant: &mut PhysicsPlant, reference: &Reference, duration: f64) -> RunStats {
-    let cfg = ControllerConfig {
-        algorithm: alg,
-        ..ControllerConfig::default()
-    };
-    let mut c = AltitudeController::new(cfg).unwrap();
+/// Every law on every plumbing, with a name for messages.
+fn combinations() -> impl Iterator<Item = (ControllerConfig, String)> {
+    Plumbing::ALL.iter().flat_map(|&p| {
+        Law::ALL
+            .iter()
+            .map(move |&l| (ControllerConfig::tuned(l, p), format!("{l}/{p}")))
+    })
+}
+
+fn fly(
+    cfg: &ControllerConfig,
+    plant: &mut PhysicsPlant,
+    reference: &Reference,
+    duration: f64,
+) -> RunStats {
+    let mut c = AltitudeController::new(cfg.clone()).unwrap();
     run(
         &mut c,
         plant,
@@ -37,43 +47,38 @@ fn default_trim_is_the_physics_hover_amplitude() {
 }
 
 #[test]
-fn every_algorithm_holds_3_m_on_the_cycle_averaged_plant() {
-    for alg in Algorithm::ALL {
+fn every_law_holds_3_m_on_the_cycle_averaged_plant() {
+    for (cfg, name) in combinations() {
         let mut plant = PhysicsPlant::cycle_averaged();
-        let s = fly(alg, &mut plant, &Reference::Constant { level: 3.0 }, 40.0);
+        let s = fly(&cfg, &mut plant, &Reference::Constant { level: 3.0 }, 40.0);
         println!(
-            "{}: RMSE {:.4} m, last 10 s RMSE {:.5} m, final error {:.5} m, max |roll| {:.2e}, max |pitch| {:.2e} rad",
-            alg.name(),
+            "{name}: RMSE {:.4} m, last 10 s RMSE {:.5} m, final error {:.5} m, max |roll| {:.2e}, max |pitch| {:.2e} rad",
             s.rmse,
             s.rmse_last_quarter,
             s.final_error,
             s.max_abs_roll,
             s.max_abs_pitch
         );
-        assert!(s.rmse_last_quarter < 0.02, "{}: {s:?}", alg.name());
-        assert!(s.final_error.abs() < 0.02, "{}: {s:?}", alg.name());
+        assert!(s.rmse_last_quarter < 0.02, "{name}: {s:?}");
+        assert!(s.final_error.abs() < 0.02, "{name}: {s:?}");
     }
 }
 
 #[test]
-fn every_algorithm_holds_3_m_with_an_unmodelled_payload() {
-    // 15 % extra mass: the trim is wrong, so the fixed fuzzy law (a PD surface) settles
-    // with an offset while PID and the adaptive law remove it.
-    for alg in Algorithm::ALL {
+fn every_law_with_integral_action_holds_3_m_with_an_unmodelled_payload() {
+    // 15 % extra mass: the trim is wrong, so the fixed fuzzy law on the plain plumbing (a PD
+    // surface, nothing that integrates) settles with an offset; the others remove it (PID's
+    // integral, ADRC's disturbance estimate, the adaptation, the shared learned offset).
+    for (cfg, name) in combinations() {
         let mut plant = PhysicsPlant::cycle_averaged().with_payload(common::TRAINING_PAYLOAD);
-        let s = fly(alg, &mut plant, &Reference::Constant { level: 3.0 }, 60.0);
+        let s = fly(&cfg, &mut plant, &Reference::Constant { level: 3.0 }, 60.0);
         println!(
-            "{} with payload: last 15 s RMSE {:.4} m, final error {:.4} m",
-            alg.name(),
-            s.rmse_last_quarter,
-            s.final_error
+            "{name} with payload: last 15 s RMSE {:.4} m, final error {:.4} m",
+            s.rmse_last_quarter, s.final_error
         );
-        let tol = if alg == Algorithm::FixedFuzzy {
-            0.5
-        } else {
-            0.03
-        };
-        assert!(s.rmse_last_quarter < tol, "{}: {s:?}", alg.name());
+        let integrates = !(cfg.law == Law::FixedFuzzy && cfg.plumbing == Plumbing::Plain);
+        let tol = if integrates { 0.03 } else { 0.5 };
+        assert!(s.rmse_last_quarter < tol, "{name}: {s:?}");
     }
 }
 
@@ -83,22 +88,21 @@ fn attitude_stays_level_under_a_crosswind() {
     // passes through the CG, so this checks that wind-induced drift and the changed
     // counter-force leave the loops undisturbed; `attitude_hold_levels_an_initial_tilt_
     // disturbance` is the test that exercises the attitude loops themselves.
-    for alg in Algorithm::ALL {
+    for (cfg, name) in combinations() {
         for wind in [[0.0, 3.0, 0.0], [3.0, 0.0, 0.0], [2.0, -2.0, 0.0]] {
             let mut plant = PhysicsPlant::cycle_averaged().with_wind(wind);
-            let s = fly(alg, &mut plant, &Reference::Constant { level: 3.0 }, 40.0);
+            let s = fly(&cfg, &mut plant, &Reference::Constant { level: 3.0 }, 40.0);
             println!(
-                "{} wind {wind:?}: max |roll| {:.2} deg, max |pitch| {:.2} deg, last 10 s altitude RMSE {:.4} m, drift to ({:.1}, {:.1}) m",
-                alg.name(),
+                "{name} wind {wind:?}: max |roll| {:.2} deg, max |pitch| {:.2} deg, last 10 s altitude RMSE {:.4} m, drift to ({:.1}, {:.1}) m",
                 s.max_abs_roll.to_degrees(),
                 s.max_abs_pitch.to_degrees(),
                 s.rmse_last_quarter,
                 plant.plant.outputs().x,
                 plant.plant.outputs().y
             );
-            assert!(s.max_abs_roll.to_degrees() < 3.0, "{}: {s:?}", alg.name());
-            assert!(s.max_abs_pitch.to_degrees() < 3.0, "{}: {s:?}", alg.name());
-            assert!(s.rmse_last_quarter < 0.05, "{}: {s:?}", alg.name());
+            assert!(s.max_abs_roll.to_degrees() < 3.0, "{name}: {s:?}");
+            assert!(s.max_abs_pitch.to_degrees() < 3.0, "{name}: {s:?}");
+            assert!(s.rmse_last_quarter < 0.05, "{name}: {s:?}");
         }
     }
 }
@@ -107,11 +111,7 @@ fn attitude_stays_level_under_a_crosswind() {
 fn attitude_hold_levels_an_initial_tilt_disturbance() {
     // A 5 deg differential kick for 0.1 s rolls and pitches the vehicle; the loops must
     // bring it back level.
-    for alg in Algorithm::ALL {
-        let cfg = ControllerConfig {
-            algorithm: alg,
-            ..ControllerConfig::default()
-        };
+    for (cfg, name) in combinations() {
         let mut c = AltitudeController::new(cfg).unwrap();
         let mut plant = PhysicsPlant::cycle_averaged();
         use mav_control::ControlledPlant;
@@ -129,8 +129,7 @@ fn attitude_hold_levels_an_initial_tilt_disturbance() {
         }
         let o = plant.plant.outputs();
         println!(
-            "{}: peak tilt {:.2} deg, after 10 s roll {:.3} pitch {:.3} deg",
-            alg.name(),
+            "{name}: peak tilt {:.2} deg, after 10 s roll {:.3} pitch {:.3} deg",
             max_tilt.to_degrees(),
             o.roll.to_degrees(),
             o.pitch.to_degrees()
@@ -145,7 +144,7 @@ fn adaptive_fuzzy_holds_3_m_on_the_instantaneous_plant() {
     // The wingbeat-resolved mode: the same controller, looser bound for the wingbeat ripple.
     let mut plant = PhysicsPlant::new(PlantParams::default(), AeroMode::Instantaneous);
     let s = fly(
-        Algorithm::AdaptiveFuzzy,
+        &ControllerConfig::default(),
         &mut plant,
         &Reference::Constant { level: 3.0 },
         30.0,

@@ -25,7 +25,7 @@ use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
-use crate::coefficients::{CoefficientSet, Coefficients};
+use crate::coefficients::{Aerofoil, Coefficients};
 use crate::kinematics::{Schedule, WingGeometry};
 use crate::params::PlantParams;
 
@@ -70,7 +70,7 @@ impl PhaseFactors {
         }
     }
 
-    pub fn at_phase(coeffs: CoefficientSet, schedule: &Schedule, theta: f64) -> Self {
+    pub fn at_phase(coeffs: Aerofoil, schedule: &Schedule, theta: f64) -> Self {
         let c = coeffs.eval(schedule.angle_of_attack_at_phase(theta));
         Self::from_sin(&c, theta.sin())
     }
@@ -78,7 +78,7 @@ impl PhaseFactors {
     /// Wingbeat mean. Closed form for constant pitch (alpha_0 = 0): <sin^2> = 1/2,
     /// <|sin|> = 2/pi, odd terms vanish. Otherwise composite Simpson on each half-stroke,
     /// where the integrand is smooth (the kinks sit at the reversals, the interval ends).
-    pub fn cycle_mean(coeffs: CoefficientSet, schedule: &Schedule) -> Self {
+    pub fn cycle_mean(coeffs: Aerofoil, schedule: &Schedule) -> Self {
         if schedule.alpha_amplitude == 0.0 {
             let c = coeffs.eval(schedule.alpha_mean);
             return Self {
@@ -140,7 +140,7 @@ pub struct AeroModel {
     pub k1: f64,
     pub schedule: Schedule,
     pub geometry: WingGeometry,
-    pub coeffs: CoefficientSet,
+    pub coeffs: Aerofoil,
     /// Cached [`PhaseFactors::cycle_mean`] (a quadrature when alpha_0 != 0).
     pub mean: PhaseFactors,
 }
@@ -148,8 +148,7 @@ pub struct AeroModel {
 impl AeroModel {
     pub fn new(p: &PlantParams) -> Self {
         let schedule = Schedule::new(p);
-        let coeffs = p.coefficient_set();
-        Self::with_mean(p, PhaseFactors::cycle_mean(coeffs, &schedule))
+        Self::with_mean(p, PhaseFactors::cycle_mean(p.aerofoil(), &schedule))
     }
 
     /// Rebuilds the model with a previously computed mean, avoiding the quadrature.
@@ -161,7 +160,7 @@ impl AeroModel {
             k1: half_rho_s * r * p.r1_hat,
             schedule: Schedule::new(p),
             geometry: WingGeometry::new(p),
-            coeffs: p.coefficient_set(),
+            coeffs: p.aerofoil(),
             mean,
         }
     }
@@ -235,15 +234,17 @@ impl AeroModel {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::coefficients::CoefficientSet;
 
     #[test]
     fn quadrature_mean_matches_closed_form() {
         let p = PlantParams::default();
         let mut s = Schedule::new(&p);
-        let closed = PhaseFactors::cycle_mean(CoefficientSet::Wang2004, &s);
+        let wang = Aerofoil::from(CoefficientSet::Wang2004);
+        let closed = PhaseFactors::cycle_mean(wang, &s);
         // A vanishing pitch amplitude takes the quadrature path with the same integrand.
         s.alpha_amplitude = 1e-300;
-        let quad = PhaseFactors::cycle_mean(CoefficientSet::Wang2004, &s);
+        let quad = PhaseFactors::cycle_mean(wang, &s);
         for (a, b) in closed.as_array().iter().zip(quad.as_array()) {
             assert!((a - b).abs() < 1e-9, "{closed:?} vs {quad:?}");
         }

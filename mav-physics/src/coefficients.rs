@@ -61,6 +61,34 @@ impl CoefficientSet {
     }
 }
 
+/// A coefficient fit with its lift scaled: a wing that makes `lift_scale` times the fit's
+/// lift (and lift slope) at every angle, the drag unchanged.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Aerofoil {
+    pub set: CoefficientSet,
+    pub lift_scale: f64,
+}
+
+impl Aerofoil {
+    pub fn eval(&self, alpha: f64) -> Coefficients {
+        let c = self.set.eval(alpha);
+        Coefficients {
+            lift: self.lift_scale * c.lift,
+            lift_slope: self.lift_scale * c.lift_slope,
+            ..c
+        }
+    }
+}
+
+impl From<CoefficientSet> for Aerofoil {
+    fn from(set: CoefficientSet) -> Self {
+        Aerofoil {
+            set,
+            lift_scale: 1.0,
+        }
+    }
+}
+
 fn sinusoidal(alpha: f64, cl_max: f64, cd_mean: f64, cd_amp: f64) -> Coefficients {
     let (s2, c2) = (2.0 * alpha).sin_cos();
     Coefficients {

@@ -47,7 +47,7 @@ pub mod pose;
 pub mod rigid_body;
 
 pub use aero::{AeroModel, PhaseFactors, Wrench};
-pub use coefficients::CoefficientSet;
+pub use coefficients::{Aerofoil, CoefficientSet};
 pub use params::{ParamSpec, PlantParams, PARAMS};
 pub use plant::{
     hover_amplitude_cycle_averaged, AeroMode, Plant, PlantInputs, PlantOutputs, StepReport,

@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::coefficients::CoefficientSet;
+use crate::coefficients::{Aerofoil, CoefficientSet};
 
 /// Every parameter of the plant. Angles are in degrees here (they face people and the FMU);
 /// the model converts to rad internally. Switches are f64 so that one table ([`PARAMS`])
@@ -111,6 +111,10 @@ pub struct PlantParams {
     /// s. Largest internal RK4 step in cycle-averaged mode (fastest dynamics: the roll
     /// damping, about 35 ms).
     pub h_max_cycle_averaged: f64,
+    /// Dimensionless. Multiplier on the lift coefficient (and its slope) of the fit
+    /// `aero_coefficients` selects: a wing that lifts more or less than the fit, for
+    /// robustness studies. 1 = the fit.
+    pub lift_scale: f64,
 }
 
 impl Default for PlantParams {
@@ -153,6 +157,7 @@ impl Default for PlantParams {
             ground_altitude: 0.0,
             h_max_instantaneous: 5.0e-4,
             h_max_cycle_averaged: 2.5e-3,
+            lift_scale: 1.0,
         }
     }
 }
@@ -388,6 +393,13 @@ pub const PARAMS: &[ParamSpec] = &[
         0.1,
         "Largest internal step, cycle-averaged mode"
     ),
+    spec!(
+        lift_scale,
+        "",
+        0.01,
+        10.0,
+        "Multiplier on the lift coefficient of the selected fit (1 = the fit)"
+    ),
 ];
 
 impl PlantParams {
@@ -436,6 +448,14 @@ impl PlantParams {
 
     pub fn coefficient_set(&self) -> CoefficientSet {
         CoefficientSet::from_code(self.aero_coefficients).unwrap_or(CoefficientSet::Wang2004)
+    }
+
+    /// The selected fit with `lift_scale` applied.
+    pub fn aerofoil(&self) -> Aerofoil {
+        Aerofoil {
+            set: self.coefficient_set(),
+            lift_scale: self.lift_scale,
+        }
     }
 
     /// Wing area S = R c, m2.

@@ -513,3 +513,46 @@ fn invalid_params_are_rejected() {
     let e = Plant::new(params, AeroMode::CycleAveraged).unwrap_err();
     assert!(e.contains("flap_frequency"), "{e}");
 }
+
+#[test]
+fn lift_scale_moves_the_hover_trim_as_the_lift_law_says() {
+    // Lift ~ C_L a |a|: k times the lift coefficient hovers at 1/sqrt(k) times the amplitude,
+    // and k = 1 is the fit itself, bit for bit.
+    let base = PlantParams::default();
+    let h0 = hover_amplitude_cycle_averaged(&base);
+    for k in [0.8, 1.2] {
+        let p = PlantParams {
+            lift_scale: k,
+            ..base.clone()
+        };
+        p.validate().unwrap();
+        let h = hover_amplitude_cycle_averaged(&p);
+        assert!((h - h0 / k.sqrt()).abs() < 1e-9 * h0, "{k}: {h} vs {h0}");
+        // And the plant flown at the nominal trim climbs with more lift, sinks with less.
+        let mut plant = Plant::new(
+            PlantParams {
+                amplitude_0: h0,
+                ..p
+            },
+            AeroMode::CycleAveraged,
+        )
+        .unwrap();
+        let out = run(&mut plant, &inputs([h0; 4]), 1.0, 0.01);
+        let climb = out.last().unwrap().altitude;
+        assert_eq!(climb > 0.0, k > 1.0, "{k}: {climb}");
+    }
+    let same = PlantParams {
+        lift_scale: 1.0,
+        ..base.clone()
+    };
+    assert_eq!(
+        hover_amplitude_cycle_averaged(&same).to_bits(),
+        h0.to_bits()
+    );
+    assert!(PlantParams {
+        lift_scale: 0.0,
+        ..base
+    }
+    .validate()
+    .is_err());
+}

@@ -12,6 +12,7 @@ use crate::master::{Drive, Fmu, Probe, StartValues};
 use crate::paper::{self, LoopSpec, ReferenceSource, Row};
 use crate::plot::{self, Series, COLORS};
 use fuzzy::SplitMix64;
+use mav_control::{Law, Plumbing};
 use metrics::{measure, Measures};
 use spec::{run_id, Spec, Value};
 use std::collections::{BTreeMap, HashSet};
@@ -31,12 +32,18 @@ const MEASURES: [&str; 7] = [
     "status",
 ];
 
-/// Disturbances, sensor noise and a file reference, applied by the master.
+/// What the master feeds `altitude_ref`: samples from a file or a shaped reference.
+enum Fed<'a> {
+    Table(&'a [(f64, f64)]),
+    Shape(mav_control::Reference),
+}
+
+/// Disturbances, sensor noise and a fed reference, applied by the master.
 struct Disturbances<'a> {
     payload: Option<(Probe, f64, f64)>,
     gust: Option<(Probe, f64, f64, f64)>,
     noise: Option<(f64, SplitMix64)>,
-    table: Option<(Probe, &'a [(f64, f64)])>,
+    reference: Option<(Probe, Fed<'a>)>,
 }
 
 impl Drive for Disturbances<'_> {
@@ -53,8 +60,10 @@ impl Drive for Disturbances<'_> {
             };
             out.push((p, w));
         }
-        if let Some((p, samples)) = self.table {
-            out.push((p, paper::interpolate(samples, t)));
+        match &self.reference {
+            Some((p, Fed::Table(samples))) => out.push((*p, paper::interpolate(samples, t))),
+            Some((p, Fed::Shape(r))) => out.push((*p, r.value(t))),
+            None => {}
         }
     }
 
@@ -64,6 +73,11 @@ impl Drive for Disturbances<'_> {
             _ => value,
         }
     }
+}
+
+/// The communication step of a run: `master.step`, or the spec's `step`.
+fn step_of(spec: &Spec, run: &BTreeMap<String, Value>) -> f64 {
+    number(run, "master.step", spec.step)
 }
 
 fn number(run: &BTreeMap<String, Value>, key: &str, default: f64) -> f64 {
@@ -84,14 +98,13 @@ fn simulate(
         reals: vec![("amplitude_0".into(), paper::hover_trim(controller)?)],
         ..Default::default()
     };
-    let mut c = StartValues::default();
-    let algorithm = match run.get("algorithm") {
-        Some(Value::Text(s)) if s == "pid" => 1,
-        Some(Value::Text(s)) if s == "fixed" => 2,
-        Some(Value::Number(x)) => *x as i32,
-        _ => 0,
+    let text = |key: &str| match run.get(key) {
+        Some(Value::Text(s)) => Some(s.as_str()),
+        _ => None,
     };
-    c.integers.push(("algorithm".into(), algorithm));
+    let law = text("law").map_or(Ok(Law::default()), Law::from_slug)?;
+    let plumbing = text("plumbing").map_or(Ok(Plumbing::default()), Plumbing::from_slug)?;
+    let mut c = paper::controller_starts(law, plumbing, number(run, "gains_rank", 0.0) as usize)?;
     let table = match run.get("reference") {
         Some(Value::Text(file)) => match ReferenceSource::from_csv(&spec.base.join(file))? {
             ReferenceSource::Table { samples, .. } => Some(samples),
@@ -99,9 +112,10 @@ fn simulate(
         },
         _ => None,
     };
+    let shaped = spec::shaped_reference(run)?;
     c.integers.push((
         "reference".into(),
-        if table.is_some() {
+        if table.is_some() || shaped.is_some() {
             0
         } else {
             number(run, "reference", 1.0) as i32
@@ -164,9 +178,13 @@ fn simulate(
                 SplitMix64::new(number(run, "noise.seed", 0.0) as u64),
             )
         }),
-        table: match &table {
-            Some(samples) => Some((probe(controller, 1, "altitude_ref")?, samples.as_slice())),
-            None => None,
+        reference: match (&table, shaped) {
+            (Some(samples), _) => Some((
+                probe(controller, 1, "altitude_ref")?,
+                Fed::Table(samples.as_slice()),
+            )),
+            (None, Some(r)) => Some((probe(controller, 1, "altitude_ref")?, Fed::Shape(r))),
+            (None, None) => None,
         },
     };
     paper::closed_loop(
@@ -176,6 +194,7 @@ fn simulate(
             plant: p,
             controller: c,
             duration: spec.duration,
+            step: step_of(spec, run),
             drive: &mut drive,
         },
     )
@@ -333,9 +352,8 @@ pub fn run(spec: &Spec, dist: &Path, opts: &Options) -> Result<(), String> {
                         break;
                     }
                     let result = match &fmus {
-                        Ok((p, c)) => {
-                            simulate(p, c, spec, todo[i]).map(|rows| measure(&rows, spec.step))
-                        }
+                        Ok((p, c)) => simulate(p, c, spec, todo[i])
+                            .map(|rows| measure(&rows, step_of(spec, todo[i]))),
                         Err(e) => Err(e.clone()),
                     };
                     if tx.send((i, result)).is_err() {
@@ -364,7 +382,8 @@ pub fn run(spec: &Spec, dist: &Path, opts: &Options) -> Result<(), String> {
     summarize(spec, &opts.out, opts.plots)
 }
 
-/// Mean measures per value of each axis and algorithm, from everything in runs.csv.
+/// Mean measures per value of each axis and controller (law/plumbing), from everything in
+/// runs.csv.
 fn summarize(spec: &Spec, out: &Path, plots: bool) -> Result<(), String> {
     let text = std::fs::read_to_string(out.join("runs.csv")).map_err(|e| e.to_string())?;
     let rows: Vec<Vec<String>> = text
@@ -382,24 +401,32 @@ fn summarize(spec: &Spec, out: &Path, plots: bool) -> Result<(), String> {
     };
     let measure_col =
         |m: &str| 1 + spec.axes.len() + MEASURES.iter().position(|x| *x == m).expect("a measure");
-    let algorithm_of = |r: &Vec<String>| -> String {
+    // A key's value in a row: its column if it is an axis, else the spec's fixed value.
+    let value_of = |r: &Vec<String>, key: &str, default: &str| -> String {
         spec.axes
             .iter()
-            .position(|a| a == "algorithm")
+            .position(|a| a == key)
             .map(|i| r[1 + i].clone())
             .or_else(|| {
                 spec.runs
                     .first()
-                    .and_then(|run| run.get("algorithm"))
+                    .and_then(|run| run.get(key))
                     .map(ToString::to_string)
             })
-            .unwrap_or_else(|| "fuzzy".into())
+            .unwrap_or_else(|| default.into())
+    };
+    let algorithm_of = |r: &Vec<String>| -> String {
+        format!(
+            "{}/{}",
+            value_of(r, "law", Law::default().slug()),
+            value_of(r, "plumbing", Plumbing::default().slug())
+        )
     };
     let mut csv = String::from(
-        "axis,value,algorithm,runs,failed,mean_rmse,mean_iae,mean_max_error,mean_overshoot\n",
+        "axis,value,controller,runs,failed,mean_rmse,mean_iae,mean_max_error,mean_overshoot\n",
     );
     let mut table = String::new();
-    for axis in spec.axes.iter().filter(|a| *a != "algorithm") {
+    for axis in spec.axes.iter().filter(|a| *a != "law" && *a != "plumbing") {
         let mut groups: BTreeMap<(String, String), Vec<&Vec<String>>> = BTreeMap::new();
         for r in &rows {
             groups
@@ -437,7 +464,7 @@ fn summarize(spec: &Spec, out: &Path, plots: bool) -> Result<(), String> {
             );
             let _ = writeln!(
                 table,
-                "{axis:<28} {value:<16} {algorithm:<8} runs {:>4}  mean RMSE {rmse:.4}",
+                "{axis:<28} {value:<16} {algorithm:<22} runs {:>4}  mean RMSE {rmse:.4}",
                 group.len()
             );
             if let Ok(x) = value.parse::<f64>() {

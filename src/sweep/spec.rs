@@ -6,20 +6,26 @@
 //! [fixed]
 //! "plant.model" = 0
 //! [grid]
-//! algorithm = ["pid", "fuzzy", "fixed"]
+//! law = ["pid", "adaptive_fuzzy", "fixed_fuzzy"]
 //! reference = [1, 2, 3]
 //! [zip]
 //! "plant.mass" = [0.036, 0.040, 0.044]
 //! "plant.flap_frequency" = [21.0, 22.0, 23.0]
 //! ```
 //!
-//! Keys: `algorithm` ("pid", "fuzzy", "fixed"); `reference` (1..6, the paper's, or a path to
-//! a `t,z` CSV file, relative to the spec); `plant.NAME` and `controller.NAME` for any
-//! parameter of the FMUs; `disturbance.payload` (kg) at `disturbance.payload_time` (s);
-//! `disturbance.gust` (m/s, a 1-cosine gust of wind along `disturbance.gust_axis`, "x", "y" or
-//! "z", world NED, default "x") at `disturbance.gust_time` (s) lasting
-//! `disturbance.gust_duration` (s); `noise.altitude` (m, standard deviation of Gaussian noise
-//! on the altitude the controller sees) with `noise.seed`.
+//! Keys: `law` (adaptive_fuzzy, pid, fixed_fuzzy, adrc, paper_fuzzy; default adaptive_fuzzy)
+//! and `plumbing` (plain, shared; default shared); `gains_rank` (0 = the shipped gains, k =
+//! the k-th next seed's tune); `reference` (1..6, the paper's, or a path to a `t,z` CSV file,
+//! relative to the spec) or a shape fed to `altitude_ref`: `reference.shape` = "step"
+//! (`reference.start` until `reference.time`, then `reference.end`), "ramp" (from
+//! `reference.start` at `reference.time` to `reference.end` over `reference.duration`),
+//! "sine" or "square" (`reference.offset` + `reference.amplitude` at `reference.frequency`);
+//! `plant.NAME` and `controller.NAME` for any parameter of the FMUs; `disturbance.payload`
+//! (kg) at `disturbance.payload_time` (s); `disturbance.gust` (m/s, a 1-cosine gust of wind
+//! along `disturbance.gust_axis`, "x", "y" or "z", world NED, default "x") at
+//! `disturbance.gust_time` (s) lasting `disturbance.gust_duration` (s); `noise.altitude` (m,
+//! standard deviation of Gaussian noise on the altitude the controller sees) with
+//! `noise.seed`; `master.step` (s, the communication step, default the spec's `step`).
 
 use fmi2_export::{Causality, Description, VarType};
 use serde::Deserialize;
@@ -82,18 +88,41 @@ pub struct Spec {
     pub base: PathBuf,
 }
 
-const SPECIAL: [&str; 10] = [
-    "disturbance.gust_axis",
-    "algorithm",
+/// Keys with a value of their own kind (checked by name below).
+const NAMED: [&str; 7] = [
+    "law",
+    "plumbing",
+    "gains_rank",
     "reference",
+    "reference.shape",
+    "disturbance.gust_axis",
+    "noise.seed",
+];
+
+/// Keys holding a number >= 0.
+const NON_NEGATIVE: [&str; 8] = [
     "disturbance.payload",
     "disturbance.payload_time",
     "disturbance.gust",
     "disturbance.gust_time",
     "disturbance.gust_duration",
     "noise.altitude",
-    "noise.seed",
+    "reference.time",
+    "reference.duration",
 ];
+
+/// Keys holding any finite number.
+const NUMBERS: [&str; 6] = [
+    "reference.start",
+    "reference.end",
+    "reference.amplitude",
+    "reference.frequency",
+    "reference.offset",
+    "master.step",
+];
+
+/// The reference shapes `reference.shape` takes.
+pub const SHAPES: [&str; 4] = ["step", "ramp", "sine", "square"];
 
 fn convert(key: &str, v: &toml::Value) -> Result<Value, String> {
     match v {
@@ -116,11 +145,35 @@ fn check(
         Value::Text(s) => Err(format!("{key} = {s:?}: expected a number")),
     };
     match key {
-        "algorithm" => match value {
-            Value::Text(s) if ["pid", "fuzzy", "fixed"].contains(&s.as_str()) => Ok(()),
-            Value::Number(x) if [0.0, 1.0, 2.0].contains(x) => Ok(()),
+        "law" => match value {
+            Value::Text(s) => mav_control::Law::from_slug(s)
+                .map(|_| ())
+                .map_err(|e| e.to_string()),
             _ => Err(format!(
-                "algorithm = {value}: use \"pid\", \"fuzzy\" or \"fixed\""
+                "law = {value}: use a name ({})",
+                mav_control::Law::allowed()
+            )),
+        },
+        "plumbing" => match value {
+            Value::Text(s) => mav_control::Plumbing::from_slug(s)
+                .map(|_| ())
+                .map_err(|e| e.to_string()),
+            _ => Err(format!(
+                "plumbing = {value}: use a name ({})",
+                mav_control::Plumbing::allowed()
+            )),
+        },
+        "gains_rank" => {
+            let x = num(value)?;
+            (x >= 0.0 && x.fract() == 0.0)
+                .then_some(())
+                .ok_or_else(|| format!("gains_rank = {x}: 0 (shipped) or a seed's rank 1, 2, ..."))
+        }
+        "reference.shape" => match value {
+            Value::Text(s) if SHAPES.contains(&s.as_str()) => Ok(()),
+            _ => Err(format!(
+                "reference.shape = {value}: use one of {}",
+                SHAPES.join(", ")
             )),
         },
         "reference" => match value {
@@ -142,20 +195,23 @@ fn check(
                 .then_some(())
                 .ok_or_else(|| format!("noise.seed = {x}: a non-negative integer"))
         }
-        k if SPECIAL.contains(&k) => {
+        k if NON_NEGATIVE.contains(&k) => {
             let x = num(value)?;
             (x >= 0.0)
                 .then_some(())
                 .ok_or_else(|| format!("{k} = {x} must be >= 0"))
         }
+        k if NUMBERS.contains(&k) => num(value).map(|_| ()),
+        k if NAMED.contains(&k) => unreachable!("{k} is matched by name above"),
         _ => {
+            let known = "law, plumbing, gains_rank, reference, reference.*, plant.NAME, controller.NAME, disturbance.*, noise.* or master.step";
             let (fmu, name) = key
                 .split_once('.')
-                .ok_or_else(|| format!("unknown key {key:?}: use algorithm, reference, plant.NAME, controller.NAME, disturbance.* or noise.*"))?;
+                .ok_or_else(|| format!("unknown key {key:?}: use {known}"))?;
             let d = match fmu {
                 "plant" => plant,
                 "controller" => controller,
-                _ => return Err(format!("unknown key {key:?}: the prefix must be plant., controller., disturbance. or noise.")),
+                _ => return Err(format!("unknown key {key:?}: use {known}")),
             };
             let v = d
                 .variable_by_name(name)
@@ -166,7 +222,7 @@ fn check(
                         d.model_identifier()
                     )
                 })?;
-            if fmu == "controller" && (name == "algorithm" || name == "reference") {
+            if fmu == "controller" && ["law", "plumbing", "reference"].contains(&name) {
                 return Err(format!("{key}: use the key {name:?} instead"));
             }
             match (v.var_type, value) {
@@ -300,10 +356,12 @@ impl Spec {
         Ok(spec)
     }
 
-    /// Every reference file must exist and parse before anything runs.
+    /// Every reference file must exist and parse, and every shaped reference make sense,
+    /// before anything runs.
     fn check_references(&self) -> Result<(), String> {
         let mut seen = Vec::new();
         for run in &self.runs {
+            shaped_reference(run)?;
             if let Some(Value::Text(file)) = run.get("reference") {
                 if !seen.contains(file) {
                     crate::paper::ReferenceSource::from_csv(&self.base.join(file))?;
@@ -313,6 +371,73 @@ impl Spec {
         }
         Ok(())
     }
+}
+
+fn number(run: &BTreeMap<String, Value>, key: &str) -> Option<f64> {
+    match run.get(key) {
+        Some(Value::Number(x)) => Some(*x),
+        _ => None,
+    }
+}
+
+/// The reference a run's `reference.*` keys shape, if it has `reference.shape`.
+pub fn shaped_reference(
+    run: &BTreeMap<String, Value>,
+) -> Result<Option<mav_control::Reference>, String> {
+    use mav_control::Reference;
+    let Some(Value::Text(shape)) = run.get("reference.shape") else {
+        if let Some(k) = run.keys().find(|k| k.starts_with("reference.")) {
+            return Err(format!("{k} is given without reference.shape"));
+        }
+        return Ok(None);
+    };
+    if run.contains_key("reference") {
+        return Err("a run has both reference and reference.shape: give one".into());
+    }
+    let get = |k: &str| number(run, &format!("reference.{k}")).unwrap_or(0.0);
+    let (amplitude, frequency, offset) = (get("amplitude"), get("frequency"), get("offset"));
+    Ok(Some(match shape.as_str() {
+        "step" => Reference::Step {
+            time: get("time"),
+            before: get("start"),
+            after: get("end"),
+        },
+        "ramp" => {
+            let (t0, length) = (get("time"), get("duration"));
+            if length <= 0.0 {
+                return Err(format!(
+                    "reference.duration = {length}: a ramp needs a duration > 0"
+                ));
+            }
+            Reference::Ramp {
+                t0,
+                t1: t0 + length,
+                start: get("start"),
+                end: get("end"),
+            }
+        }
+        "sine" | "square" if frequency <= 0.0 => {
+            return Err(format!(
+                "reference.frequency = {frequency}: a {shape} needs a frequency > 0"
+            ))
+        }
+        "sine" => Reference::Sine {
+            amplitude,
+            frequency,
+            offset,
+        },
+        "square" => Reference::Square {
+            amplitude,
+            frequency,
+            offset,
+        },
+        other => {
+            return Err(format!(
+                "reference.shape {other:?} is not one of {}",
+                SHAPES.join(", ")
+            ))
+        }
+    }))
 }
 
 /// The identity of a run: its settings, canonical (sorted keys), for resuming.

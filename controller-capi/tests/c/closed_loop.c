@@ -1,6 +1,6 @@
 /* Closed-loop check of the C API, driven by tests/c_api.rs.
  *
- * For each algorithm: create a controller, fly a deterministic altitude loop on a tiny
+ * For each of five configurations (every law, both plumbings): create a controller, fly a deterministic altitude loop on a tiny
  * vertical model (lift ~ amp |amp|, normalised at the hover amplitude) with a scripted
  * attitude, inject one NaN measurement and one bad dt, reset mid-run, and read the learned
  * parameters at the end. Every input and output goes to stdout as CSV with %.17g (exact
@@ -11,10 +11,11 @@
  * must give FWMAV_ERR_NULL. Contract violations are also checked here and make the exit
  * status nonzero, so a failure points at the C side directly.
  *
- * Lines: version,<v> | config,<alg>,<json> | step,<alg>,<k>,<reference>,<altitude>,<roll>,
+ * Lines: version,<v> | config,<law>,<json> | step,<law>,<k>,<reference>,<altitude>,<roll>,
  * <pitch>,<w_bx>,<w_by>,<w_bz>,<dt>,<status>,<amp1..4>,<collective>,<error>,<error_rate>,
- * <saturated> | reset,<alg>,<k> | learned,<alg>,<10 centres>,<10 widths>,<25 consequents>,
- * <output offset>,<pid_integral> | error,<case>,<message> | status,<case>,<code>
+ * <saturated> | reset,<law>,<k> | learned,<law>,<has_rule_base>,<10 centres>,<10 widths>,
+ * <25 consequents>,<output offset>,<pid_integral> | error,<case>,<message> |
+ * status,<case>,<code>
  */
 #include <math.h>
 #include <stdio.h>
@@ -69,17 +70,17 @@ static int same_command(const fwmav_command *a, const fwmav_command *b) {
            a->error_rate == b->error_rate && a->saturated == b->saturated;
 }
 
-static void fly(int algorithm, const char *config) {
+static void fly(int law, const char *config) {
     char err[256];
     fwmav_controller *ctl = fwmav_controller_new(config, err, sizeof err);
     if (ctl == NULL) {
-        fprintf(stderr, "closed_loop.c: algorithm %d: %s\n", algorithm, err);
+        fprintf(stderr, "closed_loop.c: law %d: %s\n", law, err);
         failures++;
         return;
     }
     expect(err[0] == '\0', "success leaves an empty message");
-    expect(fwmav_controller_algorithm(ctl) == algorithm, "configured algorithm");
-    printf("config,%d,%s\n", algorithm, config == NULL ? "" : config);
+    expect(fwmav_controller_law(ctl) == law, "configured law");
+    printf("config,%d,%s\n", law, config == NULL ? "" : config);
 
     double z = 0.0, vz = 0.0;
     fwmav_command prev;
@@ -104,7 +105,7 @@ static void fly(int algorithm, const char *config) {
 
         fwmav_command c;
         int status = fwmav_controller_step(ctl, &m, r, dt, &c);
-        printf("step,%d,%d,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d,", algorithm, k, r,
+        printf("step,%d,%d,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d,", law, k, r,
                m.altitude, m.roll, m.pitch, m.w_bx, m.w_by, m.w_bz, dt, status);
         print_command(&c);
 
@@ -134,14 +135,14 @@ static void fly(int algorithm, const char *config) {
         }
         if (k == RESET_STEP) {
             fwmav_controller_reset(ctl);
-            printf("reset,%d,%d\n", algorithm, k);
+            printf("reset,%d,%d\n", law, k);
         }
     }
     expect(fabs(z - reference_at(STEPS * DT)) < 0.3, "the loop ends near the reference");
 
     fwmav_learned l;
     expect(fwmav_controller_learned(ctl, &l) == FWMAV_OK, "learned succeeds");
-    printf("learned,%d", algorithm);
+    printf("learned,%d,%d", law, l.has_rule_base);
     for (int k = 0; k < 2; k++) {
         for (int i = 0; i < FWMAV_SETS; i++) {
             printf(",%.17g", l.centres[k][i]);
@@ -174,7 +175,7 @@ static void bad_config(const char *name, const char *config) {
 static void error_paths(void) {
     bad_config("malformed", "{\"pid\": {\"kp\": 1.0,}}");
     bad_config("unknown_key", "{\"pid\": {\"kq\": 1.0}}");
-    bad_config("bad_algorithm", "{\"algorithm\": 9}");
+    bad_config("bad_law", "{\"law\": 9}");
     bad_config("out_of_range", "{\"amplitude_limit_deg\": 120}");
 
     /* A short buffer gets a truncated, terminated message; a NULL one is not written. */
@@ -184,10 +185,11 @@ static void error_paths(void) {
     expect(strlen(small) == sizeof small - 1, "message truncated to the buffer");
     expect(fwmav_controller_new("{", NULL, 64) == NULL, "NULL error buffer");
 
-    expect(fwmav_controller_new_default(3) == NULL, "algorithm 3 is rejected");
-    expect(fwmav_controller_new_default(-1) == NULL, "algorithm -1 is rejected");
+    expect(fwmav_controller_new_default(5, FWMAV_PLUMBING_SHARED) == NULL, "law 5 is rejected");
+    expect(fwmav_controller_new_default(-1, FWMAV_PLUMBING_SHARED) == NULL, "law -1 is rejected");
+    expect(fwmav_controller_new_default(FWMAV_LAW_PID, 2) == NULL, "plumbing 2 is rejected");
 
-    fwmav_controller *ctl = fwmav_controller_new_default(FWMAV_ALGORITHM_PID);
+    fwmav_controller *ctl = fwmav_controller_new_default(FWMAV_LAW_PID, FWMAV_PLUMBING_PLAIN);
     expect(ctl != NULL, "new_default(PID)");
     fwmav_measurement m;
     memset(&m, 0, sizeof m);
@@ -201,7 +203,8 @@ static void error_paths(void) {
     printf("status,step_negative_dt,%d\n", fwmav_controller_step(ctl, &m, 1.0, -DT, &c));
     printf("status,learned_null_controller,%d\n", fwmav_controller_learned(NULL, &l));
     printf("status,learned_null_out,%d\n", fwmav_controller_learned(ctl, NULL));
-    printf("status,algorithm_null,%d\n", fwmav_controller_algorithm(NULL));
+    printf("status,law_null,%d\n", fwmav_controller_law(NULL));
+    printf("status,plumbing_null,%d\n", fwmav_controller_plumbing(NULL));
     fwmav_controller_reset(NULL);
     fwmav_controller_free(NULL);
     fwmav_controller_free(ctl);
@@ -209,9 +212,11 @@ static void error_paths(void) {
 
 int main(void) {
     printf("version,%s\n", fwmav_version());
-    fly(FWMAV_ALGORITHM_ADAPTIVE_FUZZY, NULL);
-    fly(FWMAV_ALGORITHM_PID, "{\"algorithm\": 1, \"pid\": {\"kp\": 45.0}}");
-    fly(FWMAV_ALGORITHM_FIXED_FUZZY, "{\"algorithm\": \"FixedFuzzy\", \"tilt_compensation\": true}");
+    fly(FWMAV_LAW_ADAPTIVE_FUZZY, NULL);
+    fly(FWMAV_LAW_PID, "{\"law\": 1, \"plumbing\": 0, \"pid\": {\"kp\": 15.0}}");
+    fly(FWMAV_LAW_FIXED_FUZZY, "{\"law\": \"fixed_fuzzy\", \"tilt_compensation\": true}");
+    fly(FWMAV_LAW_ADRC, "{\"law\": \"adrc\", \"plumbing\": \"plain\"}");
+    fly(FWMAV_LAW_PAPER_FUZZY, "{\"law\": 4, \"plumbing\": \"shared\"}");
     error_paths();
     if (failures != 0) {
         fprintf(stderr, "closed_loop.c: %d check(s) failed\n", failures);

@@ -6,7 +6,7 @@
 
 use mav_control::tuning::{training_set, TrainingCase};
 use mav_control::{
-    run, Algorithm, AltitudeController, ControlledPlant, ControllerConfig, Measurement, Reference,
+    run, AltitudeController, ControlledPlant, ControllerConfig, Measurement, Reference,
     PAPER_REFERENCE_NAMES,
 };
 use mav_physics::{AeroMode, Plant, PlantInputs, PlantParams};
@@ -233,22 +233,15 @@ pub fn paper_rmse(config: &ControllerConfig) -> Vec<(&'static str, [f64; 6])> {
         .collect()
 }
 
-/// Prints [`paper_rmse`] for each law of `config` (its `algorithm` is ignored).
-pub fn print_paper_table(config: &ControllerConfig) {
+/// Prints [`paper_rmse`] for each of `configs` (a law on a plumbing each).
+pub fn print_paper_table(configs: &[ControllerConfig]) {
     println!("\npaper references, RMSE over 40 s (held out; in-process, coupled as the FMUs are):");
-    let per_law: Vec<_> = Algorithm::ALL
-        .iter()
-        .map(|&alg| {
-            let mut c = config.clone();
-            c.algorithm = alg;
-            (alg, paper_rmse(&c))
-        })
-        .collect();
+    let rows: Vec<_> = configs.iter().map(|c| (c, paper_rmse(c))).collect();
     for p in 0..2 {
         for (i, name) in PAPER_REFERENCE_NAMES.iter().enumerate() {
-            let mut line = format!("  {name:20} {:10}", per_law[0].1[p].0);
-            for (alg, plants) in &per_law {
-                line += &format!("  {}: {:.4}", alg.name(), plants[p].1[i]);
+            let mut line = format!("  {name:20} {:10}", rows[0].1[p].0);
+            for (c, plants) in &rows {
+                line += &format!("  {}/{}: {:.4}", c.law, c.plumbing, plants[p].1[i]);
             }
             println!("{line}");
         }
