@@ -1,6 +1,7 @@
 //! The `fwmav` tools as a library: the FMU registry, packaging and generated descriptions,
 //! used by the `fwmav` command and its tests.
 
+pub mod benchmark;
 pub mod describe;
 pub mod dist;
 pub mod fmus;

@@ -98,6 +98,31 @@ enum Command {
         #[arg(long, default_value = "dist")]
         dist: PathBuf,
     },
+    /// Fly every law on every plumbing through the same seeded Monte-Carlo scenarios on both
+    /// plants and report the statistics (see docs/results.md).
+    Benchmark {
+        /// Directory for spec.toml, runs.csv, summary.csv, pairs.csv and the plots.
+        #[arg(long, default_value = "results/benchmark")]
+        out: PathBuf,
+        /// Scenarios per plant.
+        #[arg(long, default_value_t = 200, value_parser = clap::value_parser!(u32).range(1..=100_000))]
+        scenarios: u32,
+        /// Seed of the scenarios.
+        #[arg(long, default_value_t = 2026)]
+        seed: u64,
+        /// Worker threads (default: all cores).
+        #[arg(long)]
+        jobs: Option<usize>,
+        /// Skip the box plots.
+        #[arg(long)]
+        no_plots: bool,
+        /// Skip the table of RMSE against the communication step.
+        #[arg(long)]
+        no_steps: bool,
+        /// Directory of the packaged FMUs.
+        #[arg(long, default_value = "dist")]
+        dist: PathBuf,
+    },
     /// Write modelDescription/<id>.xml and <id>.h from the variable tables (or --check them).
     Describe {
         #[arg(long, default_value = "modelDescription")]
@@ -154,6 +179,28 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Dist { out, trivial } => dist::run(&out, trivial),
         Command::Describe { out, check } => describe::run(&out, check),
+        Command::Benchmark {
+            out,
+            scenarios,
+            seed,
+            jobs,
+            no_plots,
+            no_steps,
+            dist: dist_dir,
+        } => (|| {
+            let jobs = jobs_or_cores(jobs)?;
+            dist::ensure(&dist_dir)?;
+            let opts = fwmav::benchmark::Options {
+                out,
+                scenarios: scenarios as usize,
+                seed,
+                jobs,
+                plots: !no_plots,
+                progress: std::io::IsTerminal::is_terminal(&std::io::stderr()),
+                steps: !no_steps,
+            };
+            fwmav::benchmark::run(&dist_dir, &opts)
+        })(),
         Command::Sweep {
             spec,
             out,
@@ -174,6 +221,7 @@ fn main() -> ExitCode {
                 jobs,
                 plots: !no_plots,
                 progress: std::io::IsTerminal::is_terminal(&std::io::stderr()),
+                summarize: true,
             };
             fwmav::sweep::run(&spec, &dist_dir, &opts)
         })(),

@@ -110,3 +110,77 @@ pub fn lines(
         .map_err(|e| fail(&e))?;
     root.present().map_err(|e| fail(&e))
 }
+
+/// One box per group: the box from the first to the third quartile with the median, whiskers
+/// to the 5th and 95th percentiles, each group's name under it.
+pub fn boxes(
+    path: &Path,
+    title: &str,
+    y_label: &str,
+    groups: &[(String, Vec<f64>)],
+) -> Result<(), String> {
+    font()?;
+    let fail = |e: &dyn std::fmt::Display| format!("cannot draw {}: {e}", path.display());
+    let stats: Vec<Option<[f64; 5]>> = groups
+        .iter()
+        .map(|(_, v)| {
+            let mut s: Vec<f64> = v.iter().copied().filter(|x| x.is_finite()).collect();
+            s.sort_by(f64::total_cmp);
+            (!s.is_empty()).then(|| {
+                [0.05, 0.25, 0.5, 0.75, 0.95].map(|q| crate::benchmark::stats::quantile(&s, q))
+            })
+        })
+        .collect();
+    let top = stats.iter().flatten().map(|q| q[4]).fold(0.0, f64::max);
+    let top = if top > 0.0 { top * 1.08 } else { 1.0 };
+    let n = groups.len().max(1) as f64;
+    let root = BitMapBackend::new(path, (1200, 600)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| fail(&e))?;
+    let names: Vec<String> = groups.iter().map(|(name, _)| name.clone()).collect();
+    let mut chart = ChartBuilder::on(&root)
+        .caption(title, ("sans-serif", 24))
+        .margin(12)
+        .x_label_area_size(60)
+        .y_label_area_size(60)
+        .build_cartesian_2d(-0.5..n - 0.5, 0.0..top)
+        .map_err(|e| fail(&e))?;
+    chart
+        .configure_mesh()
+        .disable_x_mesh()
+        .x_labels(groups.len())
+        .x_label_formatter(&|x| {
+            let i = x.round();
+            if (x - i).abs() < 1e-6 && i >= 0.0 {
+                names.get(i as usize).cloned().unwrap_or_default()
+            } else {
+                String::new()
+            }
+        })
+        .y_desc(y_label)
+        .label_style(("sans-serif", 13))
+        .draw()
+        .map_err(|e| fail(&e))?;
+    for (i, q) in stats.iter().enumerate() {
+        let Some([p5, q1, med, q3, p95]) = *q else {
+            continue;
+        };
+        let x = i as f64;
+        let color = COLORS[1 + i % (COLORS.len() - 1)];
+        chart
+            .draw_series([
+                Rectangle::new([(x - 0.3, q1), (x + 0.3, q3)], color.mix(0.25).filled()),
+                Rectangle::new([(x - 0.3, q1), (x + 0.3, q3)], color.stroke_width(2)),
+            ])
+            .map_err(|e| fail(&e))?;
+        chart
+            .draw_series([
+                PathElement::new([(x - 0.3, med), (x + 0.3, med)], BLACK.stroke_width(3)),
+                PathElement::new([(x, q3), (x, p95)], color.stroke_width(2)),
+                PathElement::new([(x, q1), (x, p5)], color.stroke_width(2)),
+                PathElement::new([(x - 0.15, p95), (x + 0.15, p95)], color.stroke_width(2)),
+                PathElement::new([(x - 0.15, p5), (x + 0.15, p5)], color.stroke_width(2)),
+            ])
+            .map_err(|e| fail(&e))?;
+    }
+    root.present().map_err(|e| fail(&e))
+}

@@ -8,9 +8,13 @@
 //! plumbing's output stage makes the true gain about 1, so b0 = 1 is nominal and the tuner
 //! searches around it.
 //!
-//! The observer is the law, so ADRC reads no measurement stage (see
-//! [`crate::stages::Stages::reads_measurement`]); e_s is the plumbing's demand-shaped error.
-//! The observer is told the command through the actuator lag, as the fuzzy law's observer is.
+//! The observer is part of the law. On a plumbing whose measurement stage is an extended
+//! state observer (the shared one) ADRC uses that stage's estimates, with b0 = 1 (the
+//! lift-law inversion makes the gain about 1) and the stage's prediction over the
+//! coupling delay; on the plain plumbing it runs its own, of bandwidth `observer_bandwidth`
+//! and gain `b0` (see [`crate::stages::Stages::reads_measurement`]). e_s is the plumbing's
+//! demand-shaped error either way. The observer is told the command through the actuator
+//! lag, as the stage's is.
 
 use serde::{Deserialize, Serialize};
 
@@ -44,6 +48,10 @@ impl Default for AdrcConfig {
 pub const ADRC_KNOBS: &[Knob] = &[
     knob!("controller_bandwidth", adrc.controller_bandwidth, "rad/s", (> 0.0, 1e3), Log(0.5, 30.0),
         "ADRC controller bandwidth w_c: both closed-loop poles at -w_c"),
+];
+
+/// ADRC's own observer, where the plumbing has none.
+pub const ADRC_OBSERVER_KNOBS: &[Knob] = &[
     knob!("observer_bandwidth", adrc.observer_bandwidth, "rad/s", (> 0.0, 1e3), Log(2.0, 100.0),
         "ADRC extended state observer bandwidth w_o: all three observer poles at -w_o"),
     knob!("b0", adrc.b0, "", (> 0.0, 100.0), Log(0.3, 3.0),
@@ -56,7 +64,7 @@ impl AdrcConfig {
         0.5 * self.controller_bandwidth
     }
 
-    /// dv / d(de/dt) = 2 w_c / b0, 1/s.
+    /// dv / d(de/dt) = 2 w_c (divided by b0 with its own observer), 1/s.
     pub fn loop_gain(&self) -> f64 {
         2.0 * self.controller_bandwidth / self.b0
     }
@@ -79,8 +87,11 @@ impl Adrc {
     /// The command, m/s^2 (unclamped).
     pub fn update(&mut self, x: &LawInput) -> f64 {
         let c = &self.config;
-        let v_hat = self.eso.update(x.altitude, c.b0 * x.applied, x.dt);
         let wc = c.controller_bandwidth;
+        if let Some(d) = x.disturbance {
+            return wc * wc * x.e_shaped + 2.0 * wc * x.de - d;
+        }
+        let v_hat = self.eso.update(x.altitude, c.b0 * x.applied, x.dt);
         let u0 = wc * wc * x.e_shaped + 2.0 * wc * (x.reference_rate - v_hat);
         (u0 - self.eso.disturbance()) / c.b0
     }

@@ -156,7 +156,8 @@ impl ControllerConfig {
                 fuzzy_controller::FUZZY_LEARNING_KNOBS,
                 fuzzy_controller::FUZZY_DESIGN_KNOBS,
             ],
-            Law::Adrc => &[adrc::ADRC_KNOBS],
+            Law::Adrc if Stages::reads_measurement(law, plumbing) => &[adrc::ADRC_KNOBS],
+            Law::Adrc => &[adrc::ADRC_KNOBS, adrc::ADRC_OBSERVER_KNOBS],
             Law::PaperFuzzy => &[paper_fuzzy::PAPER_KNOBS],
         };
         out.extend(tables.iter().flat_map(|t| t.iter()));
@@ -392,23 +393,33 @@ impl AltitudeController {
         };
         let lift = self.config.lift_law();
         let (lo, hi) = self.stages.output.range(&lift, tilt);
+        // Behind a Jacobi master the command of two steps ago acted over the step now
+        // ending, the last one acts over the next, and this one arrives a step from now.
         let tau = self.config.actuator_time_constant;
-        let acting = if self.config.coupling_delay {
-            self.previous_command
+        let lag = |applied: f64, command: f64| applied + dt / (tau + dt) * (command - applied);
+        let (acting, next, horizon) = if self.config.coupling_delay {
+            (self.previous_command, self.last_command, dt)
         } else {
-            self.last_command
+            (self.last_command, self.last_command, 0.0)
         };
-        self.applied += dt / (tau + dt) * (acting - self.applied);
+        self.applied = lag(self.applied, acting);
         let reference_rate = self.reference_filter.update(reference, dt);
-        let de = self
-            .rate
-            .update(e, meas.altitude, reference_rate, self.applied, dt);
-        let (demand, e_shaped) = self.demand.shape(e);
+        let (e_law, de, disturbance) = self.rate.update(
+            reference,
+            meas.altitude,
+            reference_rate,
+            self.applied,
+            lag(self.applied, next),
+            horizon,
+            dt,
+        );
+        let (demand, e_shaped) = self.demand.shape(e_law);
         let input = LawInput {
-            e,
+            e: e_law,
             e_shaped,
             demand,
             de,
+            disturbance,
             reference_rate,
             altitude: meas.altitude,
             applied: self.applied,

@@ -114,6 +114,7 @@ pub fn all() -> impl Iterator<Item = &'static Knob> {
         crate::fuzzy_controller::FUZZY_LEARNING_KNOBS,
         crate::fuzzy_controller::FUZZY_DESIGN_KNOBS,
         crate::adrc::ADRC_KNOBS,
+        crate::adrc::ADRC_OBSERVER_KNOBS,
         crate::paper_fuzzy::PAPER_KNOBS,
     ]
     .into_iter()

@@ -23,6 +23,9 @@ pub struct LawInput {
     pub demand: f64,
     /// de/dt from the measurement stage, m/s.
     pub de: f64,
+    /// The measurement stage's estimate of the acceleration the commands do not explain
+    /// (drag, trim and gain errors, payload), m/s^2, when it is an observer.
+    pub disturbance: Option<f64>,
     /// dr/dt, filtered, m/s.
     pub reference_rate: f64,
     /// Measured altitude, m.

@@ -399,6 +399,7 @@ mod tests {
             e_shaped: e,
             demand: 0.0,
             de,
+            disturbance: None,
             reference_rate: 0.0,
             altitude: 0.0,
             applied: 0.0,

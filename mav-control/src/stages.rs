@@ -1,8 +1,11 @@
 //! The plumbing: the stages around a law that are not its rule base or gains, shared by every
 //! law so that a comparison compares laws.
 //!
-//! * **Measurement** of de/dt: a filtered derivative of e ([`crate::filter`]) or the
-//!   reference rate minus the climb rate of an extended state observer ([`crate::observer`]).
+//! * **Measurement** of e and de/dt: e itself and a filtered derivative of it
+//!   ([`crate::filter`]), or the observer's: the altitude and climb rate of an extended state
+//!   observer ([`crate::observer`]) predicted to when the command computed now starts to act
+//!   (one communication step ahead behind a Jacobi master, with the command already on its way),
+//!   against the reference predicted by its rate.
 //! * **Demand shaping** of e: none, or the braking curve of [`crate::closing`], which replaces e
 //!   by e_s = f(e) / lambda (lambda the law's closing gain, so e_s = e near the target) and
 //!   limits the closing speed a large error asks for to one the vehicle can brake from.
@@ -169,10 +172,12 @@ impl Stages {
         }
     }
 
-    /// Whether `law` reads the measurement stage. ADRC does not: its extended state observer
-    /// is the law itself, so it estimates the climb rate on either plumbing.
-    pub fn reads_measurement(law: Law) -> bool {
-        law != Law::Adrc
+    /// Whether `law` reads the measurement stage of `plumbing`. Every law does, except ADRC
+    /// on the plain plumbing: an extended state observer is part of ADRC, so where the
+    /// plumbing has none (a filtered derivative) ADRC brings its own, and where it has one
+    /// ADRC uses it (its climb rate and disturbance estimate).
+    pub fn reads_measurement(law: Law, plumbing: Plumbing) -> bool {
+        !(law == Law::Adrc && Stages::of(plumbing).rate != RateSource::Observer)
     }
 
     /// The stage knobs `law` uses on `plumbing`.
@@ -185,7 +190,7 @@ impl Stages {
                 .collect()
         };
         let mut out = Vec::new();
-        if Stages::reads_measurement(law) {
+        if Stages::reads_measurement(law, plumbing) {
             out.extend(named(match s.rate {
                 RateSource::FilteredDerivative => &["rate_filter_tau"],
                 RateSource::Observer => &["observer_bandwidth"],
@@ -249,19 +254,33 @@ impl RateStage {
         }
     }
 
-    /// de/dt from the error `e`, the altitude, the reference rate and the acceleration the
-    /// wings were commanded to give over the last step.
+    /// (e, de/dt, the observer's disturbance estimate) as the law sees them. `applied` is the
+    /// acceleration the wings gave over the step now ending; `next` the one they will give
+    /// over the next `horizon` seconds, before the command computed now arrives (`horizon` 0
+    /// when it acts at once).
+    #[allow(clippy::too_many_arguments)]
     pub fn update(
         &mut self,
-        e: f64,
+        reference: f64,
         altitude: f64,
         reference_rate: f64,
         applied: f64,
+        next: f64,
+        horizon: f64,
         dt: f64,
-    ) -> f64 {
+    ) -> (f64, f64, Option<f64>) {
+        let e = reference - altitude;
         match self {
-            RateStage::Filtered(f) => f.update(e, dt),
-            RateStage::Observer(o) => reference_rate - o.update(altitude, applied, dt),
+            RateStage::Filtered(f) => (e, f.update(e, dt), None),
+            RateStage::Observer(o) => {
+                let v = o.update(altitude, applied, dt);
+                let (z, v) = o.predict(horizon, next).unwrap_or((altitude, v));
+                (
+                    reference + horizon * reference_rate - z,
+                    reference_rate - v,
+                    Some(o.disturbance()),
+                )
+            }
         }
     }
 

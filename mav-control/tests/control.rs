@@ -781,15 +781,18 @@ fn every_law_searches_the_knobs_of_the_stages_it_reads_and_no_others() {
             .collect();
         let has = |k: &str| space.contains(&k);
         let plain = plumbing == Plumbing::Plain;
-        let reads = law != Law::Adrc;
+        // ADRC brings its own observer where the plumbing has none, and uses the plumbing's
+        // where it has one.
+        let own_observer = law == Law::Adrc && plain;
         assert_eq!(
             has("stages.rate_filter_tau"),
-            plain && reads,
+            plain && !own_observer,
             "{law}/{plumbing}"
         );
+        assert_eq!(has("stages.observer_bandwidth"), !plain, "{law}/{plumbing}");
         assert_eq!(
-            has("stages.observer_bandwidth"),
-            !plain && reads,
+            has("adrc.observer_bandwidth"),
+            own_observer,
             "{law}/{plumbing}"
         );
         for k in [

@@ -15,6 +15,10 @@ pub struct Measures {
     pub settling_time: Option<f64>,
     /// Share of steps with a wing at the actuator limit.
     pub saturation_fraction: f64,
+    /// Total variation of the wing commands per second of flight, deg/s: the mean over the
+    /// four wings of sum |amp(k+1) - amp(k)| / T. A law that rings or passes noise to the
+    /// wings shows here, where RMSE can reward it.
+    pub command_tv: f64,
 }
 
 pub const AMPLITUDE_LIMIT: f64 = 90.0;
@@ -57,6 +61,10 @@ pub fn measure(rows: &[Row], h: f64) -> Measures {
         }
         _ => (0.0, None),
     };
+    let variation: f64 = rows
+        .windows(2)
+        .map(|w| (3..7).map(|i| (w[1][i] - w[0][i]).abs()).sum::<f64>() / 4.0)
+        .sum();
     Measures {
         rmse,
         iae,
@@ -64,6 +72,7 @@ pub fn measure(rows: &[Row], h: f64) -> Measures {
         overshoot,
         settling_time,
         saturation_fraction: saturated as f64 / n,
+        command_tv: variation / (n * h),
     }
 }
 
@@ -130,6 +139,23 @@ mod tests {
         let m = measure(&r, 0.01);
         assert!((m.overshoot - 0.3).abs() < 1e-3, "{m:?}");
         assert!((m.saturation_fraction - 0.25).abs() < 1e-12);
+    }
+
+    #[test]
+    fn command_total_variation_is_per_second_of_flight() {
+        // Wing 1 alternates between 60 and 62 deg every step (0.01 s): 2 deg per step on one
+        // wing of four is 0.5 deg per step, 50 deg/s (the first step has no predecessor).
+        let r: Vec<Row> = rows(|_| 0.0, |_| 0.0)
+            .into_iter()
+            .enumerate()
+            .map(|(k, mut row)| {
+                row[3] = if k % 2 == 0 { 60.0 } else { 62.0 };
+                row
+            })
+            .collect();
+        let m = measure(&r, 0.01);
+        assert!((m.command_tv - 50.0 * 999.0 / 1000.0).abs() < 1e-9, "{m:?}");
+        assert_eq!(measure(&rows(|_| 0.0, |_| 0.0), 0.01).command_tv, 0.0);
     }
 
     #[test]

@@ -22,13 +22,14 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::mpsc;
 
-const MEASURES: [&str; 7] = [
+pub const MEASURES: [&str; 8] = [
     "rmse",
     "iae",
     "max_error",
     "overshoot",
     "settling_time",
     "saturation_fraction",
+    "command_tv",
     "status",
 ];
 
@@ -224,10 +225,11 @@ fn row_text(
             }
             fields.push(m.settling_time.map_or(String::new(), |x| format!("{x}")));
             fields.push(format!("{}", m.saturation_fraction));
+            fields.push(format!("{}", m.command_tv));
             fields.push("ok".into());
         }
         Err(e) => {
-            fields.extend(std::iter::repeat_n(String::new(), 6));
+            fields.extend(std::iter::repeat_n(String::new(), MEASURES.len() - 1));
             fields.push(csv_field(&format!("error: {e}")));
         }
     }
@@ -293,6 +295,8 @@ pub struct Options {
     pub jobs: usize,
     pub plots: bool,
     pub progress: bool,
+    /// Write summary.csv and print the per-axis means (the benchmark has its own report).
+    pub summarize: bool,
 }
 
 pub fn run(spec: &Spec, dist: &Path, opts: &Options) -> Result<(), String> {
@@ -379,7 +383,11 @@ pub fn run(spec: &Spec, dist: &Path, opts: &Options) -> Result<(), String> {
         todo.len() as f64 / seconds.max(1e-9),
         runs_path.display()
     );
-    summarize(spec, &opts.out, opts.plots)
+    if opts.summarize {
+        summarize(spec, &opts.out, opts.plots)
+    } else {
+        Ok(())
+    }
 }
 
 /// Mean measures per value of each axis and controller (law/plumbing), from everything in

@@ -13,7 +13,7 @@
 //! "plant.flap_frequency" = [21.0, 22.0, 23.0]
 //! ```
 //!
-//! Keys: `law` (adaptive_fuzzy, pid, fixed_fuzzy, adrc, paper_fuzzy; default adaptive_fuzzy)
+//! Keys: `scenario` (a label with no effect on the run, to pair runs); `law` (adaptive_fuzzy, pid, fixed_fuzzy, adrc, paper_fuzzy; default adaptive_fuzzy)
 //! and `plumbing` (plain, shared; default shared); `gains_rank` (0 = the shipped gains, k =
 //! the k-th next seed's tune); `reference` (1..6, the paper's, or a path to a `t,z` CSV file,
 //! relative to the spec) or a shape fed to `altitude_ref`: `reference.shape` = "step"
@@ -89,7 +89,8 @@ pub struct Spec {
 }
 
 /// Keys with a value of their own kind (checked by name below).
-const NAMED: [&str; 7] = [
+const NAMED: [&str; 8] = [
+    "scenario",
     "law",
     "plumbing",
     "gains_rank",
@@ -163,6 +164,12 @@ fn check(
                 mav_control::Plumbing::allowed()
             )),
         },
+        "scenario" => {
+            let x = num(value)?;
+            (x >= 0.0 && x.fract() == 0.0)
+                .then_some(())
+                .ok_or_else(|| format!("scenario = {x}: a label, a non-negative integer"))
+        }
         "gains_rank" => {
             let x = num(value)?;
             (x >= 0.0 && x.fract() == 0.0)

@@ -1,0 +1,674 @@
+//! `fwmav benchmark`: every law on every plumbing flies the same seeded Monte-Carlo
+//! scenarios on both plants, through the packaged FMUs (a sweep spec underneath, so
+//! `scripts/sweep.py` runs the same scenarios on a Dask cluster), with every seeded tune of
+//! each law so that a difference within the seed spread counts as a tie; then the
+//! statistics (bootstrap CI of the mean RMSE, paired Wilcoxon tests), box plots, and a table
+//! of RMSE against the communication step.
+//!
+//! Files in `--out`: `spec.toml` and `scenarios.csv` (what was flown), `runs.csv` (the
+//! sweep's, one row per run), `summary.csv` (plant, plumbing, law: scenarios, mean cost,
+//! its 95 % CI, failures, mean overshoot, median settling time, median command total
+//! variation), `pairs.csv` (plant, plumbing, law_a, law_b: wins, ties, Wilcoxon p),
+//! `<plant>.png` (box plots), `steps.csv` and `steps/` (the step table).
+
+pub mod scenarios;
+pub mod stats;
+
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use mav_control::{Law, Plumbing};
+use scenarios::{Scenario, PLANTS};
+
+pub struct Options {
+    pub out: PathBuf,
+    pub scenarios: usize,
+    pub seed: u64,
+    pub jobs: usize,
+    pub plots: bool,
+    pub progress: bool,
+    /// Also run the table of RMSE against the communication step.
+    pub steps: bool,
+}
+
+/// Communication steps of the step table, s.
+pub const STEPS: [f64; 5] = [0.002, 0.005, 0.01, 0.02, 0.05];
+
+/// One run of runs.csv, as the report needs it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Record {
+    pub scenario: usize,
+    pub plant: String,
+    pub plumbing: Plumbing,
+    pub law: Law,
+    pub rank: usize,
+    /// None for a failed or diverged run.
+    pub rmse: Option<f64>,
+    pub overshoot: Option<f64>,
+    pub settling_time: Option<f64>,
+    pub command_tv: Option<f64>,
+}
+
+fn plant_name(model: &str) -> Result<String, String> {
+    PLANTS
+        .iter()
+        .find(|p| p.1.to_string() == model || format!("{}", p.1 as f64) == model)
+        .map(|p| p.0.to_string())
+        .ok_or_else(|| format!("runs.csv: plant.model {model:?} is not a benchmark plant"))
+}
+
+/// The runs of a benchmark's runs.csv.
+pub fn read_runs(path: &Path) -> Result<Vec<Record>, String> {
+    let mut r =
+        csv::Reader::from_path(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    let headers = r.headers().map_err(|e| e.to_string())?.clone();
+    let col = |name: &str| {
+        headers
+            .iter()
+            .position(|h| h == name)
+            .ok_or_else(|| format!("{} has no column {name:?}", path.display()))
+    };
+    let (scenario, model, plumbing, law, rank) = (
+        col("scenario")?,
+        col("plant.model")?,
+        col("plumbing")?,
+        col("law")?,
+        col("gains_rank")?,
+    );
+    let (rmse, overshoot, settling, tv, status) = (
+        col("rmse")?,
+        col("overshoot")?,
+        col("settling_time")?,
+        col("command_tv")?,
+        col("status")?,
+    );
+    let mut out = Vec::new();
+    for row in r.records() {
+        let row = row.map_err(|e| format!("{}: {e}", path.display()))?;
+        let num = |i: usize| row[i].parse::<f64>().ok().filter(|x| x.is_finite());
+        let int = |i: usize| {
+            row[i]
+                .parse::<f64>()
+                .map(|x| x as usize)
+                .map_err(|e| format!("{}: {:?}: {e}", path.display(), &row[i]))
+        };
+        let ok = &row[status] == "ok";
+        out.push(Record {
+            scenario: int(scenario)?,
+            plant: plant_name(&row[model])?,
+            plumbing: Plumbing::from_slug(&row[plumbing]).map_err(|e| e.to_string())?,
+            law: Law::from_slug(&row[law]).map_err(|e| e.to_string())?,
+            rank: int(rank)?,
+            rmse: num(rmse).filter(|_| ok),
+            overshoot: num(overshoot).filter(|_| ok),
+            settling_time: num(settling).filter(|_| ok),
+            command_tv: num(tv).filter(|_| ok),
+        });
+    }
+    Ok(out)
+}
+
+/// Per scenario: the shipped gains' cost (infinite for a failure) and the seed spread (max -
+/// min over the seeded tunes that did not fail).
+fn costs(records: &[&Record]) -> BTreeMap<usize, (f64, f64)> {
+    let mut by: BTreeMap<usize, (f64, Vec<f64>)> = BTreeMap::new();
+    for r in records {
+        let e = by.entry(r.scenario).or_insert((f64::INFINITY, Vec::new()));
+        if r.rank == 0 {
+            e.0 = r.rmse.unwrap_or(f64::INFINITY);
+        }
+        if let Some(x) = r.rmse {
+            e.1.push(x);
+        }
+    }
+    by.into_iter()
+        .map(|(s, (cost, all))| {
+            let lo = all.iter().copied().fold(f64::INFINITY, f64::min);
+            let hi = all.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            (s, (cost, if all.len() > 1 { hi - lo } else { 0.0 }))
+        })
+        .collect()
+}
+
+/// A pair's outcome on one scenario: a difference within the larger seed spread is a tie; a
+/// failure loses to a finished run and ties with another failure.
+fn outcome(a: (f64, f64), b: (f64, f64)) -> std::cmp::Ordering {
+    use std::cmp::Ordering::*;
+    match (a.0.is_finite(), b.0.is_finite()) {
+        (false, false) => Equal,
+        (false, true) => Greater,
+        (true, false) => Less,
+        (true, true) => {
+            let d = a.0 - b.0;
+            if d.abs() <= a.1.max(b.1) {
+                Equal
+            } else if d < 0.0 {
+                Less
+            } else {
+                Greater
+            }
+        }
+    }
+}
+
+/// A summary row.
+#[derive(Clone, Debug)]
+pub struct SummaryRow {
+    pub plant: String,
+    pub plumbing: Plumbing,
+    pub law: Law,
+    pub scenarios: usize,
+    pub mean_cost: Option<f64>,
+    pub ci: Option<(f64, f64)>,
+    pub failures: usize,
+    pub mean_overshoot: Option<f64>,
+    pub median_settling_time: Option<f64>,
+    pub median_command_tv: Option<f64>,
+}
+
+/// A pairs row: law_a against law_b on one plant and plumbing.
+#[derive(Clone, Debug)]
+pub struct PairRow {
+    pub plant: String,
+    pub plumbing: Plumbing,
+    pub law_a: Law,
+    pub law_b: Law,
+    pub wins_a: usize,
+    pub wins_b: usize,
+    pub ties: usize,
+    pub wilcoxon_p: Option<f64>,
+}
+
+/// The bootstrap seed of summary row `i`: fixed, so the report is reproducible.
+pub fn bootstrap_seed(i: usize) -> u64 {
+    0xB007 + i as u64
+}
+
+pub fn summarize(records: &[Record]) -> (Vec<SummaryRow>, Vec<PairRow>) {
+    let mut summary = Vec::new();
+    let mut pairs = Vec::new();
+    for (plant, _) in PLANTS {
+        for &plumbing in Plumbing::ALL {
+            let of = |law: Law| -> Vec<&Record> {
+                records
+                    .iter()
+                    .filter(|r| r.plant == plant && r.plumbing == plumbing && r.law == law)
+                    .collect()
+            };
+            for &law in Law::ALL {
+                let rs = of(law);
+                if rs.is_empty() {
+                    continue;
+                }
+                let shipped: Vec<&Record> = rs.iter().copied().filter(|r| r.rank == 0).collect();
+                let ok: Vec<f64> = shipped.iter().filter_map(|r| r.rmse).collect();
+                let pick = |f: fn(&Record) -> Option<f64>| -> Vec<f64> {
+                    shipped.iter().filter_map(|r| f(r)).collect()
+                };
+                summary.push(SummaryRow {
+                    plant: plant.into(),
+                    plumbing,
+                    law,
+                    scenarios: shipped.len(),
+                    mean_cost: stats::mean(&ok),
+                    ci: stats::bootstrap_mean_ci(&ok, bootstrap_seed(summary.len())),
+                    failures: shipped.len() - ok.len(),
+                    mean_overshoot: stats::mean(&pick(|r| r.overshoot)),
+                    median_settling_time: stats::median(&pick(|r| r.settling_time)),
+                    median_command_tv: stats::median(&pick(|r| r.command_tv)),
+                });
+            }
+            for (i, &a) in Law::ALL.iter().enumerate() {
+                for &b in &Law::ALL[i + 1..] {
+                    let (ca, cb) = (costs(&of(a)), costs(&of(b)));
+                    let common: Vec<usize> =
+                        ca.keys().filter(|s| cb.contains_key(s)).copied().collect();
+                    if common.is_empty() {
+                        continue;
+                    }
+                    let mut counts = [0usize; 3];
+                    for s in &common {
+                        counts[match outcome(ca[s], cb[s]) {
+                            std::cmp::Ordering::Less => 0,
+                            std::cmp::Ordering::Greater => 1,
+                            std::cmp::Ordering::Equal => 2,
+                        }] += 1;
+                    }
+                    let xa: Vec<f64> = common.iter().map(|s| ca[s].0).collect();
+                    let xb: Vec<f64> = common.iter().map(|s| cb[s].0).collect();
+                    pairs.push(PairRow {
+                        plant: plant.into(),
+                        plumbing,
+                        law_a: a,
+                        law_b: b,
+                        wins_a: counts[0],
+                        wins_b: counts[1],
+                        ties: counts[2],
+                        wilcoxon_p: stats::wilcoxon(&xa, &xb),
+                    });
+                }
+            }
+        }
+    }
+    (summary, pairs)
+}
+
+fn field(x: Option<f64>) -> String {
+    x.map_or(String::new(), |v| format!("{v}"))
+}
+
+fn write_csv(path: &Path, header: &[&str], rows: &[Vec<String>]) -> Result<(), String> {
+    let mut w = csv::Writer::from_path(path)
+        .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+    let fail = |e: csv::Error| format!("cannot write {}: {e}", path.display());
+    w.write_record(header).map_err(fail)?;
+    for r in rows {
+        w.write_record(r).map_err(fail)?;
+    }
+    w.flush()
+        .map_err(|e| format!("cannot write {}: {e}", path.display()))
+}
+
+pub const SUMMARY_COLUMNS: [&str; 11] = [
+    "plant",
+    "plumbing",
+    "law",
+    "scenarios",
+    "mean_cost",
+    "ci95_low",
+    "ci95_high",
+    "failures",
+    "mean_overshoot",
+    "median_settling_time",
+    "median_command_tv",
+];
+
+pub const PAIR_COLUMNS: [&str; 8] = [
+    "plant",
+    "plumbing",
+    "law_a",
+    "law_b",
+    "wins_a",
+    "wins_b",
+    "ties",
+    "wilcoxon_p",
+];
+
+fn write_scenarios(path: &Path, scenarios: &[Scenario]) -> Result<(), String> {
+    let header = [
+        "scenario",
+        "mass",
+        "lift_scale",
+        "actuator_time_constant",
+        "flap_frequency",
+        "gust_peak",
+        "gust_axis",
+        "gust_time",
+        "gust_duration",
+        "noise",
+        "payload",
+        "payload_time",
+        "reference_shape",
+        "reference_end",
+        "reference_time",
+        "reference_duration",
+        "reference_amplitude",
+        "reference_frequency",
+        "climb_rate_limit",
+        "acceleration_limit",
+    ];
+    let rows: Vec<Vec<String>> = scenarios
+        .iter()
+        .map(|s| {
+            let r = &s.reference;
+            let mut v: Vec<String> = [
+                s.mass,
+                s.lift_scale,
+                s.actuator_time_constant,
+                s.flap_frequency,
+                s.gust_peak,
+            ]
+            .iter()
+            .map(|x| format!("{x}"))
+            .collect();
+            v.insert(0, s.index.to_string());
+            v.push(s.gust_axis.into());
+            v.extend(
+                [
+                    s.gust_time,
+                    s.gust_duration,
+                    s.noise,
+                    s.payload,
+                    s.payload_time,
+                ]
+                .iter()
+                .map(|x| format!("{x}")),
+            );
+            v.push(r.shape.name().into());
+            v.extend(
+                [
+                    r.end,
+                    r.time,
+                    r.duration,
+                    r.amplitude,
+                    r.frequency,
+                    s.limits.climb_rate,
+                    s.limits.acceleration,
+                ]
+                .iter()
+                .map(|x| format!("{x}")),
+            );
+            v
+        })
+        .collect();
+    write_csv(path, &header, &rows)
+}
+
+fn load_spec(path: &Path) -> Result<crate::sweep::spec::Spec, String> {
+    let shipped = crate::fmus::shipped();
+    crate::sweep::spec::Spec::load(path, &shipped[0].description, &shipped[1].description)
+}
+
+/// The sweep spec of the step table on one plant.
+fn step_spec(model: i32, steps: &[f64]) -> String {
+    let list = |v: &[String]| v.join(", ");
+    format!(
+        "# Written by `fwmav benchmark`: RMSE against the communication step.\n\
+         duration = {:?}\n\n[grid]\n\"plant.model\" = [{model}]\n\"master.step\" = [{}]\n\
+         plumbing = [{}]\nlaw = [{}]\n\n[zip]\n\
+         \"reference.shape\" = [\"step\", \"sine\"]\n\"reference.end\" = [2.0, 0.0]\n\
+         \"reference.time\" = [1.0, 0.0]\n\"reference.amplitude\" = [0.0, 0.5]\n\
+         \"reference.frequency\" = [0.0, 0.2]\n",
+        scenarios::DURATION,
+        list(&steps.iter().map(|h| format!("{h:?}")).collect::<Vec<_>>()),
+        list(
+            &Plumbing::ALL
+                .iter()
+                .map(|p| format!("{:?}", p.slug()))
+                .collect::<Vec<_>>()
+        ),
+        list(
+            &Law::ALL
+                .iter()
+                .map(|l| format!("{:?}", l.slug()))
+                .collect::<Vec<_>>()
+        ),
+    )
+}
+
+/// The two references of the step table, by `reference.shape`.
+pub const STEP_REFERENCES: [(&str, &str); 2] = [
+    ("step", "step 0 -> 2 m at 1 s"),
+    ("sine", "sine 0.5 m, 0.2 Hz"),
+];
+
+fn run_steps(dist: &Path, opts: &Options) -> Result<String, String> {
+    let mut rows = Vec::new();
+    for (plant, model) in PLANTS {
+        // The identified model runs at its 0.01 s sample time: only whole multiples of it.
+        let steps: Vec<f64> = STEPS
+            .iter()
+            .copied()
+            .filter(|&h| model == 0 || h >= 0.01)
+            .collect();
+        let dir = opts.out.join("steps").join(plant);
+        std::fs::create_dir_all(&dir)
+            .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+        let spec_path = dir.join("spec.toml");
+        std::fs::write(&spec_path, step_spec(model, &steps))
+            .map_err(|e| format!("cannot write {}: {e}", spec_path.display()))?;
+        let spec = load_spec(&spec_path)?;
+        crate::sweep::run(&spec, dist, &sweep_options(&dir, opts))?;
+        let mut r = csv::Reader::from_path(dir.join("runs.csv")).map_err(|e| e.to_string())?;
+        let headers = r.headers().map_err(|e| e.to_string())?.clone();
+        let col = |n: &str| headers.iter().position(|h| h == n).unwrap_or(usize::MAX);
+        let (c_law, c_plumbing, c_step, c_shape, c_rmse, c_status) = (
+            col("law"),
+            col("plumbing"),
+            col("master.step"),
+            col("reference.shape"),
+            col("rmse"),
+            col("status"),
+        );
+        for row in r.records() {
+            let row = row.map_err(|e| e.to_string())?;
+            let get = |i: usize| row.get(i).unwrap_or("").to_string();
+            let rmse = if get(c_status) == "ok" {
+                get(c_rmse)
+            } else {
+                String::new()
+            };
+            rows.push(vec![
+                plant.to_string(),
+                get(c_plumbing),
+                get(c_law),
+                get(c_shape),
+                get(c_step),
+                rmse,
+            ]);
+        }
+    }
+    rows.sort();
+    write_csv(
+        &opts.out.join("steps.csv"),
+        &["plant", "plumbing", "law", "reference", "step", "rmse"],
+        &rows,
+    )?;
+    let mut table = String::from(
+        "\nRMSE (m) against the communication step h (s); ratio = RMSE(0.05) / RMSE(0.01)\n",
+    );
+    for (plant, _) in PLANTS {
+        for (shape, name) in STEP_REFERENCES {
+            let _ = writeln!(
+                table,
+                "\n{plant} plant, {name}\n{:<22}{}     ratio",
+                "",
+                STEPS.iter().map(|h| format!("{h:>9}")).collect::<String>()
+            );
+            for &plumbing in Plumbing::ALL {
+                for &law in Law::ALL {
+                    let at = |h: f64| {
+                        rows.iter()
+                            .find(|r| {
+                                r[0] == plant
+                                    && r[1] == plumbing.slug()
+                                    && r[2] == law.slug()
+                                    && r[3] == shape
+                                    && r[4].parse::<f64>().ok() == Some(h)
+                            })
+                            .and_then(|r| r[5].parse::<f64>().ok())
+                    };
+                    let cells: String = STEPS
+                        .iter()
+                        .map(|&h| at(h).map_or(format!("{:>9}", "-"), |x| format!("{x:>9.4}")))
+                        .collect();
+                    let ratio = at(0.05)
+                        .zip(at(0.01))
+                        .map_or("-".into(), |(a, b)| format!("{:.2}", a / b));
+                    let _ = writeln!(
+                        table,
+                        "{:<22}{cells}  {ratio:>6}",
+                        format!("{law}/{plumbing}")
+                    );
+                }
+            }
+        }
+    }
+    Ok(table)
+}
+
+fn sweep_options(out: &Path, opts: &Options) -> crate::sweep::Options {
+    crate::sweep::Options {
+        out: out.to_path_buf(),
+        jobs: opts.jobs,
+        plots: false,
+        progress: opts.progress,
+        summarize: false,
+    }
+}
+
+pub fn run(dist: &Path, opts: &Options) -> Result<(), String> {
+    let started = std::time::Instant::now();
+    std::fs::create_dir_all(&opts.out)
+        .map_err(|e| format!("cannot create {}: {e}", opts.out.display()))?;
+    let nominal = scenarios::limits(&mav_physics::PlantParams::default())?;
+    let scenarios = scenarios::generate(opts.scenarios, opts.seed)?;
+    let (climb, accel): (Vec<f64>, Vec<f64>) = scenarios
+        .iter()
+        .map(|s| (s.limits.climb_rate, s.limits.acceleration))
+        .unzip();
+    let range = |v: &[f64]| {
+        let lo = v.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        format!("{lo:.2}..{hi:.2}")
+    };
+    println!(
+        "{} scenarios (seed {}): the nominal vehicle climbs at up to {:.2} m/s and accelerates up at {:.2} m/s^2; \
+         the scenario vehicles with their payload {} m/s and {} m/s^2; references ask for at most {:.0} % of their own",
+        scenarios.len(),
+        opts.seed,
+        nominal.climb_rate,
+        nominal.acceleration,
+        range(&climb),
+        range(&accel),
+        100.0 * scenarios::FEASIBLE_FRACTION
+    );
+    write_scenarios(&opts.out.join("scenarios.csv"), &scenarios)?;
+    let ranks = scenarios::ranks();
+    let spec_path = opts.out.join("spec.toml");
+    std::fs::write(&spec_path, scenarios::spec(&scenarios, ranks))
+        .map_err(|e| format!("cannot write {}: {e}", spec_path.display()))?;
+    let spec = load_spec(&spec_path)?;
+    crate::sweep::run(&spec, dist, &sweep_options(&opts.out, opts))?;
+    let records = read_runs(&opts.out.join("runs.csv"))?;
+    let (summary, pairs) = summarize(&records);
+    let summary_rows: Vec<Vec<String>> = summary
+        .iter()
+        .map(|r| {
+            vec![
+                r.plant.clone(),
+                r.plumbing.slug().into(),
+                r.law.slug().into(),
+                r.scenarios.to_string(),
+                field(r.mean_cost),
+                field(r.ci.map(|c| c.0)),
+                field(r.ci.map(|c| c.1)),
+                r.failures.to_string(),
+                field(r.mean_overshoot),
+                field(r.median_settling_time),
+                field(r.median_command_tv),
+            ]
+        })
+        .collect();
+    write_csv(
+        &opts.out.join("summary.csv"),
+        &SUMMARY_COLUMNS,
+        &summary_rows,
+    )?;
+    let pair_rows: Vec<Vec<String>> = pairs
+        .iter()
+        .map(|p| {
+            vec![
+                p.plant.clone(),
+                p.plumbing.slug().into(),
+                p.law_a.slug().into(),
+                p.law_b.slug().into(),
+                p.wins_a.to_string(),
+                p.wins_b.to_string(),
+                p.ties.to_string(),
+                field(p.wilcoxon_p),
+            ]
+        })
+        .collect();
+    write_csv(&opts.out.join("pairs.csv"), &PAIR_COLUMNS, &pair_rows)?;
+    print!("{}", report(&summary, &pairs, ranks));
+    if opts.plots {
+        for (plant, _) in PLANTS {
+            let groups: Vec<(String, Vec<f64>)> = Plumbing::ALL
+                .iter()
+                .flat_map(|&p| Law::ALL.iter().map(move |&l| (p, l)))
+                .map(|(p, l)| {
+                    let v = records
+                        .iter()
+                        .filter(|r| {
+                            r.plant == plant && r.plumbing == p && r.law == l && r.rank == 0
+                        })
+                        .filter_map(|r| r.rmse)
+                        .collect();
+                    (format!("{}/{}", l.slug(), p.slug()), v)
+                })
+                .collect();
+            crate::plot::boxes(
+                &opts.out.join(format!("{plant}.png")),
+                &format!(
+                    "RMSE over {} scenarios, {plant} plant (shipped gains)",
+                    scenarios.len()
+                ),
+                "RMSE (m)",
+                &groups,
+            )?;
+        }
+    }
+    if opts.steps {
+        print!("{}", run_steps(dist, opts)?);
+    }
+    println!(
+        "\nbenchmark: {:.0} s on {} worker(s); wrote {}",
+        started.elapsed().as_secs_f64(),
+        opts.jobs,
+        opts.out.display()
+    );
+    Ok(())
+}
+
+/// The summary and the pairs as text.
+fn report(summary: &[SummaryRow], pairs: &[PairRow], ranks: usize) -> String {
+    let mut t = String::new();
+    let opt = |x: Option<f64>, w: usize, p: usize| {
+        x.map_or(format!("{:>w$}", "-"), |v| format!("{v:>w$.p$}"))
+    };
+    for (plant, _) in PLANTS {
+        for &plumbing in Plumbing::ALL {
+            let _ = writeln!(
+                t,
+                "\n{plant} plant, {plumbing} plumbing: RMSE (m), shipped gains; overshoot (m), settling (s), command variation (deg/s)\n\
+                 {:<16}{:>8} {:>17} {:>5} {:>9} {:>8} {:>8}",
+                "law", "mean", "95 % CI", "fail", "overshoot", "settling", "TV"
+            );
+            for r in summary
+                .iter()
+                .filter(|r| r.plant == plant && r.plumbing == plumbing)
+            {
+                let ci =
+                    r.ci.map_or("-".into(), |(lo, hi)| format!("[{lo:.4}, {hi:.4}]"));
+                let _ = writeln!(
+                    t,
+                    "{:<16}{} {ci:>17} {:>5} {} {} {}",
+                    r.law.slug(),
+                    opt(r.mean_cost, 8, 4),
+                    r.failures,
+                    opt(r.mean_overshoot, 9, 3),
+                    opt(r.median_settling_time, 8, 2),
+                    opt(r.median_command_tv, 8, 1)
+                );
+            }
+            for p in pairs
+                .iter()
+                .filter(|p| p.plant == plant && p.plumbing == plumbing)
+            {
+                let _ = writeln!(
+                    t,
+                    "  {} vs {}: {} wins, {} losses, {} ties (within the spread of {ranks} seeds), Wilcoxon p = {}",
+                    p.law_a,
+                    p.law_b,
+                    p.wins_a,
+                    p.wins_b,
+                    p.ties,
+                    p.wilcoxon_p.map_or("-".into(), |x| format!("{x:.3e}"))
+                );
+            }
+        }
+    }
+    t
+}
