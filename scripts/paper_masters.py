@@ -1,12 +1,12 @@
 #!/usr/bin/env python3
 """The paper's closed-loop experiment (`fwmav paper`) through three Python masters.
 
-    .venv/bin/python scripts/paper_masters.py --reference 5 --controller pid --plant physics \
+    .venv/bin/python scripts/paper_masters.py --reference 5 --law pid --plumbing shared --plant physics \
         --duration 20 --master all --out results/paper_masters
 
 Every master runs dist/FWMAVPlant.fmu and dist/FWMAVController.fmu with the 10 same-named Real
 output -> input pairs connected, a 0.01 s communication step, plant `model` and `amplitude_0` =
-the controller's `hover_amplitude` start value, controller `algorithm` and `reference`.
+the controller's `hover_amplitude` start value, controller `law`, `plumbing` and `reference`.
 
 fmpy    A loop over fmpy.fmi2.FMU2Slave that copies the Rust master (src/master.rs, src/paper.rs):
         Jacobi coupling, t_k = k h computed; at each t_k every connected output is read (at k = 0:
@@ -35,6 +35,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import re
 import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -51,16 +52,22 @@ COLUMNS = ["t", "reference", "altitude", "amp_1", "amp_2", "amp_3", "amp_4", "ro
 # (component, variable) of the recorded columns after t: 0 = plant, 1 = controller (as in paper.rs)
 PROBES = [(1, "reference_value"), (0, "altitude"), (1, "amp_1"), (1, "amp_2"), (1, "amp_3"),
           (1, "amp_4"), (0, "roll"), (0, "pitch")]
-ALGORITHM = {"fuzzy": 0, "pid": 1, "fixed": 2}  # the controller's `algorithm`
-SLUG = {"fuzzy": "fuzzy", "pid": "pid", "fixed": "fixed_fuzzy"}  # as in the Rust runs/*.csv
 MODEL = {"physics": 0, "identified": 1}  # the plant's `model`
+LAWS = ["adaptive_fuzzy", "pid", "fixed_fuzzy", "adrc", "paper_fuzzy"]
+PLUMBINGS = ["plain", "shared"]
+
+
+def codes(description: str) -> dict[str, int]:
+    """The integer codes an enumeration-like parameter's description lists ("0 = plain, ...")."""
+    return {name: int(code) for code, name in re.findall(r"(\d+) = ([a-z_]+)", description)}
 MASTERS = ("fmpy", "cosim", "ssp")
 
 
 @dataclass
 class Experiment:
     reference: int = 5  # the controller's `reference` (1..6 the paper's; 0 = altitude_ref input)
-    controller: str = "pid"  # pid | fuzzy | fixed
+    law: str = "pid"  # one of LAWS
+    plumbing: str = "shared"  # plain | shared
     plant: str = "physics"  # physics | identified
     duration: float = 40.0
     # Extra start values, e.g. {"ref_level": 3.0}; ints go in as Integer, floats as Real.
@@ -73,7 +80,7 @@ class Experiment:
         return round(self.duration / STEP)
 
     def name(self, master: str) -> str:
-        return f"{master}_{self.plant}_ref{self.reference}_{SLUG[self.controller]}"
+        return f"{master}_{self.plant}_ref{self.reference}_{self.plumbing}_{self.law}"
 
 
 class Models:
@@ -100,8 +107,9 @@ class Models:
         hover = float(self.vars[1]["hover_amplitude"].start)
         wanted = [
             {"model": MODEL[exp.plant], "amplitude_0": hover, **exp.plant_params},
-            {"algorithm": ALGORITHM[exp.controller], "reference": exp.reference,
-             **exp.controller_params},
+            {"law": codes(self.vars[1]["law"].description)[exp.law],
+             "plumbing": codes(self.vars[1]["plumbing"].description)[exp.plumbing],
+             "reference": exp.reference, **exp.controller_params},
         ]
         out = []
         for fmu, values in enumerate(wanted):
@@ -254,7 +262,7 @@ def run_cosim(exp: Experiment) -> np.ndarray:
 
 @dataclass
 class Parameter:
-    name: str  # e.g. "controller.algorithm"
+    name: str  # e.g. "controller.law"
     value: object
 
 
@@ -297,7 +305,8 @@ def write_csv(path: Path, rows: np.ndarray):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--reference", type=int, default=5, choices=range(1, 7))
-    ap.add_argument("--controller", choices=list(ALGORITHM), default="pid")
+    ap.add_argument("--law", choices=LAWS, default="pid")
+    ap.add_argument("--plumbing", choices=PLUMBINGS, default="shared")
     ap.add_argument("--plant", choices=list(MODEL), default="physics")
     ap.add_argument("--duration", type=float, default=40.0)
     ap.add_argument("--master", choices=[*MASTERS, "all"], default="all")
@@ -305,20 +314,20 @@ def main(argv=None):
     ap.add_argument("--dist", type=Path, default=DIST)
     args = ap.parse_args(argv)
 
-    exp = Experiment(reference=args.reference, controller=args.controller, plant=args.plant,
-                     duration=args.duration, dist=args.dist)
+    exp = Experiment(reference=args.reference, law=args.law, plumbing=args.plumbing,
+                     plant=args.plant, duration=args.duration, dist=args.dist)
     args.out.mkdir(parents=True, exist_ok=True)
     masters = MASTERS if args.master == "all" else (args.master,)
-    print(f"{'master':<7} {'plant':<11} {'ref':>3} {'controller':<11} {'RMSE':>9} "
+    print(f"{'master':<7} {'plant':<11} {'ref':>3} {'controller':<22} {'RMSE':>9} "
           f"{'max |dz| vs ' + masters[0]:>18}")
     first = None
     for master in masters:
         rows = RUNNERS[master](exp)
         first = rows if first is None else first
         write_csv(args.out / f"{exp.name(master)}.csv", rows)
-        print(f"{master:<7} {exp.plant:<11} {exp.reference:>3} {SLUG[exp.controller]:<11} "
+        print(f"{master:<7} {exp.plant:<11} {exp.reference:>3} {exp.law + '/' + exp.plumbing:<22} "
               f"{rmse(rows):>9.4f} {np.max(np.abs(rows[:, 2] - first[:, 2])):>18.3g}")
-    print(f"wrote {args.out}/<master>_{exp.plant}_ref{exp.reference}_{SLUG[exp.controller]}.csv")
+    print(f"wrote {args.out}/<master>_{exp.plant}_ref{exp.reference}_{exp.plumbing}_{exp.law}.csv")
 
 
 if __name__ == "__main__":

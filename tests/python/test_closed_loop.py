@@ -1,4 +1,4 @@
-"""A closed loop with FWMAVPlant.fmu in FMPy holds 3 m with each algorithm.
+"""A closed loop with FWMAVPlant.fmu in FMPy holds 3 m with every law on every plumbing.
 
 The FMPy loop of scripts/paper_masters.py (the Rust master's protocol) runs the plant and the
 controller for 30 s from rest at 0 m in hover trim, controller reference 1 (constant) with
@@ -35,10 +35,12 @@ ALTITUDE_TOL = 0.2  # m
 ATTITUDE_TOL = 0.01  # rad, |roll| and |pitch| over the whole run
 
 
-@pytest.mark.parametrize("algorithm", ["fuzzy", "pid", "fixed"])
+@pytest.mark.parametrize("plumbing", pm.PLUMBINGS)
+@pytest.mark.parametrize("law", pm.LAWS)
 @pytest.mark.parametrize("plant", ["physics", "identified"])
-def test_holds_3_m(plant, algorithm):
-    exp = pm.Experiment(reference=1, controller=algorithm, plant=plant, duration=DURATION,
+def test_holds_3_m(plant, law, plumbing):
+    algorithm = f"{law}/{plumbing}"
+    exp = pm.Experiment(reference=1, law=law, plumbing=plumbing, plant=plant, duration=DURATION,
                         controller_params={"ref_level": LEVEL})
     logs = [LogCapture(), LogCapture()]
     rows = pm.run_fmpy(exp, callbacks=[log.callbacks for log in logs])

@@ -40,27 +40,32 @@ import paper_masters as pm  # noqa: E402
 
 BINARY = REPO / "target" / "release" / "fwmav"
 REFERENCE, PLANT, DURATION = 5, "physics", 20.0
-CONTROLLERS = ["pid", "fuzzy", "fixed"]
+# (law, plumbing): the shared plumbing's PID and adaptive fuzzy law, and the paper's law.
+CONTROLLERS = [("pid", "shared"), ("adaptive_fuzzy", "shared"), ("paper_fuzzy", "plain")]
 
 
-def experiment(controller: str) -> pm.Experiment:
-    return pm.Experiment(reference=REFERENCE, controller=controller, plant=PLANT, duration=DURATION)
+def experiment(controller: tuple[str, str]) -> pm.Experiment:
+    law, plumbing = controller
+    return pm.Experiment(reference=REFERENCE, law=law, plumbing=plumbing, plant=PLANT,
+                         duration=DURATION)
 
 
 @pytest.fixture(scope="module")
 def rust_runs(tmp_path_factory) -> dict[str, np.ndarray]:
-    """The Rust master's runs/<plant>_ref5_<controller>.csv for all three controllers (one call)."""
+    """The Rust master's runs/<plant>_ref5_<plumbing>_<law>.csv of the shipped gains (one call)."""
     if not BINARY.is_file():
         pytest.skip(f"{BINARY.relative_to(REPO)} is missing: run `cargo build --release` first")
     out = tmp_path_factory.mktemp("rust_paper")
     cmd = [str(BINARY), "paper", "--reference", str(REFERENCE), "--plant", PLANT,
-           "--duration", str(DURATION), "--no-plots", "--out", str(out), "--dist", str(pm.DIST)]
+           "--duration", str(DURATION), "--seeds", "1", "--no-plots", "--out", str(out),
+           "--dist", str(pm.DIST)]
     proc = subprocess.run(cmd, cwd=REPO, capture_output=True, text=True, timeout=900)
     assert proc.returncode == 0, f"{' '.join(cmd)} failed:\n{proc.stdout}\n{proc.stderr}"
     runs = {}
     for c in CONTROLLERS:
-        rows = np.loadtxt(out / "runs" / f"{PLANT}_ref{REFERENCE}_{pm.SLUG[c]}.csv", delimiter=",",
-                          skiprows=1)
+        law, plumbing = c
+        rows = np.loadtxt(out / "runs" / f"{PLANT}_ref{REFERENCE}_{plumbing}_{law}.csv",
+                          delimiter=",", skiprows=1)
         assert rows.shape == (experiment(c).steps, len(pm.COLUMNS)), rows.shape
         runs[c] = rows
     return runs
@@ -79,7 +84,7 @@ def assert_close(ours, rust, column, tol, master):
     assert err <= tol, f"{master}: {column} differs from the Rust master by {err:.3g} at t = {t} (> {tol})"
 
 
-@pytest.mark.parametrize("controller", CONTROLLERS)
+@pytest.mark.parametrize("controller", CONTROLLERS, ids=lambda c: "/".join(c))
 def test_fmpy_loop_matches_rust(rust_runs, controller):
     logs = [LogCapture(), LogCapture()]
     ours = pm.run_fmpy(experiment(controller), callbacks=[log.callbacks for log in logs])
@@ -90,7 +95,7 @@ def test_fmpy_loop_matches_rust(rust_runs, controller):
         assert not log.errors(), log.text()
 
 
-@pytest.mark.parametrize("controller", CONTROLLERS)
+@pytest.mark.parametrize("controller", CONTROLLERS, ids=lambda c: "/".join(c))
 def test_libcosim_matches_rust(rust_runs, controller):
     ours = pm.run_cosim(experiment(controller))
     rust = rust_runs[controller]
@@ -103,7 +108,7 @@ def test_libcosim_matches_rust(rust_runs, controller):
         assert_close(ours, same, column, 1e-12, "libcosim vs the FMPy loop on libcosim's times")
 
 
-@pytest.mark.parametrize("controller", CONTROLLERS)
+@pytest.mark.parametrize("controller", CONTROLLERS, ids=lambda c: "/".join(c))
 def test_simulate_ssp_close_to_rust(rust_runs, controller):
     ours = pm.run_ssp(experiment(controller))
     rust = rust_runs[controller]
