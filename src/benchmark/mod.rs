@@ -5,6 +5,9 @@
 //! statistics (bootstrap CI of the mean RMSE, paired Wilcoxon tests), box plots, and a table
 //! of RMSE against the communication step.
 //!
+//! Interrupted, it resumes where it stopped (the sweep's runs.csv), but only with the same
+//! scenarios, gains and FMU files (`made_from`).
+//!
 //! Files in `--out`: `spec.toml` and `scenarios.csv` (what was flown), `runs.csv` (the
 //! sweep's, one row per run), `summary.csv` (plant, plumbing, law: scenarios, mean cost,
 //! its 95 % CI, failures, mean overshoot, median settling time, median command total
@@ -416,7 +419,9 @@ fn run_steps(dist: &Path, opts: &Options) -> Result<String, String> {
         std::fs::create_dir_all(&dir)
             .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
         let spec_path = dir.join("spec.toml");
-        std::fs::write(&spec_path, step_spec(model, &steps))
+        let text = step_spec(model, &steps);
+        claim(&dir, &text, dist)?;
+        std::fs::write(&spec_path, &text)
             .map_err(|e| format!("cannot write {}: {e}", spec_path.display()))?;
         let spec = load_spec(&spec_path)?;
         crate::sweep::run(&spec, dist, &sweep_options(&dir, opts))?;
@@ -498,6 +503,43 @@ fn run_steps(dist: &Path, opts: &Options) -> Result<String, String> {
     Ok(table)
 }
 
+/// FNV-1a, 64 bits: a stable fingerprint of what a results directory was made from.
+fn fingerprint(parts: &[&[u8]]) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for part in parts {
+        for &b in *part {
+            h = (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3);
+        }
+        h = (h ^ 0xff).wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    h
+}
+
+/// Resuming reuses the runs already in `dir`: only when they come from the same spec and the
+/// same FMU files. `dir/made_from` records that; another spec or a rebuilt FMU is refused.
+fn claim(dir: &Path, spec: &str, dist: &Path) -> Result<(), String> {
+    let mut files = Vec::new();
+    for name in ["FWMAVPlant.fmu", "FWMAVController.fmu"] {
+        let path = dist.join(name);
+        files.push(
+            std::fs::read(&path).map_err(|e| format!("cannot read {}: {e}", path.display()))?,
+        );
+    }
+    let mut parts: Vec<&[u8]> = vec![spec.as_bytes()];
+    parts.extend(files.iter().map(Vec::as_slice));
+    let stamp = format!("{:016x}\n", fingerprint(&parts));
+    let path = dir.join("made_from");
+    match std::fs::read_to_string(&path) {
+        Ok(old) if old == stamp => Ok(()),
+        Ok(_) if dir.join("runs.csv").exists() => Err(format!(
+            "{} holds runs of another benchmark (other scenarios, gains or FMUs): remove it or use another --out",
+            dir.display()
+        )),
+        _ => std::fs::write(&path, stamp)
+            .map_err(|e| format!("cannot write {}: {e}", path.display())),
+    }
+}
+
 fn sweep_options(out: &Path, opts: &Options) -> crate::sweep::Options {
     crate::sweep::Options {
         out: out.to_path_buf(),
@@ -537,7 +579,9 @@ pub fn run(dist: &Path, opts: &Options) -> Result<(), String> {
     write_scenarios(&opts.out.join("scenarios.csv"), &scenarios)?;
     let ranks = scenarios::ranks();
     let spec_path = opts.out.join("spec.toml");
-    std::fs::write(&spec_path, scenarios::spec(&scenarios, ranks))
+    let text = scenarios::spec(&scenarios, ranks);
+    claim(&opts.out, &text, dist)?;
+    std::fs::write(&spec_path, &text)
         .map_err(|e| format!("cannot write {}: {e}", spec_path.display()))?;
     let spec = load_spec(&spec_path)?;
     crate::sweep::run(&spec, dist, &sweep_options(&opts.out, opts))?;
