@@ -97,7 +97,8 @@ enum Command {
     },
 }
 
-/// Prints the FMUs' warnings and errors, which reach fwmav through the fmi crate's logger.
+/// Prints the FMUs' warnings and errors, which reach fwmav through the fmi crate's logger; what
+/// the master holds goes into the error of the call it explains instead (or comes back later).
 struct StderrLog;
 
 impl log::Log for StderrLog {
@@ -105,6 +106,9 @@ impl log::Log for StderrLog {
         m.level() <= log::Level::Warn
     }
     fn log(&self, record: &log::Record) {
+        if fwmav::master::hold(record) {
+            return;
+        }
         if self.enabled(record.metadata()) {
             eprintln!(
                 "fwmav: {}: {}",

@@ -9,8 +9,125 @@ use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
 use fmi::fmi2::schema::Causality;
 use fmi::traits::FmiImport;
-use std::collections::HashMap;
+use std::cell::RefCell;
+use std::collections::{HashMap, VecDeque};
 use std::path::Path;
+
+/// The messages the FMUs log while this thread is inside the master, held so that a call that
+/// fails can carry what its instance said (the `fmi` crate hands every message to the `log`
+/// facade at once, with the instance name as the target and no other way to tell whose it is).
+#[derive(Default)]
+struct Held {
+    messages: VecDeque<(String, log::Level, String)>,
+    dropped: usize,
+}
+
+/// A failure is explained by the FMU's last few messages; an FMU that logs at every step must
+/// not grow this without bound.
+const MAX_HELD: usize = 64;
+
+thread_local! {
+    static HELD: RefCell<Option<Held>> = const { RefCell::new(None) };
+}
+
+/// For the process's logger, with every record: true when `record` is an FMU's message that
+/// this thread holds for the master (which puts it into the error it explains, or passes it on
+/// to the logger when the call it came from is over). Records from elsewhere are not held.
+pub fn hold(record: &log::Record) -> bool {
+    // The `fmi` crate's C logger builds its records with this module path.
+    if record.module_path() != Some("logger") {
+        return false;
+    }
+    HELD.with(|h| match h.borrow_mut().as_mut() {
+        Some(held) => {
+            if held.messages.len() == MAX_HELD {
+                held.messages.pop_front();
+                held.dropped += 1;
+            }
+            held.messages.push_back((
+                record.target().to_owned(),
+                record.level(),
+                record.args().to_string(),
+            ));
+            true
+        }
+        None => false,
+    })
+}
+
+/// While alive, this thread's FMU messages are held (nested scopes share the outermost one);
+/// the outermost passes on what no error took when it ends.
+struct HoldScope {
+    outermost: bool,
+}
+
+impl HoldScope {
+    fn begin() -> HoldScope {
+        HELD.with(|h| {
+            let mut h = h.borrow_mut();
+            let outermost = h.is_none();
+            if outermost {
+                *h = Some(Held::default());
+            }
+            HoldScope { outermost }
+        })
+    }
+}
+
+impl Drop for HoldScope {
+    fn drop(&mut self) {
+        if !self.outermost {
+            return;
+        }
+        let Some(held) = HELD.with(|h| h.borrow_mut().take()) else {
+            return;
+        };
+        if held.dropped > 0 {
+            log::warn!(target: "fmu", "{} earlier FMU messages not shown", held.dropped);
+        }
+        for (instance, level, message) in held.messages {
+            log::log!(target: "fmu", level, "{instance}: {message}");
+        }
+    }
+}
+
+/// A failed FMI call of `instance` (of the FMU `id`), with what the instance logged in this scope
+/// (taken: not passed on again).
+fn failure(id: &str, instance: &str, what: &str, e: &dyn std::fmt::Display) -> String {
+    // FMUs often start a message with the function's name, which `what` has said already.
+    let call = what
+        .split(|c: char| !c.is_ascii_alphanumeric())
+        .next()
+        .unwrap_or(what);
+    format!("{id} ({instance}): {what}: {e}{}", said(instance, call))
+}
+
+/// What `instance` logged so far in this scope, taken, as `: a; b`, without `call: ` before each.
+fn said(instance: &str, call: &str) -> String {
+    let taken: Vec<String> = HELD.with(|h| {
+        let mut h = h.borrow_mut();
+        let Some(held) = h.as_mut() else {
+            return Vec::new();
+        };
+        let (theirs, others) = std::mem::take(&mut held.messages)
+            .into_iter()
+            .partition(|(who, _, _)| who == instance);
+        held.messages = others;
+        let prefix = format!("{call}: ");
+        theirs
+            .into_iter()
+            .map(|(_, _, m)| match m.strip_prefix(&prefix) {
+                Some(rest) => rest.to_owned(),
+                None => m,
+            })
+            .collect()
+    });
+    if taken.is_empty() {
+        String::new()
+    } else {
+        format!(": {}", taken.join("; "))
+    }
+}
 
 /// The value references of an FMU's outputs, in declaration order.
 pub fn output_vrs(import: &Fmi2Import) -> Vec<u32> {
@@ -120,7 +237,7 @@ fn instantiate(
     starts: &StartValues,
     stop: f64,
 ) -> Result<InstanceCS, String> {
-    let fail = |what: &str, e: &dyn std::fmt::Display| format!("{} ({name}): {what}: {e}", fmu.id);
+    let fail = |what: &str, e: &dyn std::fmt::Display| failure(&fmu.id, name, what, e);
     let mut inst = fmu
         .import
         .instantiate_cs(name, false, false)
@@ -131,16 +248,16 @@ fn instantiate(
         .map_err(|e| fail("fmi2EnterInitializationMode", &e))?;
     for (n, x) in &starts.integers {
         inst.set_integer(&[fmu.vr(n)?], &[*x])
-            .map_err(|e| fail(&format!("setting {n} = {x}"), &e))?;
+            .map_err(|e| fail(&format!("fmi2SetInteger of {n} = {x}"), &e))?;
     }
     for (n, x) in &starts.reals {
         inst.set_real(&[fmu.vr(n)?], &[*x])
-            .map_err(|e| fail(&format!("setting {n} = {x}"), &e))?;
+            .map_err(|e| fail(&format!("fmi2SetReal of {n} = {x}"), &e))?;
     }
     for (n, x) in &starts.strings {
         let s = std::ffi::CString::new(x.as_str()).map_err(|e| fail(n, &e))?;
         inst.set_string(&[fmu.vr(n)?], &[s])
-            .map_err(|e| fail(&format!("setting {n} = {x:?}"), &e))?;
+            .map_err(|e| fail(&format!("fmi2SetString of {n} = {x:?}"), &e))?;
     }
     inst.exit_initialization_mode()
         .map_err(|e| fail("fmi2ExitInitializationMode", &e))?;
@@ -151,6 +268,7 @@ fn instantiate(
 pub struct Loop<'a> {
     fmus: [&'a Fmu; 2],
     insts: [InstanceCS; 2],
+    names: [String; 2],
     /// (source FMU, source vr, target vr), the target being the other FMU.
     links: Vec<(usize, u32, u32)>,
     link_names: Vec<String>,
@@ -188,6 +306,7 @@ impl<'a> Loop<'a> {
         b_starts: &StartValues,
         stop: f64,
     ) -> Result<Loop<'a>, String> {
+        let _held = HoldScope::begin();
         let fmus = [a, b];
         let (mut links, mut link_names) = (Vec::new(), Vec::new());
         for (src, dst) in [(0, 1), (1, 0)] {
@@ -199,14 +318,16 @@ impl<'a> Loop<'a> {
                 }
             }
         }
+        let names = [format!("{}_0", a.id), format!("{}_1", b.id)];
         let insts = [
-            instantiate(a, &format!("{}_0", a.id), a_starts, stop)?,
-            instantiate(b, &format!("{}_1", b.id), b_starts, stop)?,
+            instantiate(a, &names[0], a_starts, stop)?,
+            instantiate(b, &names[1], b_starts, stop)?,
         ];
         Ok(Loop {
             buffer: vec![0.0; links.len()],
             fmus,
             insts,
+            names,
             links,
             link_names,
         })
@@ -223,22 +344,40 @@ impl<'a> Loop<'a> {
         })
     }
 
+    /// A failed call of instance `i`.
+    fn fail(&self, i: usize, what: &str, e: &dyn std::fmt::Display) -> String {
+        failure(&self.fmus[i].id, &self.names[i], what, e)
+    }
+
     /// Copy every connected output (all read before any is written: Jacobi).
     fn exchange(&mut self, drive: &mut dyn Drive) -> Result<(), String> {
         for (k, &(src, vr, _)) in self.links.iter().enumerate() {
             let mut x = [0.0];
-            self.insts[src]
-                .get_real(&[vr], &mut x)
-                .map_err(|e| format!("{}: fmi2GetReal: {e}", self.fmus[src].id))?;
+            if let Err(e) = self.insts[src].get_real(&[vr], &mut x) {
+                return Err(self.fail(src, "fmi2GetReal", &e));
+            }
             self.buffer[k] = drive.transfer(&self.link_names[k], x[0]);
         }
         for (k, &(src, _, vr)) in self.links.iter().enumerate() {
             let dst = 1 - src;
-            self.insts[dst]
-                .set_real(&[vr], &[self.buffer[k]])
-                .map_err(|e| format!("{}: fmi2SetReal: {e}", self.fmus[dst].id))?;
+            if let Err(e) = self.insts[dst].set_real(&[vr], &[self.buffer[k]]) {
+                return Err(self.fail(dst, "fmi2SetReal", &e));
+            }
         }
         Ok(())
+    }
+
+    /// Read every probe into a new row.
+    fn record(&mut self, probes: &[Probe]) -> Result<Vec<f64>, String> {
+        let mut row = Vec::with_capacity(probes.len());
+        for p in probes {
+            let mut x = [0.0];
+            if let Err(e) = self.insts[p.fmu].get_real(&[p.vr], &mut x) {
+                return Err(self.fail(p.fmu, "fmi2GetReal", &e));
+            }
+            row.push(x[0]);
+        }
+        Ok(row)
     }
 
     /// Run `steps` steps of `h` from t = 0, recording `probes` at every communication point
@@ -255,36 +394,26 @@ impl<'a> Loop<'a> {
         probes: &[Probe],
         drive: &mut dyn Drive,
     ) -> Result<Vec<Vec<f64>>, String> {
+        let _held = HoldScope::begin();
         let mut driven = Vec::new();
         let mut rows = Vec::with_capacity(steps + 1);
-        let mut record = |insts: &mut [InstanceCS; 2]| -> Result<(), String> {
-            let mut row = Vec::with_capacity(probes.len());
-            for p in probes {
-                let mut x = [0.0];
-                insts[p.fmu]
-                    .get_real(&[p.vr], &mut x)
-                    .map_err(|e| format!("fmi2GetReal: {e}"))?;
-                row.push(x[0]);
-            }
-            rows.push(row);
-            Ok(())
-        };
-        record(&mut self.insts)?;
+        rows.push(self.record(probes)?);
         for k in 0..steps {
             let t = k as f64 * h;
             self.exchange(drive)?;
             driven.clear();
             drive.inputs(t, &mut driven);
             for (p, x) in &driven {
-                self.insts[p.fmu]
-                    .set_real(&[p.vr], &[*x])
-                    .map_err(|e| format!("{}: fmi2SetReal: {e}", self.fmus[p.fmu].id))?;
+                if let Err(e) = self.insts[p.fmu].set_real(&[p.vr], &[*x]) {
+                    return Err(self.fail(p.fmu, "fmi2SetReal", &e));
+                }
             }
-            for (i, inst) in self.insts.iter_mut().enumerate() {
-                inst.do_step(t, h, true)
-                    .map_err(|e| format!("{}: fmi2DoStep at t = {t}: {e}", self.fmus[i].id))?;
+            for i in 0..2 {
+                if let Err(e) = self.insts[i].do_step(t, h, true) {
+                    return Err(self.fail(i, &format!("fmi2DoStep at t = {t}"), &e));
+                }
             }
-            record(&mut self.insts)?;
+            rows.push(self.record(probes)?);
         }
         Ok(rows)
     }
