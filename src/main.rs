@@ -86,6 +86,22 @@ enum Command {
         /// Directory of the packaged FMUs.
         #[arg(long, default_value = "dist")]
         dist: PathBuf,
+        /// Use the .fmu files in --dist as they are: do not build or repackage them (a
+        /// machine without the sources, such as a cluster worker).
+        #[arg(long)]
+        no_build: bool,
+        /// Only these runs: positions in the spec's expansion order from 0, as `0-9,20`.
+        /// They are added to runs.csv as usual, and no summary is written (see --summarize).
+        #[arg(long, value_name = "LIST", conflicts_with_all = ["plan", "summarize"])]
+        runs: Option<String>,
+        /// Print (JSON lines) the runs still to do and what they need, after preparing
+        /// runs.csv to take them as a run would; run nothing.
+        #[arg(long, conflicts_with = "summarize")]
+        plan: bool,
+        /// Run nothing: write summary.csv (and the plots) from runs.csv, which must hold
+        /// every run of the spec.
+        #[arg(long)]
+        summarize: bool,
     },
     /// Write modelDescription/<id>.xml and <id>.h from the variable tables (or --check them).
     Describe {
@@ -136,6 +152,10 @@ fn main() -> ExitCode {
             jobs,
             no_plots,
             dist: dist_dir,
+            no_build,
+            runs,
+            plan,
+            summarize,
         } => (|| {
             let shipped = fwmav::fmus::shipped();
             let spec = fwmav::sweep::spec::Spec::load(
@@ -143,7 +163,18 @@ fn main() -> ExitCode {
                 &shipped[0].description,
                 &shipped[1].description,
             )?;
-            dist::ensure(&dist_dir)?;
+            if plan {
+                return fwmav::sweep::plan(&spec, &out);
+            }
+            if summarize {
+                return fwmav::sweep::finish(&spec, &out, !no_plots);
+            }
+            let runs = runs
+                .map(|list| fwmav::sweep::parse_runs(&list, spec.runs.len()))
+                .transpose()?;
+            if !no_build {
+                dist::ensure(&dist_dir)?;
+            }
             let jobs =
                 jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
             if jobs == 0 {
@@ -154,6 +185,7 @@ fn main() -> ExitCode {
                 jobs,
                 plots: !no_plots,
                 progress: std::io::IsTerminal::is_terminal(&std::io::stderr()),
+                runs,
             };
             fwmav::sweep::run(&spec, &dist_dir, &opts)
         })(),

@@ -1,7 +1,7 @@
 //! `fwmav sweep`: specs are checked before any run, runs resume, failures are recorded.
 
 use fwmav::sweep::spec::Spec;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::Command;
 
 fn parse(text: &str) -> Result<Spec, String> {
@@ -112,57 +112,186 @@ fn fwmav(args: &[&str]) -> (bool, String) {
     (out.status.success(), text)
 }
 
-#[test]
-fn a_sweep_resumes_and_records_failures() {
-    let dir = std::env::temp_dir().join(format!("fwmav-sweep-{}", std::process::id()));
+/// A fresh directory for one test's sweep, holding `spec.toml`.
+fn sweep_dir(name: &str, spec: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("fwmav-sweep-{name}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("spec.toml"), spec).unwrap();
+    dir
+}
+
+fn sweep(dir: &Path, out: &str, extra: &[&str]) -> (bool, String) {
     let spec = dir.join("spec.toml");
-    // The second model file does not exist: that run fails, the others go on.
-    std::fs::write(
-        &spec,
-        "duration = 3.0\n[fixed]\nreference = 1\n\"controller.ref_level\" = 1.0\n[grid]\nalgorithm = [\"pid\", \"fuzzy\"]\n\"plant.model_file\" = [\"\", \"/no/such/model.json\"]\n\"plant.model\" = [1]\n",
-    )
-    .unwrap();
-    let out = dir.join("out");
-    let args = [
+    let out = dir.join(out);
+    let mut args = vec![
         "sweep",
         spec.to_str().unwrap(),
         "--out",
         out.to_str().unwrap(),
         "--no-plots",
     ];
-    let (ok, text) = fwmav(&args);
-    assert!(ok, "{text}");
-    let runs = std::fs::read_to_string(out.join("runs.csv")).unwrap();
-    assert_eq!(runs.lines().count(), 1 + 4);
+    args.extend(extra);
+    fwmav(&args)
+}
+
+/// runs.csv's header and its rows, sorted (runs are written in the order they finish).
+fn rows(path: &Path) -> (String, Vec<String>) {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines: Vec<String> = text.lines().map(str::to_owned).collect();
+    let header = lines.remove(0);
+    lines.sort();
+    (header, lines)
+}
+
+/// PID and adaptive fuzzy on the identified plant read from each of `model_files` ("" is the
+/// shipped model), 3 s each.
+fn model_file_runs(model_files: &str) -> String {
+    format!(
+        "duration = 3.0\n[fixed]\nreference = 1\n\"controller.ref_level\" = 1.0\n\"plant.model\" = 1\n[grid]\nalgorithm = [\"pid\", \"fuzzy\"]\n\"plant.model_file\" = [{model_files}]\n"
+    )
+}
+
+#[test]
+fn failed_runs_carry_the_fmus_message_and_fail_the_command() {
+    let dir = sweep_dir("failing", &model_file_runs("\"\", \"/no/such/model.json\""));
+    let (ok, text) = sweep(&dir, "out", &[]);
+    assert!(!ok, "a sweep with failed runs exited 0:\n{text}");
+    assert!(text.contains("2 of 4 runs failed"), "{text}");
+    let (_, lines) = rows(&dir.join("out/runs.csv"));
+    assert_eq!(lines.iter().filter(|l| l.ends_with(",ok")).count(), 2);
+    // What the plant FMU logged, not only which call returned fmi2Error.
+    let want = "FWMAVPlant (FWMAVPlant_0): fmi2ExitInitializationMode: Error: cannot read the identified model /no/such/model.json";
     assert_eq!(
-        runs.lines().filter(|l| l.ends_with(",ok")).count(),
+        lines.iter().filter(|l| l.contains(want)).count(),
         2,
-        "{runs}"
+        "{lines:#?}"
     );
-    assert_eq!(
-        runs.lines()
-            .filter(|l| l.contains("error: ") && l.contains("model.json"))
-            .count(),
-        2,
-        "{runs}"
-    );
-    // Cut the last run off mid-line, as an interruption would: only it is done again.
-    std::fs::write(out.join("runs.csv"), &runs[..runs.len() - 5]).unwrap();
-    let (ok, text) = fwmav(&args);
+    // The summary is written (some runs succeeded) and counts the failures.
+    let summary = std::fs::read_to_string(dir.join("out/summary.csv")).unwrap();
     assert!(
-        ok && text.contains("3 already in") && text.contains("1 to do"),
+        summary
+            .lines()
+            .any(|l| l.starts_with("plant.model_file,/no/such/model.json,pid,1,1,NaN")),
+        "{summary}"
+    );
+    // Again: the failed runs, and only they, are done again (and fail again).
+    let (ok, text) = sweep(&dir, "out", &[]);
+    assert!(!ok);
+    assert!(
+        text.contains("2 already in")
+            && text.contains("(2 failed runs dropped from it, to do again), 2 to do"),
         "{text}"
     );
-    assert_eq!(
-        std::fs::read_to_string(out.join("runs.csv"))
-            .unwrap()
-            .lines()
-            .count(),
-        5
+    assert_eq!(rows(&dir.join("out/runs.csv")).1, lines);
+}
+
+#[test]
+fn a_sweep_of_failures_alone_writes_no_summary() {
+    let dir = sweep_dir(
+        "all-failing",
+        &model_file_runs("\"/no/such/model.json\", \"/nor/this.json\""),
     );
-    assert!(std::fs::read_to_string(out.join("summary.csv"))
-        .unwrap()
-        .starts_with("axis,value,algorithm"));
+    std::fs::create_dir_all(dir.join("out")).unwrap();
+    std::fs::write(dir.join("out/summary.csv"), "an old summary\n").unwrap();
+    let (ok, text) = sweep(&dir, "out", &[]);
+    assert!(!ok, "{text}");
+    assert!(text.contains("all 4 runs failed"), "{text}");
+    // The first failed run of the spec says why.
+    assert!(
+        text.contains("cannot read the identified model /no/such/model.json"),
+        "{text}"
+    );
+    assert!(
+        !dir.join("out/summary.csv").exists(),
+        "a summary of failures was left"
+    );
+    assert_eq!(rows(&dir.join("out/runs.csv")).1.len(), 4);
+}
+
+#[test]
+fn an_interrupted_sweep_resumes_to_the_same_rows() {
+    let dir = sweep_dir("resume", &model_file_runs("\"\""));
+    let (ok, text) = sweep(&dir, "out", &[]);
+    assert!(ok, "{text}");
+    let path = dir.join("out/runs.csv");
+    let whole = std::fs::read_to_string(&path).unwrap();
+    let before = rows(&path);
+    // Cut the last run off mid-line, as an interruption would: only it is done again.
+    std::fs::write(&path, &whole[..whole.len() - 5]).unwrap();
+    let (ok, text) = sweep(&dir, "out", &[]);
+    assert!(
+        ok && text.contains("1 already in") && text.contains("1 to do"),
+        "{text}"
+    );
+    assert_eq!(rows(&path), before);
+}
+
+#[test]
+fn parts_done_apart_merge_into_the_whole_sweep() {
+    let dir = sweep_dir(
+        "parts",
+        "duration = 3.0\n[fixed]\n\"noise.altitude\" = 0.01\n[grid]\nalgorithm = [\"pid\", \"fuzzy\", \"fixed\"]\nreference = [1, 5]\n\"noise.seed\" = [1, 2]\n",
+    );
+    let (ok, text) = sweep(&dir, "whole", &["--jobs", "2"]);
+    assert!(ok, "{text}");
+    // The plan of an empty directory: every run to do, with its settings.
+    let (ok, text) = sweep(&dir, "parts", &["--plan"]);
+    assert!(ok, "{text}");
+    let plan: Vec<serde_json::Value> = text
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(plan[0]["runs"], 12);
+    assert_eq!(plan[0]["done"], 0);
+    assert_eq!(plan.len(), 1 + 12);
+    assert_eq!(plan[1]["index"], 0);
+    assert_eq!(plan[1]["settings"]["algorithm"], "pid");
+    for (chunk, want) in [("0-4", "5 to do"), ("5,6,7-11", "7 to do")] {
+        let (ok, text) = sweep(&dir, "parts", &["--runs", chunk, "--jobs", "1"]);
+        assert!(
+            ok && text.contains(want) && text.contains("summary.csv not written"),
+            "{text}"
+        );
+        assert!(!dir.join("parts/summary.csv").exists());
+    }
+    // Done again: nothing to do.
+    let (ok, text) = sweep(&dir, "parts", &["--runs", "0-11"]);
+    assert!(ok && text.contains("0 to do"), "{text}");
+    let (ok, text) = sweep(&dir, "parts", &["--summarize"]);
+    assert!(ok, "{text}");
+    assert_eq!(
+        rows(&dir.join("parts/runs.csv")),
+        rows(&dir.join("whole/runs.csv"))
+    );
+    assert_eq!(
+        std::fs::read(dir.join("parts/summary.csv")).unwrap(),
+        std::fs::read(dir.join("whole/summary.csv")).unwrap()
+    );
+    let (ok, text) = sweep(&dir, "parts", &["--plan"]);
+    assert!(
+        ok && text.lines().count() == 1 && text.contains("\"done\":12"),
+        "{text}"
+    );
+}
+
+#[test]
+fn partial_sweeps_and_bad_run_lists_are_refused() {
+    let dir = sweep_dir("refused", &model_file_runs("\"\""));
+    for (runs, want) in [
+        ("9", "run 9 is not in the spec, which has 2 runs (0-1)"),
+        ("1-0", "is empty"),
+        ("x", "is not a run position"),
+    ] {
+        let (ok, text) = sweep(&dir, "out", &["--runs", runs]);
+        assert!(!ok && text.contains(want), "--runs {runs}: {text}");
+    }
+    let (ok, text) = sweep(&dir, "out", &["--runs", "1"]);
+    assert!(ok, "{text}");
+    let (ok, text) = sweep(&dir, "out", &["--summarize"]);
+    assert!(
+        !ok && text.contains("1 of 2 runs of the spec are not in"),
+        "{text}"
+    );
+    assert!(!dir.join("out/summary.csv").exists());
 }

@@ -2,8 +2,13 @@
 //! parameters and disturbances, on all cores, through the same FMU path as `paper`.
 //!
 //! Nothing is lost: each finished run is appended to `DIR/runs.csv` at once, so an
-//! interrupted sweep resumes where it stopped (runs already there are not redone); a run
-//! that fails is recorded with its error and the sweep goes on.
+//! interrupted sweep resumes where it stopped (runs already done there are not redone); a run
+//! that fails is recorded with its error (and what the FMU logged), the sweep goes on, and the
+//! command fails saying how many did; a later resume does those runs again.
+//!
+//! For a cluster: `--runs` does a part of the spec's runs (positions in its expansion order),
+//! so that parts done anywhere merge into the whole; `--plan` prints what is still to do, and
+//! `--summarize` writes the summary once every run is in (scripts/sweep.py on Dask uses them).
 
 pub mod metrics;
 pub mod spec;
@@ -189,15 +194,21 @@ fn csv_field(s: &str) -> String {
     }
 }
 
+/// The fields of a run's row before its measures: its id and its value of each axis.
+fn row_start(spec: &Spec, run: &BTreeMap<String, Value>) -> Vec<String> {
+    let mut fields = vec![csv_field(&run_id(run))];
+    for axis in &spec.axes {
+        fields.push(csv_field(&run[axis].to_string()));
+    }
+    fields
+}
+
 fn row_text(
     spec: &Spec,
     run: &BTreeMap<String, Value>,
     result: &Result<Measures, String>,
 ) -> String {
-    let mut fields = vec![csv_field(&run_id(run))];
-    for axis in &spec.axes {
-        fields.push(csv_field(&run[axis].to_string()));
-    }
+    let mut fields = row_start(spec, run);
     match result {
         Ok(m) => {
             for x in [m.rmse, m.iae, m.max_error, m.overshoot] {
@@ -209,7 +220,9 @@ fn row_text(
         }
         Err(e) => {
             fields.extend(std::iter::repeat_n(String::new(), 6));
-            fields.push(csv_field(&format!("error: {e}")));
+            // One line per run, so that runs.csv can be read (and resumed) line by line.
+            let one_line = e.lines().collect::<Vec<_>>().join(" | ");
+            fields.push(csv_field(&format!("error: {one_line}")));
         }
     }
     fields.join(",")
@@ -241,21 +254,34 @@ fn split_csv(line: &str) -> Vec<String> {
     fields
 }
 
-/// The run ids already in runs.csv (checked to be from a sweep with the same columns).
-fn done(path: &Path, spec: &Spec) -> Result<HashSet<String>, String> {
-    let Ok(mut text) = std::fs::read_to_string(path) else {
-        return Ok(HashSet::new());
+fn status_col(spec: &Spec) -> usize {
+    1 + spec.axes.len() + MEASURES.len() - 1
+}
+
+/// What runs.csv already holds.
+struct Done {
+    /// Ids of the runs that succeeded.
+    ok: HashSet<String>,
+    /// Failed runs dropped from the file, to be done again.
+    dropped: usize,
+}
+
+/// Make `path` ready to take more runs of `spec` (checked to be from a sweep with the same
+/// columns): a line cut off by an interruption and the runs that failed are removed, so that
+/// they are done again; the header is written to a new file.
+fn prepare(path: &Path, spec: &Spec) -> Result<Done, String> {
+    let text = match std::fs::read_to_string(path) {
+        Ok(text) => text,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => String::new(),
+        Err(e) => return Err(format!("cannot read {}: {e}", path.display())),
     };
-    if !text.is_empty() && !text.ends_with('\n') {
-        // A line cut off by an interruption: drop it, so that run is done again.
-        text.truncate(text.rfind('\n').map_or(0, |i| i + 1));
-        std::fs::write(path, &text)
-            .map_err(|e| format!("cannot repair {}: {e}", path.display()))?;
-    }
-    let mut lines = text.lines();
+    let head = header(spec);
+    // A last line without its newline was cut off mid-write.
+    let complete = &text[..text.rfind('\n').map_or(0, |i| i + 1)];
+    let mut lines = complete.lines();
     match lines.next() {
-        None => return Ok(HashSet::new()),
-        Some(h) if h == header(spec) => {}
+        None => {}
+        Some(h) if h == head => {}
         Some(_) => {
             return Err(format!(
                 "{} holds runs of another sweep (its columns differ): use another --out directory",
@@ -263,10 +289,60 @@ fn done(path: &Path, spec: &Spec) -> Result<HashSet<String>, String> {
             ))
         }
     }
-    Ok(lines
-        .filter(|l| !l.is_empty())
-        .map(|l| split_csv(l)[0].clone())
-        .collect())
+    let status = status_col(spec);
+    let (mut ok, mut kept, mut dropped) = (HashSet::new(), format!("{head}\n"), 0);
+    for line in lines.filter(|l| !l.is_empty()) {
+        let fields = split_csv(line);
+        if fields.get(status).is_some_and(|s| s == "ok") {
+            ok.insert(fields[0].clone());
+            kept.push_str(line);
+            kept.push('\n');
+        } else {
+            dropped += 1;
+        }
+    }
+    if kept != text {
+        // Beside the file and renamed over it, so that an interruption loses nothing.
+        let tmp = path.with_extension("csv.tmp");
+        std::fs::write(&tmp, &kept)
+            .and_then(|()| std::fs::rename(&tmp, path))
+            .map_err(|e| format!("cannot rewrite {}: {e}", path.display()))?;
+    }
+    Ok(Done { ok, dropped })
+}
+
+/// Parse `--runs`: positions in the spec's expansion order (from 0), as `0-9,20` (ranges
+/// inclusive), each checked against the number of runs `n`; sorted, without repeats.
+pub fn parse_runs(text: &str, n: usize) -> Result<Vec<usize>, String> {
+    let last = n.checked_sub(1);
+    let position = |s: &str| -> Result<usize, String> {
+        let i: usize = s.trim().parse().map_err(|_| {
+            format!("--runs {text:?}: {s:?} is not a run position (use e.g. 0-9,20)")
+        })?;
+        match last {
+            Some(last) if i <= last => Ok(i),
+            _ => Err(format!(
+                "--runs {text:?}: run {i} is not in the spec, which has {n} runs (0-{})",
+                n.saturating_sub(1)
+            )),
+        }
+    };
+    let mut runs = Vec::new();
+    for part in text.split(',').filter(|p| !p.trim().is_empty()) {
+        match part.split_once('-') {
+            Some((a, b)) => {
+                let (a, b) = (position(a)?, position(b)?);
+                if a > b {
+                    return Err(format!("--runs {text:?}: the range {part:?} is empty"));
+                }
+                runs.extend(a..=b);
+            }
+            None => runs.push(position(part)?),
+        }
+    }
+    runs.sort_unstable();
+    runs.dedup();
+    Ok(runs)
 }
 
 pub struct Options {
@@ -274,30 +350,95 @@ pub struct Options {
     pub jobs: usize,
     pub plots: bool,
     pub progress: bool,
+    /// Only these runs (positions in the spec), and no summary: see [`parse_runs`].
+    pub runs: Option<Vec<usize>>,
+}
+
+/// The positions of the spec's runs still to do in `out`, after [`prepare`].
+fn to_do(spec: &Spec, out: &Path) -> Result<(Vec<usize>, Done), String> {
+    std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+    let done = prepare(&out.join("runs.csv"), spec)?;
+    let todo = (0..spec.runs.len())
+        .filter(|&i| !done.ok.contains(&run_id(&spec.runs[i])))
+        .collect();
+    Ok((todo, done))
+}
+
+fn value_json(v: &Value) -> serde_json::Value {
+    match v {
+        Value::Number(x) => serde_json::json!(x),
+        Value::Text(s) => serde_json::json!(s),
+    }
+}
+
+/// `--plan`: prepare `out` as a run would, and print (JSON lines) what is still to do: first
+/// the sweep (runs, done, header, duration, step, and the files the runs name relative to the
+/// spec, which a remote worker needs beside it), then one line per run to do (its position,
+/// the start of its runs.csv row, its settings). Nothing runs.
+pub fn plan(spec: &Spec, out: &Path) -> Result<(), String> {
+    let (todo, done) = to_do(spec, out)?;
+    let mut files: Vec<&str> = spec
+        .runs
+        .iter()
+        .flat_map(|run| run.values())
+        .filter_map(|v| match v {
+            Value::Text(s) if Path::new(s).is_relative() && spec.base.join(s).is_file() => {
+                Some(s.as_str())
+            }
+            _ => None,
+        })
+        .collect();
+    files.sort_unstable();
+    files.dedup();
+    let mut text = serde_json::json!({
+        "runs": spec.runs.len(),
+        "done": done.ok.len(),
+        "redo": done.dropped,
+        "header": header(spec),
+        "duration": spec.duration,
+        "step": spec.step,
+        "files": files,
+    })
+    .to_string();
+    text.push('\n');
+    for i in todo {
+        let run = &spec.runs[i];
+        let settings: serde_json::Map<String, serde_json::Value> = run
+            .iter()
+            .map(|(k, v)| (k.clone(), value_json(v)))
+            .collect();
+        let prefix = row_start(spec, run).join(",");
+        let line = serde_json::json!({"index": i, "prefix": prefix, "settings": settings});
+        let _ = writeln!(text, "{line}");
+    }
+    std::io::stdout()
+        .write_all(text.as_bytes())
+        .map_err(|e| format!("cannot write the plan: {e}"))
 }
 
 pub fn run(spec: &Spec, dist: &Path, opts: &Options) -> Result<(), String> {
-    std::fs::create_dir_all(&opts.out)
-        .map_err(|e| format!("cannot create {}: {e}", opts.out.display()))?;
     let runs_path = opts.out.join("runs.csv");
-    let finished = done(&runs_path, spec)?;
-    let todo: Vec<&BTreeMap<String, Value>> = spec
-        .runs
-        .iter()
-        .filter(|r| !finished.contains(&run_id(r)))
-        .collect();
+    let (mut todo_all, done) = to_do(spec, &opts.out)?;
+    if let Some(selected) = &opts.runs {
+        todo_all.retain(|i| selected.binary_search(i).is_ok());
+    }
+    let todo: Vec<&BTreeMap<String, Value>> = todo_all.iter().map(|&i| &spec.runs[i]).collect();
     let mut file = std::fs::OpenOptions::new()
-        .create(true)
         .append(true)
         .open(&runs_path)
         .map_err(|e| format!("cannot open {}: {e}", runs_path.display()))?;
-    if finished.is_empty() && std::fs::metadata(&runs_path).map_or(true, |m| m.len() == 0) {
-        writeln!(file, "{}", header(spec)).map_err(|e| e.to_string())?;
-    }
+    let redo = match done.dropped {
+        0 => String::new(),
+        n => format!(" ({n} failed runs dropped from it, to do again)"),
+    };
+    let part = match &opts.runs {
+        Some(selected) => format!(" ({} selected by --runs)", selected.len()),
+        None => String::new(),
+    };
     println!(
-        "{} runs in the spec, {} already in {}, {} to do on {} worker(s)",
+        "{} runs in the spec{part}, {} already in {}{redo}, {} to do on {} worker(s)",
         spec.runs.len(),
-        finished.len(),
+        done.ok.len(),
         runs_path.display(),
         todo.len(),
         opts.jobs
@@ -361,7 +502,80 @@ pub fn run(spec: &Spec, dist: &Path, opts: &Options) -> Result<(), String> {
         todo.len() as f64 / seconds.max(1e-9),
         runs_path.display()
     );
-    summarize(spec, &opts.out, opts.plots)
+    if opts.runs.is_none() {
+        return finish(spec, &opts.out, opts.plots);
+    }
+    println!(
+        "summary.csv not written: --runs did a part of the spec (`fwmav sweep SPEC --out {} \
+         --summarize` writes it once every run is in)",
+        opts.out.display()
+    );
+    match failures {
+        0 => Ok(()),
+        n => Err(format!(
+            "{n} of {} runs failed; their status in {} says why",
+            todo.len(),
+            runs_path.display()
+        )),
+    }
+}
+
+/// `--summarize`, and the end of a whole sweep: write summary.csv (and the plots) when every
+/// run of the spec is in runs.csv and at least one succeeded; fail, saying how many, when runs
+/// failed or are missing. A summary of failures alone, or of a part of the spec, is not
+/// written (and an old one, which no longer describes runs.csv, is removed).
+pub fn finish(spec: &Spec, out: &Path, plots: bool) -> Result<(), String> {
+    let runs_path = out.join("runs.csv");
+    let text = std::fs::read_to_string(&runs_path)
+        .map_err(|e| format!("cannot read {}: {e}", runs_path.display()))?;
+    let status = status_col(spec);
+    let statuses: BTreeMap<String, String> = text
+        .lines()
+        .skip(1)
+        .filter(|l| !l.is_empty())
+        .map(split_csv)
+        .filter(|f| f.len() > status)
+        .map(|mut f| (std::mem::take(&mut f[0]), std::mem::take(&mut f[status])))
+        .collect();
+    let (mut missing, mut failed, mut first_error) = (0, 0, None);
+    for run in &spec.runs {
+        match statuses.get(&run_id(run)) {
+            None => missing += 1,
+            Some(s) if s == "ok" => {}
+            Some(s) => {
+                failed += 1;
+                first_error.get_or_insert(s.strip_prefix("error: ").unwrap_or(s));
+            }
+        }
+    }
+    let n = spec.runs.len();
+    let summary = out.join("summary.csv");
+    let first = first_error.map_or(String::new(), |e| format!("; the first says: {e}"));
+    if missing > 0 {
+        let _ = std::fs::remove_file(&summary);
+        return Err(format!(
+            "{missing} of {n} runs of the spec are not in {} yet: summary.csv not written \
+             (run the sweep again to do them)",
+            runs_path.display()
+        ));
+    }
+    if failed == n {
+        let _ = std::fs::remove_file(&summary);
+        return Err(format!(
+            "all {n} runs failed, so there is no result: summary.csv not written \
+             (the status column of {} says why{first})",
+            runs_path.display()
+        ));
+    }
+    summarize(spec, out, plots)?;
+    match failed {
+        0 => Ok(()),
+        k => Err(format!(
+            "{k} of {n} runs failed (summary.csv counts them in its `failed` column; the \
+             status column of {} says why{first}); run the same command again to redo them",
+            runs_path.display()
+        )),
+    }
 }
 
 /// Mean measures per value of each axis and algorithm, from everything in runs.csv.
