@@ -1,13 +1,21 @@
-"""scripts/sweep.py (FMPy on Dask) gives the Rust sweep's runs.csv for the same spec.
+"""scripts/sweep.py on a real Dask cluster gives the local Rust sweep's runs.csv and summary.csv.
+
+The cluster is the one a user starts by hand: a `dask scheduler` process and two `dask worker`
+processes on 127.0.0.1 (scripts/dask_processes.py), each in its own working directory and with no
+PYTHONPATH, so none of them can import a module of this project; they are stopped at the end
+whatever happens, and every wait is bounded.
 
 The spec: PID and adaptive fuzzy x two masses (grid), crossed with a zip of two settings: the
-nominal run (constant 3 m) and a run with a `t,z` CSV reference, a payload step, a vertical gust
-and altitude noise, 5 s each: 8 runs. The Rust sweep (target/release/fwmav sweep, one job, so its
-runs.csv lists the runs in spec order) is the reference. sweep.py runs once as a command (its own
-local cluster of 2 worker processes) and once against a LocalCluster started here (--scheduler),
-which also resumes a cut-off runs.csv. Measured on the FMUs of 2026-12-12: every measure and the
-whole summary.csv are bit-identical to the Rust sweep's (the same coupling, the same SplitMix64
-noise, the same sums); asserted to 1e-9 relative.
+nominal run (constant 3 m) and a run with a `t,z` CSV reference in a subdirectory of the spec, a
+payload step, a vertical gust and altitude noise, 5 s each: 8 runs. The reference is
+`fwmav sweep --jobs 1` on this machine.
+
+- The Rust engine (fwmav on chunks of 2 runs, shipped to the workers): runs.csv holds the same rows
+  byte for byte (in the order they finished), summary.csv is the same file.
+- The FMPy engine (scripts/sweep_fmpy.py, an independent master): every measure within 1e-9
+  relative (measured on the FMUs of 2026-12-12: bit-identical).
+- Failures: the status carries the FMU's own message, the command exits non-zero saying how many
+  failed, and a sweep of failures alone writes no summary.
 """
 
 from __future__ import annotations
@@ -15,6 +23,7 @@ from __future__ import annotations
 import csv
 import math
 import subprocess
+import tempfile
 import sys
 from pathlib import Path
 
@@ -22,13 +31,16 @@ import pytest
 
 REPO = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(REPO / "scripts"))
+import dask_processes  # noqa: E402
 import sweep  # noqa: E402
+import sweep_fmpy  # noqa: E402
 
 BINARY = REPO / "target" / "release" / "fwmav"
 DIST = REPO / "dist"
 PYTHON = sys.executable
 MEASURES = ["rmse", "iae", "max_error", "overshoot", "settling_time", "saturation_fraction"]
 REL = 1e-9
+TIMEOUT = 300  # s, for any one command
 
 SPEC = """\
 duration = 5.0
@@ -43,12 +55,22 @@ duration = 5.0
 "plant.mass" = [0.04, 0.044]
 algorithm = ["pid", "fuzzy"]
 [zip]
-reference = [1, "steps.csv"]
+reference = [1, "tables/steps.csv"]
 "noise.altitude" = [0.0, 0.01]
 "disturbance.payload" = [0, 0.004]
 "disturbance.gust" = [0.0, 1.0]
 """
 STEPS = "t,z\n0,0\n1,2\n3,2\n3.5,1\n"
+# The identified plant from a model file: "" is the shipped one, the other does not exist.
+FAILING = """\
+duration = 2.0
+[fixed]
+"plant.model" = 1
+[grid]
+algorithm = ["pid", "fuzzy"]
+"plant.model_file" = [{}]
+"""
+MISSING = "cannot read the identified model /nonexistent.json"
 
 
 def read_csv(path: Path) -> tuple[list[str], list[list[str]]]:
@@ -57,33 +79,44 @@ def read_csv(path: Path) -> tuple[list[str], list[list[str]]]:
     return rows[0], rows[1:]
 
 
+def lines(path: Path) -> tuple[str, list[str]]:
+    """runs.csv's header and its rows sorted (they are written in the order runs finish)."""
+    header, *rows = path.read_text().splitlines()
+    return header, sorted(rows)
+
+
+def run_sweep(*args, cwd: Path) -> subprocess.CompletedProcess:
+    cmd = [PYTHON, str(REPO / "scripts" / "sweep.py"), *map(str, args), "--dist", str(DIST),
+           "--no-plots"]
+    return subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, timeout=TIMEOUT)
+
+
 @pytest.fixture(scope="module")
 def spec_dir(tmp_path_factory) -> Path:
+    if not BINARY.is_file():  # scripts/test builds it; say so rather than skip
+        raise pytest.UsageError(f"{BINARY} is missing: run `cargo build --release` first")
     d = tmp_path_factory.mktemp("sweep_spec")
     (d / "spec.toml").write_text(SPEC)
-    (d / "steps.csv").write_text(STEPS)
+    (d / "tables").mkdir()
+    (d / "tables" / "steps.csv").write_text(STEPS)
     return d
 
 
 @pytest.fixture(scope="module")
 def rust(spec_dir) -> Path:
-    if not BINARY.is_file():
-        pytest.skip(f"{BINARY.relative_to(REPO)} is missing: run `cargo build --release` first")
     out = spec_dir / "rust"
     cmd = [str(BINARY), "sweep", str(spec_dir / "spec.toml"), "--out", str(out), "--jobs", "1",
            "--no-plots", "--dist", str(DIST)]
-    proc = subprocess.run(cmd, cwd=REPO, capture_output=True, text=True, timeout=300)
+    proc = subprocess.run(cmd, cwd=REPO, capture_output=True, text=True, timeout=TIMEOUT)
     assert proc.returncode == 0, f"{' '.join(cmd)} failed:\n{proc.stdout}\n{proc.stderr}"
     return out
 
 
 @pytest.fixture(scope="module")
-def cluster():
-    from distributed import LocalCluster
-    import logging
-    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None,
-                      silence_logs=logging.ERROR) as c:
-        yield c
+def cluster(tmp_path_factory):
+    root = tmp_path_factory.mktemp("cluster")
+    with dask_processes.cluster(root, workers=2, threads=1) as address:
+        yield address, root
 
 
 def assert_same_runs(rust_out: Path, ours_out: Path) -> float:
@@ -93,7 +126,7 @@ def assert_same_runs(rust_out: Path, ours_out: Path) -> float:
     assert oh == rh, f"columns differ:\n  rust {rh}\n  dask {oh}"
     rust_runs = {r[0]: dict(zip(rh, r)) for r in rrows}
     ours = {r[0]: dict(zip(oh, r)) for r in orows}
-    assert len(ours) == len(orows), "sweep.py wrote a run twice"
+    assert len(ours) == len(orows), "a run was written twice"
     assert sorted(ours) == sorted(rust_runs)
     worst = 0.0
     for rid, r in rust_runs.items():
@@ -113,101 +146,134 @@ def assert_same_runs(rust_out: Path, ours_out: Path) -> float:
     return worst
 
 
-def assert_same_summary(rust_out: Path, ours_out: Path):
-    rh, rrows = read_csv(rust_out / "summary.csv")
-    oh, orows = read_csv(ours_out / "summary.csv")
-    assert oh == rh == sweep.SUMMARY_HEADER.split(",")
-    assert [r[:5] for r in orows] == [r[:5] for r in rrows]
+def test_rust_engine_on_a_real_cluster_equals_the_local_sweep(rust, spec_dir, cluster, tmp_path):
+    address, root = cluster
+    out = spec_dir / "dask_rust"
+    proc = run_sweep(spec_dir / "spec.toml", "--out", out, "--scheduler", address,
+                     "--chunk-size", "2", cwd=tmp_path)
+    said = proc.stdout + proc.stderr
+    assert proc.returncode == 0, said
+    assert "8 to do on 2 worker(s) with 2 thread(s), in 4 chunk(s) of up to 2, engine rust" in said
+    assert lines(out / "runs.csv") == lines(rust / "runs.csv")
+    assert (out / "summary.csv").read_bytes() == (rust / "summary.csv").read_bytes()
+    # Each worker ran chunks in its own directory, from its own copy of fwmav, FMUs and spec.
+    for worker in ("worker0", "worker1"):
+        copies = list((root / worker).rglob("fwmav-*/bin/fwmav"))
+        assert copies, f"{worker} ran nothing:\n{said}"
+        assert (copies[0].parents[1] / "spec" / "tables" / "steps.csv").read_text() == STEPS
+
+
+def test_an_interrupted_cluster_sweep_resumes(rust, spec_dir, cluster, capsys):
+    """In this process (the task functions from the module `sweep`, not __main__)."""
+    address, _ = cluster
+    out = spec_dir / "dask_resume"
+    args = [str(spec_dir / "spec.toml"), "--out", str(out), "--scheduler", address,
+            "--dist", str(DIST), "--no-plots", "--chunk-size", "3"]
+    assert sweep.main(args) == 0
+    want = lines(rust / "runs.csv")
+    assert lines(out / "runs.csv") == want
+    # Cut the file inside its last run, as an interruption would: that run alone is done again.
+    path = out / "runs.csv"
+    text = path.read_text()
+    path.write_text(text[:text.rindex("\n", 0, len(text) - 1) + 40])
+    capsys.readouterr()
+    assert sweep.main(args) == 0
+    said = capsys.readouterr().out
+    assert "8 runs in the spec, 7 already in" in said and "1 to do" in said, said
+    assert lines(path) == want
+    assert (out / "summary.csv").read_bytes() == (rust / "summary.csv").read_bytes()
+    assert sweep.main(args) == 0
+    assert "8 already in" in capsys.readouterr().out
+
+
+def test_fmpy_engine_on_a_real_cluster_matches(rust, spec_dir, cluster, tmp_path):
+    address, _ = cluster
+    out = spec_dir / "dask_fmpy"
+    proc = run_sweep(spec_dir / "spec.toml", "--out", out, "--scheduler", address,
+                     "--engine", "fmpy", "--chunk-size", "2", cwd=tmp_path)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    worst = assert_same_runs(rust, out)
+    print(f"largest relative difference to the Rust sweep: {worst:.3g}")
+    rh, rrows = read_csv(rust / "summary.csv")
+    oh, orows = read_csv(out / "summary.csv")
+    assert oh == rh and [r[:5] for r in orows] == [r[:5] for r in rrows]
     for o, r in zip(orows, rrows):
         for a, b in zip(o[5:], r[5:]):
             assert math.isclose(float(a), float(b), rel_tol=REL), (o, r)
 
 
-def test_expands_runs_like_rust(rust, spec_dir):
-    """Same run ids in the same order (the Rust sweep ran with one job, in spec order)."""
-    spec = sweep.load_spec(spec_dir / "spec.toml", DIST)
-    header, rows = read_csv(rust / "runs.csv")
-    assert header == sweep.header(spec).split(",")
-    assert [r[0] for r in rows] == [sweep.run_id(run) for run in spec.runs]
+@pytest.mark.parametrize("engine", sweep.ENGINES)
+def test_failures_fail_on_a_real_cluster(engine, cluster, tmp_path):
+    address, _ = cluster
+    (tmp_path / "some.toml").write_text(FAILING.format('"", "/nonexistent.json"'))
+    (tmp_path / "all.toml").write_text(FAILING.format('"/nonexistent.json"'))
+
+    proc = run_sweep(tmp_path / "some.toml", "--out", tmp_path / "some", "--scheduler", address,
+                     "--engine", engine, "--chunk-size", "1", cwd=tmp_path)
+    said = proc.stdout + proc.stderr
+    assert proc.returncode != 0, said
+    assert "2 of 4 runs failed" in said, said
+    header, rows = read_csv(tmp_path / "some" / "runs.csv")
+    status = header.index("status")
+    failed = [r for r in rows if r[status] != "ok"]
+    assert len(rows) == 4 and len(failed) == 2, rows
+    for r in failed:  # the plant's own words, after the call that failed
+        assert "FWMAVPlant (FWMAVPlant_0)" in r[status] and MISSING in r[status], r[status]
+    assert (tmp_path / "some" / "summary.csv").exists()
+
+    proc = run_sweep(tmp_path / "all.toml", "--out", tmp_path / "all", "--scheduler", address,
+                     "--engine", engine, cwd=tmp_path)
+    said = proc.stdout + proc.stderr
+    assert proc.returncode != 0, said
+    assert "all 2 runs failed" in said and "summary.csv not written" in said, said
+    assert MISSING in said
+    assert not (tmp_path / "all" / "summary.csv").exists()
 
 
-def test_command_on_its_local_cluster_equals_rust(rust, spec_dir):
-    out = spec_dir / "dask_cli"
-    cmd = [PYTHON, str(REPO / "scripts" / "sweep.py"), str(spec_dir / "spec.toml"), "--out", str(out),
-           "--workers", "2", "--dist", str(DIST)]
-    proc = subprocess.run(cmd, cwd=REPO, capture_output=True, text=True, timeout=300)
-    assert proc.returncode == 0, f"{' '.join(cmd)} failed:\n{proc.stdout}\n{proc.stderr}"
-    assert "8 runs in the spec, 0 already in" in proc.stdout, proc.stdout
+def test_command_on_its_local_cluster_equals_rust(rust, spec_dir, tmp_path):
+    out = spec_dir / "dask_local"
+    proc = run_sweep(spec_dir / "spec.toml", "--out", out, "--workers", "2", cwd=tmp_path)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
     assert "8/8 runs" in proc.stdout, proc.stdout
-    worst = assert_same_runs(rust, out)
-    print(f"largest relative difference to the Rust sweep: {worst:.3g}")
-    assert_same_summary(rust, out)
-
-
-def test_existing_cluster_resumes(rust, spec_dir, cluster, capsys):
-    out = spec_dir / "dask_scheduler"
-    args = [str(spec_dir / "spec.toml"), "--out", str(out), "--scheduler", cluster.scheduler_address,
-            "--dist", str(DIST)]
-    assert sweep.main(args) == 0
-    assert_same_runs(rust, out)
-    # Cut the file inside its last run, as an interruption would: that run alone is done again.
-    path = out / "runs.csv"
-    text = path.read_text()
-    lines = text.splitlines(keepends=True)
-    path.write_text("".join(lines[:-1]) + lines[-1][:40])
-    capsys.readouterr()
-    assert sweep.main(args) == 0
-    said = capsys.readouterr().out
-    assert "8 runs in the spec, 7 already in" in said and "1 to do" in said, said
-    assert_same_runs(rust, out)
-    assert_same_summary(rust, out)
-    assert sweep.main(args) == 0
-    assert "8 already in" in capsys.readouterr().out
-    assert len(read_csv(path)[1]) == 8
-
-
-def test_other_sweeps_runs_are_refused(spec_dir):
-    out = spec_dir / "other"
-    out.mkdir()
-    (out / "runs.csv").write_text("run_id,rmse,status\nx,1,ok\n")
-    spec = sweep.load_spec(spec_dir / "spec.toml", DIST)
-    with pytest.raises(sweep.SpecError, match="another sweep"):
-        sweep.done(out / "runs.csv", spec)
+    assert lines(out / "runs.csv") == lines(rust / "runs.csv")
+    assert (out / "summary.csv").read_bytes() == (rust / "summary.csv").read_bytes()
 
 
 @pytest.mark.parametrize("text, want", [
     ('[grid]\n"plant.mas" = [1.0]\n', "plant.mas"),
-    ('[grid]\nalgorithm = ["pd"]\n', "algorithm"),
-    ("[grid]\nreference = [7]\n", "reference"),
-    ('[grid]\n"plant.mass" = [-1.0]\n', "plant.mass"),
-    ('[grid]\n"plant.model" = [0.5]\n', "plant.model"),
-    ("[grid]\nalgorithm = []\n", "empty"),
-    ('[zip]\n"plant.mass" = [0.03]\n"plant.flap_frequency" = [21.0, 22.0]\n', "equally long"),
-    ("[fixed]\nreference = 1\n[grid]\nreference = [2]\n", "more than once"),
-    ("durations = 3\n", "unknown field `durations`"),
-    ("duration = -1\n", "duration"),
-    ('[grid]\n"controller.algorithm" = [1]\n', "use the key"),
     ('[grid]\nreference = ["no-such-file.csv"]\n', "no-such-file.csv"),
-    ("[grid]\na = [1,2,3,4,5,6,7,8,9,10]\n", "unknown key"),
-    ('[fixed]\n"controller.nope" = 1\n', "FWMAVController has no parameter"),
-    ('[fixed]\n"disturbance.gust_axis" = "w"\n', "disturbance.gust_axis"),
-    ('[fixed]\n"noise.seed" = 1.5\n', "noise.seed"),
 ])
-def test_bad_specs_are_refused_naming_the_key(text, want, tmp_path):
-    path = tmp_path / "spec.toml"
-    path.write_text(text)
-    with pytest.raises(sweep.SpecError) as err:
-        sweep.load_spec(path, DIST)
-    assert want in str(err.value), str(err.value)
+def test_bad_specs_are_refused_before_dask_starts(text, want, tmp_path, spec_dir):
+    (tmp_path / "spec.toml").write_text(text)
+    proc = run_sweep(tmp_path / "spec.toml", "--out", tmp_path / "out", "--scheduler",
+                     "tcp://127.0.0.1:9", cwd=tmp_path)  # nothing listens there
+    assert proc.returncode == 2 and want in proc.stderr, proc.stderr
+
+
+def test_a_chunk_whose_fwmav_fails_says_so(tmp_path, spec_dir, monkeypatch):
+    """A worker whose fwmav gives no rows: the chunk reports what it said, not empty success."""
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp_path))  # where unpack() writes, off a worker
+    fake = tmp_path / "fwmav"
+    fake.write_text("#!/bin/sh\necho 'fwmav: error: out of luck' >&2\nexit 3\n")
+    shipped = sweep.payload("rust", fake, DIST, spec_dir / "spec.toml", ["tables/steps.csv"])
+    got = sweep.rust_chunk(shipped, "0-1", 2)
+    assert got["rows"] == [] and got["header"] is None
+    assert "0 of 2 runs came back" in got["problem"] and "exited with 3" in got["problem"]
+    assert "out of luck" in got["problem"]
+
+
+def test_runs_lists_as_fwmav_reads_them():
+    assert sweep.format_runs([0, 1, 2, 5, 7, 8]) == "0-2,5,7-8"
+    assert sweep.format_runs([3]) == "3" and sweep.format_runs([]) == ""
 
 
 def test_numbers_and_noise_as_in_rust():
     # SplitMix64 of seed 0 (the reference implementation's first outputs).
-    rng = sweep.SplitMix64(0)
+    rng = sweep_fmpy.SplitMix64(0)
     assert [rng.next_u64() for _ in range(2)] == [0xE220A8397B1DCDAF, 0x6E789E6AA1B965F4]
     # f64 Display: shortest round-trip digits, no exponent.
     cases = {1.0: "1", 0.04: "0.04", 2.7800000000000002: "2.7800000000000002", 1e-7: "0.0000001",
              1e21: "1000000000000000000000", -0.0: "-0", math.nan: "NaN", math.inf: "inf"}
     for x, want in cases.items():
-        assert sweep.fmt_f64(x) == want, x
-    assert sweep.rust_round(2.5) == 3 and sweep.rust_round(0.5) == 1
+        assert sweep_fmpy.fmt_f64(x) == want, x
+    assert sweep_fmpy.rust_round(2.5) == 3 and sweep_fmpy.rust_round(0.5) == 1

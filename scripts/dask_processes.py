@@ -1,0 +1,103 @@
+"""A Dask cluster of separate processes on this machine, started as a user starts one by hand:
+one `dask scheduler` and `dask worker` processes, each in its own working directory, with no
+PYTHONPATH, so that none of them can import this project's modules. For the tests and the
+benchmark of scripts/sweep.py:
+
+    with dask_processes.cluster(Path("/tmp/c"), workers=2) as address:
+        ...  # scripts/sweep.py SPEC --out DIR --scheduler ADDRESS
+
+Every process is stopped when the block ends (SIGTERM to its process group, then SIGKILL), also
+when it ends with an error; each one's output is in ROOT/<name>.log.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from contextlib import contextmanager
+from pathlib import Path
+
+DASK = Path(sys.executable).parent / "dask"
+
+
+class ClusterError(Exception):
+    pass
+
+
+def _tail(path: Path, lines: int = 15) -> str:
+    try:
+        return "\n".join(path.read_text(errors="replace").splitlines()[-lines:])
+    except OSError:
+        return "(no output)"
+
+
+def _stop(proc: subprocess.Popen, grace: float):
+    if proc.poll() is not None:
+        return
+    for sig, wait in ((signal.SIGTERM, grace), (signal.SIGKILL, 10.0)):
+        try:
+            os.killpg(proc.pid, sig)  # the process and what it started (a worker's nanny's child)
+        except ProcessLookupError:
+            return
+        try:
+            proc.wait(timeout=wait)
+            return
+        except subprocess.TimeoutExpired:
+            continue
+
+
+@contextmanager
+def cluster(root: Path, workers: int = 2, threads: int = 1, timeout: float = 120.0):
+    """Start the scheduler on 127.0.0.1 (a free port) and `workers` worker processes of `threads`
+    threads; yield the scheduler's address once every worker has joined (within `timeout` s)."""
+    root.mkdir(parents=True, exist_ok=True)
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
+    procs: list[tuple[str, subprocess.Popen]] = []
+
+    def start(name: str, args: list) -> subprocess.Popen:
+        cwd = root / name
+        cwd.mkdir(exist_ok=True)
+        with open(root / f"{name}.log", "wb") as log:
+            proc = subprocess.Popen([str(DASK), *args], cwd=cwd, env=env, stdin=subprocess.DEVNULL,
+                                    stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
+        procs.append((name, proc))
+        return proc
+
+    def fail(what: str) -> ClusterError:
+        logs = "\n".join(f"--- {name}.log:\n{_tail(root / f'{name}.log')}" for name, _ in procs)
+        return ClusterError(f"{what}\n{logs}")
+
+    deadline = time.monotonic() + timeout
+    try:
+        scheduler_file = root / "scheduler.json"
+        scheduler_file.unlink(missing_ok=True)
+        scheduler = start("scheduler", ["scheduler", "--host", "127.0.0.1", "--port", "0",
+                                        "--no-dashboard", "--scheduler-file", str(scheduler_file)])
+        while not scheduler_file.exists():
+            if scheduler.poll() is not None or time.monotonic() > deadline:
+                raise fail(f"the scheduler did not start (exit code {scheduler.poll()})")
+            time.sleep(0.1)
+        address = None
+        while address is None:
+            try:
+                address = json.loads(scheduler_file.read_text())["address"]
+            except (ValueError, KeyError):  # being written
+                time.sleep(0.1)
+        for i in range(workers):
+            name = f"worker{i}"
+            start(name, ["worker", address, "--nworkers", "1", "--nthreads", str(threads),
+                         "--local-directory", str(root / name), "--no-dashboard"])
+        from distributed import Client
+        with Client(address, timeout=max(deadline - time.monotonic(), 1.0)) as client:
+            try:
+                client.wait_for_workers(workers, timeout=max(deadline - time.monotonic(), 1.0))
+            except TimeoutError:
+                raise fail(f"{workers} workers did not join in {timeout:.0f} s") from None
+        yield address
+    finally:
+        for _, proc in reversed(procs):
+            _stop(proc, grace=20.0)
