@@ -84,6 +84,8 @@ def plan(fwmav: Path, spec: Path, out: Path) -> Plan:
         said = proc.stderr.strip().removeprefix("fwmav: error: ")
         raise SweepError(said or f"`fwmav sweep --plan` exited with {proc.returncode}")
     lines = proc.stdout.splitlines()
+    if not lines:
+        raise SweepError(f"`fwmav sweep --plan` printed no plan: {proc.stderr.strip()}")
     head = json.loads(lines[0])
     todo = [(r["index"], r["prefix"], r["settings"]) for r in map(json.loads, lines[1:])]
     return Plan(head["runs"], head["done"], head["redo"], head["header"], head["duration"],
@@ -370,7 +372,11 @@ def main(argv=None) -> int:
                    chunk_size=args.chunk_size, plots=not args.no_plots)
     try:
         if args.scheduler:
-            with Client(args.scheduler, timeout="60s") as client:
+            try:
+                client = Client(args.scheduler, timeout="60s")
+            except OSError as e:  # TimeoutError too
+                return refuse(f"cannot reach the Dask scheduler at {args.scheduler}: {e}")
+            with client:
                 return sweep(p, args.spec, args.out, client, **options)
         n = args.workers or os.cpu_count() or 1
         with LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
