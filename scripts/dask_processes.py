@@ -6,15 +6,16 @@ benchmark of scripts/sweep.py:
     with dask_processes.cluster(Path("/tmp/c"), workers=2) as address:
         ...  # scripts/sweep.py SPEC --out DIR --scheduler ADDRESS
 
-Every process is stopped when the block ends (SIGTERM to its process group, then SIGKILL), also
-when it ends with an error; each one's output is in ROOT/<name>.log.
+Every process is stopped when the block ends, also when it ends with an error: SIGTERM to each
+process started here (dask closes its workers), then SIGKILL to what is left of it and of its
+children, by their ids. They stay in the caller's process group, so that a `timeout` around the
+caller stops them too. Each one's output is in ROOT/<name>.log.
 """
 
 from __future__ import annotations
 
 import json
 import os
-import signal
 import subprocess
 import sys
 import time
@@ -36,18 +37,24 @@ def _tail(path: Path, lines: int = 15) -> str:
 
 
 def _stop(proc: subprocess.Popen, grace: float):
-    if proc.poll() is not None:
-        return
-    for sig, wait in ((signal.SIGTERM, grace), (signal.SIGKILL, 10.0)):
+    import psutil  # a dependency of distributed
+    try:
+        top = psutil.Process(proc.pid)
+        tree = [top, *top.children(recursive=True)]  # a worker's nanny starts the worker
+    except psutil.NoSuchProcess:
+        tree = []
+    proc.terminate()
+    _, alive = psutil.wait_procs(tree, timeout=grace)
+    for p in alive:
         try:
-            os.killpg(proc.pid, sig)  # the process and what it started (a worker's nanny's child)
-        except ProcessLookupError:
-            return
-        try:
-            proc.wait(timeout=wait)
-            return
-        except subprocess.TimeoutExpired:
-            continue
+            p.kill()
+        except psutil.NoSuchProcess:
+            pass
+    psutil.wait_procs(alive, timeout=10.0)
+    try:
+        proc.wait(timeout=10.0)
+    except subprocess.TimeoutExpired:
+        pass
 
 
 @contextmanager
@@ -63,7 +70,7 @@ def cluster(root: Path, workers: int = 2, threads: int = 1, timeout: float = 120
         cwd.mkdir(exist_ok=True)
         with open(root / f"{name}.log", "wb") as log:
             proc = subprocess.Popen([str(DASK), *args], cwd=cwd, env=env, stdin=subprocess.DEVNULL,
-                                    stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
+                                    stdout=log, stderr=subprocess.STDOUT)
         procs.append((name, proc))
         return proc
 

@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import csv
 import math
+import signal
 import subprocess
 import tempfile
 import sys
@@ -163,7 +164,19 @@ def test_rust_engine_on_a_real_cluster_equals_the_local_sweep(rust, spec_dir, cl
         assert (copies[0].parents[1] / "spec" / "tables" / "steps.csv").read_text() == STEPS
 
 
-def test_an_interrupted_cluster_sweep_resumes(rust, spec_dir, cluster, capsys):
+@pytest.fixture
+def bounded():
+    """A test in this process fails after TIMEOUT s instead of waiting on a cluster for ever."""
+    def expire(signum, frame):
+        raise TimeoutError(f"not done in {TIMEOUT} s")
+    old = signal.signal(signal.SIGALRM, expire)
+    signal.alarm(TIMEOUT)
+    yield
+    signal.alarm(0)
+    signal.signal(signal.SIGALRM, old)
+
+
+def test_an_interrupted_cluster_sweep_resumes(rust, spec_dir, cluster, capsys, bounded):
     """In this process (the task functions from the module `sweep`, not __main__)."""
     address, _ = cluster
     out = spec_dir / "dask_resume"
