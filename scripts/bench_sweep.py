@@ -94,7 +94,8 @@ def main(argv=None) -> int:
     def dask_cmd(out, address, engine="rust", spec=spec):
         extra = ["--chunk-size", str(args.chunk_size)] if args.chunk_size else []
         return [sys.executable, SCRIPTS / "sweep.py", spec, "--out", out, "--scheduler", address,
-                "--engine", engine, "--no-plots", "--dist", args.dist, "--fwmav", args.fwmav, *extra]
+                "--engine", engine, "--no-plots", "--dist", args.dist, "--fwmav", args.fwmav,
+                *extra]
 
     def bench(address: str, cores: int, same_machine: bool):
         # (name, command for an output directory, cores it runs on)
@@ -118,7 +119,8 @@ def main(argv=None) -> int:
             cells = []
             for name, _, _ in contenders:
                 a, b, c = got[name]
-                cells.append(f"{a:.1f}; {b:.1f}; {c:.1f}" if name == "cluster" else f"{a:.1f}; {c:.1f}")
+                shipping = f"{b:.1f}; " if name == "cluster" else ""
+                cells.append(f"{a:.1f}; {shipping}{c:.1f}")
             print(f"{k + 1:>5} " + " ".join(f"{cell:>24}" for cell in cells)
                   + f" {ratios[-1]:>6.2f}", flush=True)
         medians = ", ".join(f"{name} {statistics.median(r):.1f}" for name, r in rates.items())

@@ -140,8 +140,9 @@ def unpack(shipped: dict) -> Path:
 
     here = [platform.system(), platform.machine()]
     if here != list(shipped["platform"]):
+        theirs = "/".join(shipped["platform"])
         raise RuntimeError(f"this worker runs {'/'.join(here)}, but the binaries shipped to it are "
-                           f"for {'/'.join(shipped['platform'])}: run the sweep from such a machine")
+                           f"for {theirs}: run the sweep from such a machine")
     try:
         from distributed import get_worker
         base = Path(get_worker().local_directory)
@@ -260,7 +261,8 @@ def sweep(p: Plan, spec: Path, out: Path, client, *, engine: str = "rust", fwmav
     runs_path = out / "runs.csv"
     workers = client.scheduler_info(n_workers=-1).get("workers", {})
     threads = sum(w.get("nthreads", 1) for w in workers.values()) or 1
-    size = chunk_size or max(1, min(MAX_CHUNK, math.ceil(len(p.todo) / (CHUNKS_PER_THREAD * threads))))
+    size = chunk_size or max(1, min(MAX_CHUNK,
+                                    math.ceil(len(p.todo) / (CHUNKS_PER_THREAD * threads))))
     chunks = [p.todo[i:i + size] for i in range(0, len(p.todo), size)]
     redo = f" ({p.redo} failed runs dropped from it, to do again)" if p.redo else ""
     print(f"{p.runs} runs in the spec, {p.done} already in {runs_path}{redo}, {len(p.todo)} to do "
