@@ -25,11 +25,13 @@ from __future__ import annotations
 
 import argparse
 import re
+import resource
 import statistics
 import subprocess
 import sys
 import tempfile
 import time
+from dataclasses import dataclass
 from pathlib import Path
 
 SCRIPTS = Path(__file__).resolve().parent
@@ -48,12 +50,19 @@ def spec_text(seeds: int) -> str:
             f"\"noise.seed\" = [{', '.join(str(s) for s in range(seeds))}]\n")
 
 
-def timed(cmd: list, runs: int) -> tuple[float, float, float]:
-    """Runs/s: of the runs as the command prints them, with the shipping of the files to the
-    workers (scripts/sweep.py), and of the whole command."""
-    start = time.perf_counter()
+@dataclass
+class Timing:
+    runs: float  # runs/s of the runs, as the command prints it
+    shipped: float  # the same with the shipping of the files to the workers (sweep.py)
+    command: float  # runs/s of the whole command
+    cpu: float | None  # runs per CPU second of the cores that did the runs
+
+
+def timed(cmd: list, runs: int, cpu_seconds) -> Timing:
+    """Run `cmd`, which does `runs` runs; `cpu_seconds()` reads the CPU time of what does them."""
+    cpu, start = cpu_seconds(), time.perf_counter()
     proc = subprocess.run(cmd, capture_output=True, text=True)
-    wall = time.perf_counter() - start
+    wall, cpu = time.perf_counter() - start, cpu_seconds() - cpu
     if proc.returncode != 0:
         sys.exit(f"{' '.join(map(str, cmd))} failed:\n{proc.stdout}\n{proc.stderr}")
     got = RATE.search(proc.stdout)
@@ -61,7 +70,15 @@ def timed(cmd: list, runs: int) -> tuple[float, float, float]:
         sys.exit(f"{' '.join(map(str, cmd))} did not do {runs} runs:\n{proc.stdout}")
     shipped = SHIPPED.search(proc.stdout)
     seconds = float(got[2])
-    return runs / seconds, runs / (seconds + float(shipped[1] if shipped else 0.0)), runs / wall
+    shipping = float(shipped[1]) if shipped else 0.0
+    return Timing(runs / seconds, runs / (seconds + shipping), runs / wall,
+                  runs / cpu if cpu > 0 else None)
+
+
+def children_cpu_seconds() -> float:
+    """CPU time of this process's children that have ended (a local fwmav)."""
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
 
 
 def main(argv=None) -> int:
@@ -97,52 +114,55 @@ def main(argv=None) -> int:
                 "--engine", engine, "--no-plots", "--dist", args.dist, "--fwmav", args.fwmav,
                 *extra]
 
-    def bench(address: str, cores: int, same_machine: bool):
-        # (name, command for an output directory, cores it runs on)
-        contenders = [("fwmav --jobs 1", lambda out: local_cmd(out, 1), 1),
-                      ("cluster", lambda out: dask_cmd(out, address), cores)]
-        if same_machine and cores > 1:  # the local engine on as many threads, for comparison
-            contenders.append((f"fwmav --jobs {cores}", lambda out: local_cmd(out, cores), cores))
+    def bench(address: str, cores: int, worker_cpu_seconds=None):
+        """`worker_cpu_seconds`: of the cluster's workers, when they run on this machine."""
+        # (name, command for an output directory, cores it runs on, its CPU time so far)
+        cluster_cpu = worker_cpu_seconds or (lambda: 0.0)
+        contenders = [("fwmav --jobs 1", lambda out: local_cmd(out, 1), 1, children_cpu_seconds),
+                      ("cluster", lambda out: dask_cmd(out, address), cores, cluster_cpu)]
+        if worker_cpu_seconds and cores > 1:  # the local engine on as many threads
+            contenders.append((f"fwmav --jobs {cores}", lambda out: local_cmd(out, cores), cores,
+                               children_cpu_seconds))
         print(f"{runs} runs of 40 s; cluster {address} with {cores} worker thread(s); "
-              f"{args.rounds} rounds; runs/s per core (of the runs; with the shipping; of the "
-              "whole command)", flush=True)
-        print(f"{'round':>5} " + " ".join(f"{name:>24}" for name, _, _ in contenders)
-              + f" {'ratio':>6}", flush=True)
-        ratios, rates = [], {name: [] for name, _, _ in contenders}
+              f"{args.rounds} rounds. Per core: runs/s of the runs (for the cluster also with "
+              "the shipping), of the whole command, and runs per CPU second", flush=True)
+        wall, cpu = [], []
+        got: dict = {}
         for k in range(args.rounds):
-            got = {}
             # In turn, the order turned each round, so that load from elsewhere falls on all.
-            for name, cmd, n in (contenders if k % 2 == 0 else contenders[::-1]):
-                got[name] = tuple(r / n for r in timed(cmd(tmp / f"{k}-{len(got)}"), runs))
-                rates[name].append(got[name][0])
-            ratios.append(got["cluster"][0] / got["fwmav --jobs 1"][0])
-            cells = []
-            for name, _, _ in contenders:
-                a, b, c = got[name]
-                shipping = f"{b:.1f}; " if name == "cluster" else ""
-                cells.append(f"{a:.1f}; {shipping}{c:.1f}")
-            print(f"{k + 1:>5} " + " ".join(f"{cell:>24}" for cell in cells)
-                  + f" {ratios[-1]:>6.2f}", flush=True)
-        medians = ", ".join(f"{name} {statistics.median(r):.1f}" for name, r in rates.items())
-        print(f"median runs/s per core: {medians}; ratio cluster / fwmav --jobs 1 "
-              f"{statistics.median(ratios):.2f} (range {min(ratios):.2f}-{max(ratios):.2f}; "
-              f"target >= {TARGET})", flush=True)
+            for name, cmd, n, cpu_seconds in (contenders if k % 2 == 0 else contenders[::-1]):
+                t = timed(cmd(tmp / f"{k}-{n}-{name[0]}"), runs, cpu_seconds)
+                got[name] = t
+                shipped = f" (with the shipping {t.shipped / n:.1f})" if name == "cluster" else ""
+                per_cpu = "n/a" if t.cpu is None else f"{t.cpu:.1f}"
+                print(f"  round {k + 1} {name:<15} {t.runs / n:5.1f} runs/s{shipped:<24} "
+                      f"command {t.command / n:5.1f}   per CPU s {per_cpu}", flush=True)
+            wall.append(got["cluster"].runs / cores / got["fwmav --jobs 1"].runs)
+            if worker_cpu_seconds:
+                cpu.append(got["cluster"].cpu / got["fwmav --jobs 1"].cpu)
+        def spread(xs):
+            return f"median {statistics.median(xs):.2f} ({min(xs):.2f}-{max(xs):.2f})"
+        line = f"ratio cluster per core / fwmav --jobs 1: runs/s {spread(wall)}"
+        if cpu:
+            line += f", runs per CPU s {spread(cpu)}"
+        print(f"{line}; target >= {TARGET}", flush=True)
         if args.fmpy:
             small = tmp / "fmpy.toml"
             small.write_text(spec_text(2))
-            rate, _, wall_rate = timed(dask_cmd(tmp / "fmpy", address, "fmpy", small), 36)
-            print(f"FMPy engine: {rate / cores:.1f} runs/s per worker core "
-                  f"({wall_rate / cores:.1f} for the whole command), 36 runs", flush=True)
+            t = timed(dask_cmd(tmp / "fmpy", address, "fmpy", small), 36, cluster_cpu)
+            per_cpu = "" if t.cpu is None or not worker_cpu_seconds else f", {t.cpu:.1f} per CPU s"
+            print(f"FMPy engine, 36 runs: {t.runs / cores:.1f} runs/s per worker core "
+                  f"({t.command / cores:.1f} for the whole command){per_cpu}", flush=True)
 
     if args.scheduler:
         from distributed import Client
         with Client(args.scheduler, timeout="60s") as client:
             workers = client.scheduler_info(n_workers=-1)["workers"].values()
             cores = sum(w["nthreads"] for w in workers)
-        bench(args.scheduler, cores, same_machine=False)
+        bench(args.scheduler, cores)
     else:
-        with dask_processes.cluster(tmp / "cluster", args.workers, args.threads) as address:
-            bench(address, args.workers * args.threads, same_machine=True)
+        with dask_processes.cluster(tmp / "cluster", args.workers, args.threads) as c:
+            bench(c.address, args.workers * args.threads, c.worker_cpu_seconds)
     return 0
 
 

@@ -3,8 +3,8 @@ one `dask scheduler` and `dask worker` processes, each in its own working direct
 PYTHONPATH, so that none of them can import this project's modules. For the tests and the
 benchmark of scripts/sweep.py:
 
-    with dask_processes.cluster(Path("/tmp/c"), workers=2) as address:
-        ...  # scripts/sweep.py SPEC --out DIR --scheduler ADDRESS
+    with dask_processes.cluster(Path("/tmp/c"), workers=2) as c:
+        ...  # scripts/sweep.py SPEC --out DIR --scheduler c.address
 
 Every process is stopped when the block ends, also when it ends with an error: SIGTERM to each
 process started here (dask closes its workers), then SIGKILL to what is left of it and of its
@@ -20,6 +20,7 @@ import subprocess
 import sys
 import time
 from contextlib import contextmanager
+from dataclasses import dataclass
 from pathlib import Path
 
 DASK = Path(sys.executable).parent / "dask"
@@ -57,10 +58,31 @@ def _stop(proc: subprocess.Popen, grace: float):
         pass
 
 
+@dataclass
+class Cluster:
+    address: str  # the scheduler's
+    workers: list  # the `dask worker` processes (subprocess.Popen)
+
+    def worker_cpu_seconds(self) -> float:
+        """CPU time the workers have used so far: each `dask worker`, the worker process its
+        nanny started, and what they ran and waited for (the tasks' fwmav processes)."""
+        import psutil  # a dependency of distributed
+        total = 0.0
+        for proc in self.workers:
+            try:
+                top = psutil.Process(proc.pid)
+                for p in [top, *top.children(recursive=True)]:
+                    t = p.cpu_times()
+                    total += t.user + t.system + t.children_user + t.children_system
+            except psutil.NoSuchProcess:
+                pass
+        return total
+
+
 @contextmanager
 def cluster(root: Path, workers: int = 2, threads: int = 1, timeout: float = 120.0):
     """Start the scheduler on 127.0.0.1 (a free port) and `workers` worker processes of `threads`
-    threads; yield the scheduler's address once every worker has joined (within `timeout` s)."""
+    threads; yield the Cluster once every worker has joined (within `timeout` s)."""
     root.mkdir(parents=True, exist_ok=True)
     env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
     procs: list[tuple[str, subprocess.Popen]] = []
@@ -94,17 +116,17 @@ def cluster(root: Path, workers: int = 2, threads: int = 1, timeout: float = 120
                 address = json.loads(scheduler_file.read_text())["address"]
             except (ValueError, KeyError):  # being written
                 time.sleep(0.1)
-        for i in range(workers):
-            name = f"worker{i}"
-            start(name, ["worker", address, "--nworkers", "1", "--nthreads", str(threads),
-                         "--local-directory", str(root / name), "--no-dashboard"])
+        started = [start(f"worker{i}", ["worker", address, "--nworkers", "1", "--nthreads",
+                                        str(threads), "--local-directory", str(root / f"worker{i}"),
+                                        "--no-dashboard"])
+                   for i in range(workers)]
         from distributed import Client
         with Client(address, timeout=max(deadline - time.monotonic(), 1.0)) as client:
             try:
                 client.wait_for_workers(workers, timeout=max(deadline - time.monotonic(), 1.0))
             except TimeoutError:
                 raise fail(f"{workers} workers did not join in {timeout:.0f} s") from None
-        yield address
+        yield Cluster(address, started)
     finally:
         for _, proc in reversed(procs):
             _stop(proc, grace=20.0)

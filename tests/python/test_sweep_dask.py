@@ -116,8 +116,8 @@ def rust(spec_dir) -> Path:
 @pytest.fixture(scope="module")
 def cluster(tmp_path_factory):
     root = tmp_path_factory.mktemp("cluster")
-    with dask_processes.cluster(root, workers=2, threads=1) as address:
-        yield address, root
+    with dask_processes.cluster(root, workers=2, threads=1) as c:
+        yield c.address, root
 
 
 def assert_same_runs(rust_out: Path, ours_out: Path) -> float:
