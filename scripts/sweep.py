@@ -35,8 +35,10 @@ import logging
 import math
 import os
 import platform
+import shutil
 import subprocess
 import sys
+import tempfile
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -48,10 +50,11 @@ FWMAV = REPO / "target" / "release" / "fwmav"
 FMU_FILES = ("FWMAVPlant.fmu", "FWMAVController.fmu")
 FMPY_ENGINE = ("sweep_fmpy.py", "paper_masters.py")  # shipped as source for --engine fmpy
 ENGINES = ("rust", "fmpy")
-# Chunks per worker thread (so that a slow worker holds up little), at most MAX_CHUNK runs each (so
-# that an interrupted chunk loses little); a chunk's fwmav start costs about as much as two runs.
-CHUNKS_PER_THREAD = 4
-MAX_CHUNK = 200
+# A chunk's fwmav start (unpacking and loading both FMUs) costs about as much as 200 s of flight:
+# CHUNKS_PER_THREAD chunks per worker thread (few, for that cost; not one, so that a slow worker
+# holds up little), each flying at most MAX_FLIGHT s (so that a lost or late chunk costs little).
+CHUNKS_PER_THREAD = 2
+MAX_FLIGHT = 16000.0
 
 
 class SweepError(Exception):
@@ -106,6 +109,19 @@ def format_runs(positions: list) -> str:
 
 # --- what the workers get ------------------------------------------------------------------------
 
+def without_debug_info(binary: Path) -> bytes:
+    """The binary without its debug info (`strip --strip-debug`, binutils): 6 MB of fwmav's 43,
+    which every worker receives. As it is where there is no `strip`."""
+    strip = shutil.which("strip")
+    if strip:
+        with tempfile.TemporaryDirectory() as tmp:
+            out = Path(tmp) / binary.name
+            if subprocess.run([strip, "--strip-debug", "-o", str(out), str(binary)],
+                              capture_output=True).returncode == 0:
+                return out.read_bytes()
+    return binary.read_bytes()
+
+
 def payload(engine: str, fwmav: Path, dist: Path, spec: Path, files: list) -> dict:
     """Everything a worker needs, as files (relative path -> bytes), and their digest, under which
     each worker keeps one copy. The spec's directory is `spec/` (deeper when the spec names files
@@ -117,7 +133,7 @@ def payload(engine: str, fwmav: Path, dist: Path, spec: Path, files: list) -> di
     for f in files:
         blobs[os.path.normpath(f"{spec_dir}/{f}")] = (spec.parent / f).read_bytes()
     if engine == "rust":
-        blobs["bin/fwmav"] = fwmav.read_bytes()
+        blobs["bin/fwmav"] = without_debug_info(fwmav)
     else:
         for module in FMPY_ENGINE:
             blobs[f"python/{module}"] = (SCRIPTS / module).read_bytes()
@@ -261,8 +277,8 @@ def sweep(p: Plan, spec: Path, out: Path, client, *, engine: str = "rust", fwmav
     runs_path = out / "runs.csv"
     workers = client.scheduler_info(n_workers=-1).get("workers", {})
     threads = sum(w.get("nthreads", 1) for w in workers.values()) or 1
-    size = chunk_size or max(1, min(MAX_CHUNK,
-                                    math.ceil(len(p.todo) / (CHUNKS_PER_THREAD * threads))))
+    size = chunk_size or max(1, min(math.ceil(len(p.todo) / (CHUNKS_PER_THREAD * threads)),
+                                    math.floor(MAX_FLIGHT / p.duration)))
     chunks = [p.todo[i:i + size] for i in range(0, len(p.todo), size)]
     redo = f" ({p.redo} failed runs dropped from it, to do again)" if p.redo else ""
     print(f"{p.runs} runs in the spec, {p.done} already in {runs_path}{redo}, {len(p.todo)} to do "
@@ -340,7 +356,7 @@ def main(argv=None) -> int:
                     help="rust: fwmav on chunks of runs (default); fmpy: the FMPy reference")
     ap.add_argument("--chunk-size", type=int, default=None,
                     help=f"runs per task (default: {CHUNKS_PER_THREAD} tasks per worker thread, "
-                    f"at most {MAX_CHUNK} runs each)")
+                    f"each at most {MAX_FLIGHT:.0f} s of flight)")
     ap.add_argument("--no-plots", action="store_true", help="no PNG plots beside summary.csv")
     ap.add_argument("--dist", type=Path, default=DIST, help="directory of the packaged FMUs")
     ap.add_argument("--fwmav", type=Path, default=FWMAV, help="the fwmav binary (plans, runs on "
