@@ -546,6 +546,7 @@ fn sweep_options(out: &Path, opts: &Options) -> crate::sweep::Options {
         jobs: opts.jobs,
         plots: false,
         progress: opts.progress,
+        runs: None,
         summarize: false,
     }
 }
