@@ -39,7 +39,8 @@ import sweep_fmpy  # noqa: E402
 BINARY = REPO / "target" / "release" / "fwmav"
 DIST = REPO / "dist"
 PYTHON = sys.executable
-MEASURES = ["rmse", "iae", "max_error", "overshoot", "settling_time", "saturation_fraction"]
+MEASURES = ["rmse", "iae", "max_error", "overshoot", "settling_time", "saturation_fraction",
+            "command_tv"]
 REL = 1e-9
 TIMEOUT = 300  # s, for any one command
 
@@ -134,7 +135,7 @@ def assert_same_runs(rust_out: Path, ours_out: Path) -> float:
         o = ours[rid]
         assert r["status"] == "ok", f"the Rust run {rid} failed: {r['status']}"
         assert o["status"] == "ok", f"{rid}: {o['status']}"
-        for col in rh[1:-7]:  # the axis values
+        for col in rh[1:rh.index("rmse")]:  # the axis values
             assert o[col] == r[col], (rid, col)
         for m in MEASURES:
             if r[m] == "" or o[m] == "":
@@ -290,3 +291,21 @@ def test_numbers_and_noise_as_in_rust():
     for x, want in cases.items():
         assert sweep_fmpy.fmt_f64(x) == want, x
     assert sweep_fmpy.rust_round(2.5) == 3 and sweep_fmpy.rust_round(0.5) == 1
+
+
+def test_the_benchmark_spec_runs_on_the_cluster_as_it_does_locally(cluster, tmp_path):
+    """`fwmav benchmark` is a sweep spec underneath: scripts/sweep.py flies its scenarios on the
+    cluster with the Rust engine and gets the benchmark's own runs.csv, row for row."""
+    address, _ = cluster
+    local = tmp_path / "benchmark"
+    cmd = [str(BINARY), "benchmark", "--scenarios", "2", "--out", str(local), "--no-plots",
+           "--no-steps", "--dist", str(DIST)]
+    proc = subprocess.run(cmd, cwd=REPO, capture_output=True, text=True, timeout=TIMEOUT)
+    assert proc.returncode == 0, f"{' '.join(cmd)} failed:\n{proc.stdout}\n{proc.stderr}"
+    out = tmp_path / "dask"
+    proc = run_sweep(local / "spec.toml", "--out", out, "--scheduler", address, cwd=tmp_path)
+    # A run that diverges is a result of the benchmark, and fails the sweep command: both
+    # engines must then record the same failure.
+    assert proc.returncode in (0, 1), proc.stdout + proc.stderr
+    assert (out / "runs.csv").is_file(), proc.stdout + proc.stderr
+    assert lines(out / "runs.csv") == lines(local / "runs.csv")
