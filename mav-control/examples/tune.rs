@@ -8,7 +8,9 @@
 //! `--write` stores the runs in `mav-control/tuned.json` (the shipped gains are rank 0).
 //!
 //! cargo run --release -p mav-control --example tune -- [--budget N] [--seeds 1,2,3,2024]
-//!     [--law L,L,..] [--plumbing P,P] [--write]
+//!     [--law L,L,..] [--plumbing P,P] [--write] [--table PATH]
+//! (`--table` reads and writes another table than the shipped one, e.g. to tune two sets of
+//! laws at once and merge them)
 
 #[path = "../tests/common/mod.rs"]
 mod common;
@@ -30,6 +32,7 @@ struct Args {
     laws: Vec<Law>,
     plumbings: Vec<Plumbing>,
     write: bool,
+    table: String,
 }
 
 fn parse_list<T>(text: &str, one: impl Fn(&str) -> Result<T, String>) -> Result<Vec<T>, String> {
@@ -43,6 +46,7 @@ fn parse_args() -> Result<Args, String> {
         laws: Law::ALL.to_vec(),
         plumbings: Plumbing::ALL.to_vec(),
         write: false,
+        table: TABLE.to_string(),
     };
     let mut it = std::env::args().skip(1);
     while let Some(flag) = it.next() {
@@ -66,6 +70,7 @@ fn parse_args() -> Result<Args, String> {
                     parse_list(&value()?, |s| Plumbing::from_slug(s).map_err(String::from))?
             }
             "--write" => a.write = true,
+            "--table" => a.table = value()?,
             other => return Err(format!("unknown argument {other:?}")),
         }
     }
@@ -87,7 +92,7 @@ fn main() {
     };
     let hover = ControllerConfig::default().hover_amplitude_deg;
     let cases = training_cases(hover);
-    let mut table = std::fs::read_to_string(TABLE)
+    let mut table = std::fs::read_to_string(&args.table)
         .ok()
         .and_then(|t| TunedTable::parse(&t).ok())
         .unwrap_or_else(|| TunedTable {
@@ -172,13 +177,14 @@ fn main() {
     println!("all tunes: {:.0} s", started.elapsed().as_secs_f64());
     if args.write {
         let text = serde_json::to_string_pretty(&table).expect("a table serialises") + "\n";
+        let path = &args.table;
         if let Err(e) = TunedTable::parse(&text).and_then(|_| {
-            std::fs::write(TABLE, text).map_err(|e| format!("cannot write {TABLE}: {e}"))
+            std::fs::write(path, text).map_err(|e| format!("cannot write {path}: {e}"))
         }) {
             eprintln!("tune: {e}");
             std::process::exit(1);
         }
-        println!("wrote {TABLE}");
+        println!("wrote {path}");
     }
 }
 
