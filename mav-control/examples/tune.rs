@@ -157,8 +157,17 @@ fn main() {
                 plumbing,
                 runs,
             });
+            // Written after every combination: a tune of all ten takes hours, and a stopped
+            // one keeps what it finished.
+            if args.write {
+                write_table(&mut table, &args);
+            }
         }
     }
+    println!("all tunes: {:.0} s", started.elapsed().as_secs_f64());
+}
+
+fn write_table(table: &mut TunedTable, args: &Args) {
     table
         .combinations
         .sort_by_key(|c| (c.plumbing.code(), c.law.code()));
@@ -174,18 +183,15 @@ fn main() {
     table.budget = args.budget;
     table.seeds = args.seeds.clone();
     table.step = DT;
-    println!("all tunes: {:.0} s", started.elapsed().as_secs_f64());
-    if args.write {
-        let text = serde_json::to_string_pretty(&table).expect("a table serialises") + "\n";
-        let path = &args.table;
-        if let Err(e) = TunedTable::parse(&text).and_then(|_| {
-            std::fs::write(path, text).map_err(|e| format!("cannot write {path}: {e}"))
-        }) {
-            eprintln!("tune: {e}");
-            std::process::exit(1);
-        }
-        println!("wrote {path}");
+    let text = serde_json::to_string_pretty(&table).expect("a table serialises") + "\n";
+    let path = &args.table;
+    if let Err(e) = TunedTable::parse(&text)
+        .and_then(|_| std::fs::write(path, text).map_err(|e| format!("cannot write {path}: {e}")))
+    {
+        eprintln!("tune: {e}");
+        std::process::exit(1);
     }
+    println!("wrote {path}");
 }
 
 /// The paper references with each seed's result: the shipped (rank 0) RMSE and the spread.
