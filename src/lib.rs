@@ -1,12 +1,14 @@
 //! The `fwmav` tools as a library: the FMU registry, packaging and generated descriptions,
 //! used by the `fwmav` command and its tests.
 
+pub mod binary_check;
 pub mod describe;
 pub mod dist;
 pub mod fmus;
 pub mod identify;
 pub mod master;
 pub mod paper;
+pub mod platform;
 pub mod plot;
 pub mod ssp;
 pub mod sweep;
