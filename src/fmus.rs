@@ -1,29 +1,38 @@
 //! The FMUs this project ships, and how each is built.
 
 use fmi2_export::{Description, Model};
+use std::path::PathBuf;
 
 pub struct FmuSpec {
     pub description: Description,
     /// `cargo build` arguments selecting the shared object.
     pub cargo_args: &'static [&'static str],
-    /// The shared object, relative to the release target directory.
-    pub artifact: String,
+    /// Built as a cargo example (the layer's test FMU), for linux64 only.
+    pub example: bool,
     /// Files packaged under resources/: (name in the archive, path in the workspace).
-    pub resources: Vec<(&'static str, std::path::PathBuf)>,
+    pub resources: Vec<(&'static str, PathBuf)>,
+}
+
+impl FmuSpec {
+    /// The Linux shared object the host's `cargo build --release` writes.
+    pub fn host_binary(&self) -> PathBuf {
+        let release = crate::cross::target_dir().join("release");
+        let dir = if self.example {
+            release.join("examples")
+        } else {
+            release
+        };
+        dir.join(
+            crate::platform::Platform::Linux64.cargo_file_name(self.description.model_identifier()),
+        )
+    }
 }
 
 fn spec<M: Model>(cargo_args: &'static [&'static str], example: bool) -> FmuSpec {
-    let description =
-        Description::new(M::info()).expect("the variable tables are checked by tests");
-    let file = format!("lib{}.so", description.model_identifier());
     FmuSpec {
-        artifact: if example {
-            format!("examples/{file}")
-        } else {
-            file
-        },
-        description,
+        description: Description::new(M::info()).expect("the variable tables are checked by tests"),
         cargo_args,
+        example,
         resources: Vec::new(),
     }
 }

@@ -2,6 +2,7 @@
 //! used by the `fwmav` command and its tests.
 
 pub mod binary_check;
+pub mod cross;
 pub mod describe;
 pub mod dist;
 pub mod fmus;

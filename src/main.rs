@@ -2,6 +2,7 @@
 
 use clap::{Parser, Subcommand};
 use fwmav::paper::{self, Algorithm, PlantKind, ReferenceSource};
+use fwmav::platform::Platform;
 use fwmav::{describe, dist, identify, master::Fmu};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -19,14 +20,19 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Build the shared objects and write dist/FWMAVPlant.fmu and dist/FWMAVController.fmu.
+    /// Build the binaries and write dist/FWMAVPlant.fmu and dist/FWMAVController.fmu.
     Dist {
         /// Directory for the .fmu files.
         #[arg(long, default_value = "dist")]
         out: PathBuf,
-        /// Also package the layer's test FMU FWMAVTrivial.fmu (for tests and benchmarks).
+        /// Also package the layer's test FMU FWMAVTrivial.fmu (linux64 only; for tests and
+        /// benchmarks).
         #[arg(long)]
         trivial: bool,
+        /// Platforms to build, comma-separated [default: every one whose toolchain is here;
+        /// scripts/toolchains installs those of win64 and darwin64].
+        #[arg(long, value_delimiter = ',', value_enum)]
+        platforms: Option<Vec<Platform>>,
     },
     /// Run the paper's closed-loop experiment on the packaged FMUs (building them if needed).
     Paper {
@@ -124,7 +130,11 @@ fn main() -> ExitCode {
     let _ = log::set_logger(&LOGGER).map(|()| log::set_max_level(log::LevelFilter::Warn));
     let cli = Cli::parse();
     let result = match cli.command {
-        Command::Dist { out, trivial } => dist::run(&out, trivial),
+        Command::Dist {
+            out,
+            trivial,
+            platforms,
+        } => dist::run(&out, trivial, platforms.as_deref()),
         Command::Describe { out, check } => describe::run(&out, check),
         Command::Sweep {
             spec,
