@@ -36,6 +36,7 @@ pub(super) const THREADS_ENV: &str = "FWMAV_FCM_THREADS";
 /// The two exponent-dependent pieces of an iteration, monomorphised so m = 2 needs no `powf`.
 pub(super) trait Fuzzifier: Sync {
     /// m = 2, for which the vector kernel exists.
+    #[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))] // read by the x86-64 kernels only
     const SQUARE: bool;
     /// u^m
     fn weight(&self, u: f64) -> f64;
@@ -150,6 +151,7 @@ pub(super) enum Kernel {
 
 /// Vector kernels the CPU can run, probed once per workspace.
 #[derive(Debug, Clone, Copy)]
+#[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))] // false there, read by x86-64 code
 pub(super) struct Cpu {
     pub(super) avx2: bool,
     pub(super) fma: bool,
@@ -561,6 +563,7 @@ pub(super) struct Scratch {
     blk_u: Vec<f64>,
     blk_s: Vec<f64>,
     /// Running vector sums of the centre numerators (c x d lanes of 4) of the SquareFma kernel.
+    #[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
     pub(super) acc4: Vec<[f64; 4]>,
 }
 
