@@ -18,7 +18,12 @@ pub struct Slice {
     pub libraries: BTreeSet<String>,
     /// Mach-O: the binary carries a code signature (arm64 macOS loads nothing unsigned).
     pub code_signature: bool,
+    /// Mach-O: the oldest macOS it declares it runs on, as (major, minor).
+    pub macos_min: Option<(u32, u32)>,
 }
+
+/// The oldest macOS the darwin64 binaries must load on: 11 (Big Sur) is the first with arm64.
+pub const MACOS_MIN: (u32, u32) = (11, 0);
 
 /// Every architecture held by a binary (more than one only in a universal Mach-O file).
 pub fn inspect(bytes: &[u8]) -> Result<Vec<Slice>, String> {
@@ -64,8 +69,8 @@ fn slice(bytes: &[u8]) -> Result<Slice, String> {
             name.to_owned()
         })
         .collect();
-    let (libraries, code_signature) = match &file {
-        object::File::Elf64(elf) => (needed(elf)?, false),
+    let (libraries, code_signature, macos_min) = match &file {
+        object::File::Elf64(elf) => (needed(elf)?, false, None),
         object::File::MachO64(m) => dylibs(m)?,
         other => (
             other
@@ -75,6 +80,7 @@ fn slice(bytes: &[u8]) -> Result<Slice, String> {
                 .map(|i| String::from_utf8_lossy(i.library()).into_owned())
                 .collect(),
             false,
+            None,
         ),
     };
     Ok(Slice {
@@ -83,6 +89,7 @@ fn slice(bytes: &[u8]) -> Result<Slice, String> {
         exports,
         libraries,
         code_signature,
+        macos_min,
     })
 }
 
@@ -111,21 +118,40 @@ fn needed(elf: &object::read::elf::ElfFile64<'_>) -> Result<BTreeSet<String>, St
         .collect()
 }
 
-/// A Mach-O file's loaded dylibs, and whether it is code-signed.
+type MachOFacts = (BTreeSet<String>, bool, Option<(u32, u32)>);
+
+/// A Mach-O file's loaded dylibs, whether it is code-signed, and its minimum macOS.
 fn dylibs(
     m: &object::read::macho::MachOFile64<'_, object::Endianness>,
-) -> Result<(BTreeSet<String>, bool), String> {
+) -> Result<MachOFacts, String> {
+    use object::read::macho::LoadCommandVariant;
     let bad = |e: object::Error| format!("bad Mach-O load command: {e}");
+    let endian = m.endian();
     let mut commands = m.macho_load_commands().map_err(bad)?;
-    let (mut libraries, mut signed) = (BTreeSet::new(), false);
+    let (mut libraries, mut signed, mut min) = (BTreeSet::new(), false, None);
+    // X.Y.Z is stored in nibbles xxxx.yy.zz.
+    let version = |v: u32| (v >> 16, (v >> 8) & 0xff);
     while let Some(command) = commands.next().map_err(bad)? {
         signed |= command.cmd() == object::macho::LC_CODE_SIGNATURE;
-        if let Some(dylib) = command.dylib().map_err(bad)? {
-            let name = command.string(m.endian(), dylib.dylib.name).map_err(bad)?;
-            libraries.insert(String::from_utf8_lossy(name).into_owned());
+        match command.variant().map_err(bad)? {
+            LoadCommandVariant::Dylib(dylib) => {
+                let name = command.string(endian, dylib.dylib.name).map_err(bad)?;
+                libraries.insert(String::from_utf8_lossy(name).into_owned());
+            }
+            LoadCommandVariant::BuildVersion(b)
+                if b.platform.get(endian) == object::macho::PLATFORM_MACOS =>
+            {
+                min = Some(version(b.minos.get(endian)));
+            }
+            LoadCommandVariant::VersionMin(v)
+                if command.cmd() == object::macho::LC_VERSION_MIN_MACOSX =>
+            {
+                min = Some(version(v.version.get(endian)));
+            }
+            _ => {}
         }
     }
-    Ok((libraries, signed))
+    Ok((libraries, signed, min))
 }
 
 /// The architectures a platform's binary must hold.
@@ -220,6 +246,16 @@ pub fn check(platform: Platform, bytes: &[u8]) -> Result<Vec<Slice>, String> {
         }
         if platform == Platform::Darwin64 && arch == Architecture::Aarch64 && !s.code_signature {
             problems.push("Aarch64: no code signature (arm64 macOS refuses to load it)".into());
+        }
+        if platform == Platform::Darwin64 {
+            match s.macos_min {
+                Some(min) if min <= MACOS_MIN => {}
+                Some((major, minor)) => problems.push(format!(
+                    "{arch:?}: needs macOS {major}.{minor}, newer than {}.{}",
+                    MACOS_MIN.0, MACOS_MIN.1
+                )),
+                None => problems.push(format!("{arch:?}: declares no minimum macOS")),
+            }
         }
     }
     if problems.is_empty() {

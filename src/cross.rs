@@ -68,7 +68,7 @@ pub fn missing(platform: Platform) -> Option<String> {
             }
         },
     }
-    (!absent.is_empty()).then(|| format!("{platform} needs {}: {HINT}", absent.join(", ")))
+    (!absent.is_empty()).then(|| format!("it needs {} ({HINT})", absent.join(", ")))
 }
 
 /// The target directory cargo writes to.
@@ -82,7 +82,7 @@ pub fn target_dir() -> PathBuf {
 /// each one's path, in the order of `specs`.
 pub fn build(platform: Platform, specs: &[&FmuSpec]) -> Result<Vec<PathBuf>, String> {
     if let Some(why) = missing(platform) {
-        return Err(why);
+        return Err(format!("cannot build {platform}: {why}"));
     }
     let (mut cmd, target) = match platform {
         Platform::Linux64 => return Err("linux64 is built by the host toolchain".into()),
@@ -101,6 +101,9 @@ pub fn build(platform: Platform, specs: &[&FmuSpec]) -> Result<Vec<PathBuf>, Str
             let path = std::env::join_paths(path).map_err(|e| format!("PATH: {e}"))?;
             let mut cmd = Command::new(&zigbuild);
             cmd.env("PATH", path);
+            // zig would otherwise declare its own default (macOS 15) as the minimum.
+            let (major, minor) = crate::binary_check::MACOS_MIN;
+            cmd.env("MACOSX_DEPLOYMENT_TARGET", format!("{major}.{minor}"));
             // rustc strips Mach-O files with rust-objcopy, which Debian's Rust lacks; with
             // no debug info there is nothing to strip.
             cmd.env("CARGO_PROFILE_RELEASE_STRIP", "false");

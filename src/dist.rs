@@ -47,7 +47,10 @@ pub fn build(spec: &FmuSpec) -> Result<(), String> {
 pub fn choose(requested: Option<&[Platform]>) -> Result<BTreeSet<Platform>, String> {
     match requested {
         Some(list) => {
-            let missing: Vec<String> = list.iter().filter_map(|p| cross::missing(*p)).collect();
+            let missing: Vec<String> = list
+                .iter()
+                .filter_map(|p| cross::missing(*p).map(|why| format!("cannot build {p}: {why}")))
+                .collect();
             if missing.is_empty() {
                 Ok(list.iter().copied().collect())
             } else {

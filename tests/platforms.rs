@@ -87,22 +87,41 @@ fn one_macos_architecture_alone_is_refused() {
     }
 }
 
-#[test]
-fn an_unsigned_arm64_slice_is_refused() {
+/// The arm64 slice of the first shipped FMU's universal dylib.
+fn arm64_slice() -> Vec<u8> {
     use object::read::macho::{FatArch, MachOFatFile32};
     let id = &shipped_ids()[0];
     let (_, fat) = binaries(id)
         .into_iter()
         .find(|(p, _)| *p == Platform::Darwin64)
         .unwrap();
-    let arm = MachOFatFile32::parse(&*fat)
+    MachOFatFile32::parse(&*fat)
         .unwrap()
         .arches()
         .iter()
         .find(|a| a.architecture() == object::Architecture::Aarch64)
         .unwrap()
         .data(&*fat)
-        .unwrap();
+        .unwrap()
+        .to_vec()
+}
+
+#[test]
+fn a_slice_that_needs_a_newer_macos_is_refused() {
+    let arm = arm64_slice();
+    let declared = binary_check::inspect(&arm).unwrap()[0].macos_min;
+    assert_eq!(declared, Some(binary_check::MACOS_MIN));
+    // LC_BUILD_VERSION (0x32): platform at +8, minos at +12, as xxxx.yy.zz.
+    let mut newer = arm.clone();
+    let at = find_load_command(&newer, 0x32).expect("an LC_BUILD_VERSION command");
+    newer[at + 12..at + 16].copy_from_slice(&0x000f_0000u32.to_le_bytes());
+    let e = binary_check::check(Platform::Darwin64, &newer).unwrap_err();
+    assert!(e.contains("needs macOS 15.0"), "{e}");
+}
+
+#[test]
+fn an_unsigned_arm64_slice_is_refused() {
+    let arm = &arm64_slice()[..];
     assert!(binary_check::inspect(arm).unwrap()[0].code_signature);
     let alone = binary_check::check(Platform::Darwin64, arm).unwrap_err();
     assert!(!alone.contains("code signature"), "{alone}");

@@ -89,4 +89,7 @@ def test_llvm_reads_both_macos_architectures(name, tmp_path):
         assert own == f"@rpath/lib{name}.dylib", own
         used = [u for u in objdump("--dylibs-used") if u != own]
         assert used and all(u.startswith(("/usr/lib/", "/System/Library/")) for u in used), f"{arch}: {used}"
+        # The oldest macOS it loads on: 11, the first with arm64 (zig alone would say 15).
+        minos = [line.split()[1] for line in objdump("--private-headers") if line.startswith("minos ")]
+        assert minos == ["11.0"], f"{arch}: minos {minos}"
     assert len(functions) == 1, "the two architectures export different FMI functions"
