@@ -732,8 +732,8 @@ pub unsafe fn get_boolean_status<M: Model>(
     })
 }
 
-/// Every function of the FMI 2.0 Co-Simulation C API, by the name a master looks up; [`export_fmi2!`]
-/// exports them all.
+/// Every function of the FMI 2.0 Co-Simulation C API, by the name a master looks up;
+/// [`export_fmi2!`](crate::export_fmi2) exports them all.
 pub const FUNCTIONS: [&str; 34] = [
     "fmi2GetTypesPlatform",
     "fmi2GetVersion",
