@@ -2,12 +2,15 @@
 //! used by the `fwmav` command and its tests.
 
 pub mod benchmark;
+pub mod binary_check;
+pub mod cross;
 pub mod describe;
 pub mod dist;
 pub mod fmus;
 pub mod identify;
 pub mod master;
 pub mod paper;
+pub mod platform;
 pub mod plot;
 pub mod ssp;
 pub mod sweep;
