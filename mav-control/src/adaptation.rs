@@ -183,13 +183,41 @@ pub fn adapt(
 /// (negative big ... positive big) and two of them never merge.
 fn order_centres(c: &mut [f64; SETS]) {
     let sep = MIN_SEPARATION;
-    let span = sep * (SETS - 1) as f64;
+    // Each bound measured from its own end of [-1, 1], so that the outermost ones are -1 and
+    // 1 exactly (1 - 4 sep + 4 sep rounds to one ulp above 1).
+    let lo = |i: usize| -1.0 + sep * i as f64;
+    let hi = |i: usize| 1.0 - sep * (SETS - 1 - i) as f64;
     for (i, ci) in c.iter_mut().enumerate() {
-        let lo = -1.0 + sep * i as f64;
-        let hi = 1.0 - span + sep * i as f64;
-        *ci = ci.clamp(lo, hi);
+        *ci = ci.clamp(lo(i), hi(i));
     }
     for i in 1..SETS {
-        c[i] = c[i].max(c[i - 1] + sep);
+        c[i] = c[i].max(c[i - 1] + sep).min(hi(i));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn centre_projection_lands_inside_minus_one_to_one_in_order() {
+        let mut rng = fuzzy::SplitMix64::new(11);
+        for _ in 0..10_000 {
+            let mut c = [0.0; SETS];
+            for ci in &mut c {
+                *ci = 3.0 * (2.0 * rng.uniform() - 1.0);
+            }
+            order_centres(&mut c);
+            assert!(c.iter().all(|v| (-1.0..=1.0).contains(v)), "{c:?}");
+            assert!(
+                c.windows(2)
+                    .all(|w| w[1] - w[0] >= MIN_SEPARATION * (1.0 - 1e-9)),
+                "{c:?}"
+            );
+        }
+        // Pushed out at both ends, the outer centres sit at -1 and 1 exactly.
+        let mut c = [-5.0, -5.0, 0.0, 5.0, 5.0];
+        order_centres(&mut c);
+        assert_eq!((c[0], c[SETS - 1]), (-1.0, 1.0));
     }
 }
