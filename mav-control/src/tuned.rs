@@ -103,3 +103,37 @@ pub fn shipped() -> Result<&'static TunedTable, &'static str> {
 pub fn tuned_step() -> f64 {
     shipped().map_or(0.01, |t| t.step)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_shipped_table_tunes_every_law_on_every_plumbing_with_every_seed() {
+        let table = shipped().expect("tuned.json parses");
+        assert!(table.seeds.len() >= 4, "seeds {:?}", table.seeds);
+        for &law in Law::ALL {
+            for &plumbing in Plumbing::ALL {
+                let c = table
+                    .combination(law, plumbing)
+                    .unwrap_or_else(|| panic!("{law}/{plumbing} is not in tuned.json"));
+                let mut seeds: Vec<u64> = c.runs.iter().map(|r| r.seed).collect();
+                seeds.sort_unstable();
+                let mut want = table.seeds.clone();
+                want.sort_unstable();
+                assert_eq!(seeds, want, "{law}/{plumbing}: one run per seed");
+                assert!(
+                    c.runs.windows(2).all(|w| w[0].cost <= w[1].cost),
+                    "{law}/{plumbing}: runs sorted by cost"
+                );
+                // The shipped gains are the tune's, not the starting point's.
+                let shipped = ControllerConfig::tuned(law, plumbing);
+                assert_ne!(
+                    shipped,
+                    ControllerConfig::untuned(law, plumbing),
+                    "{law}/{plumbing}"
+                );
+            }
+        }
+    }
+}
