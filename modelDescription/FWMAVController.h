@@ -2,7 +2,7 @@
 #ifndef FWMAVCONTROLLER_VALUE_REFERENCES_H
 #define FWMAVCONTROLLER_VALUE_REFERENCES_H
 
-#define FWMAVCONTROLLER_GUID "{f21569f3-9705-5d5e-b662-de21ab649ddc}"
+#define FWMAVCONTROLLER_GUID "{b5a5ddd7-98af-5478-bb64-b174073f0ea8}"
 
 /* Real input [m]: Altitude reference, used when reference = 0 */
 #define FWMAVCONTROLLER_VR_ALTITUDE_REF 1u
@@ -200,20 +200,18 @@
 #define FWMAVCONTROLLER_VR_FIXED_FUZZY.SHARED.TEACH_LIMIT 1710u
 /* Real parameter: Extra loop gain beyond the zone, as a multiple of output_scale * rate_scale (fixed fuzzy on the shared plumbing) */
 #define FWMAVCONTROLLER_VR_FIXED_FUZZY.SHARED.FAR_GAIN 1711u
+/* Real parameter [rad/s]: Observer measurement: bandwidth of the climb-rate extended state observer (ADRC on the shared plumbing) */
+#define FWMAVCONTROLLER_VR_ADRC.SHARED.OBSERVER_BANDWIDTH 1800u
 /* Real parameter: Braking-curve demand: fraction of the braking authority the curve plans with (ADRC on the shared plumbing) */
-#define FWMAVCONTROLLER_VR_ADRC.SHARED.BRAKING_FRACTION 1800u
+#define FWMAVCONTROLLER_VR_ADRC.SHARED.BRAKING_FRACTION 1801u
 /* Real parameter [1/s2]: Learned offset: learning rate on the sliding error (ADRC on the shared plumbing) */
-#define FWMAVCONTROLLER_VR_ADRC.SHARED.OFFSET_RATE 1801u
+#define FWMAVCONTROLLER_VR_ADRC.SHARED.OFFSET_RATE 1802u
 /* Real parameter [m/s2]: Learned offset: bound on the offset (ADRC on the shared plumbing) */
-#define FWMAVCONTROLLER_VR_ADRC.SHARED.OFFSET_LIMIT 1802u
+#define FWMAVCONTROLLER_VR_ADRC.SHARED.OFFSET_LIMIT 1803u
 /* Real parameter [m/s]: Learned offset: learns only while the sliding error and the reference rate are below this (ADRC on the shared plumbing) */
-#define FWMAVCONTROLLER_VR_ADRC.SHARED.OFFSET_ZONE 1803u
+#define FWMAVCONTROLLER_VR_ADRC.SHARED.OFFSET_ZONE 1804u
 /* Real parameter [rad/s]: ADRC controller bandwidth w_c: both closed-loop poles at -w_c (ADRC on the shared plumbing) */
-#define FWMAVCONTROLLER_VR_ADRC.SHARED.CONTROLLER_BANDWIDTH 1804u
-/* Real parameter [rad/s]: ADRC extended state observer bandwidth w_o: all three observer poles at -w_o (ADRC on the shared plumbing) */
-#define FWMAVCONTROLLER_VR_ADRC.SHARED.OBSERVER_BANDWIDTH 1805u
-/* Real parameter: ADRC assumed gain from the command to the vertical acceleration (ADRC on the shared plumbing) */
-#define FWMAVCONTROLLER_VR_ADRC.SHARED.B0 1806u
+#define FWMAVCONTROLLER_VR_ADRC.SHARED.CONTROLLER_BANDWIDTH 1805u
 /* Real parameter [rad/s]: Observer measurement: bandwidth of the climb-rate extended state observer (paper fuzzy on the shared plumbing) */
 #define FWMAVCONTROLLER_VR_PAPER_FUZZY.SHARED.OBSERVER_BANDWIDTH 1900u
 /* Real parameter: Braking-curve demand: fraction of the braking authority the curve plans with (paper fuzzy on the shared plumbing) */

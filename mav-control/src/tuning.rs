@@ -238,9 +238,12 @@ where
 /// full-range chatter of the wings; candidates above this bound are penalised.
 pub const SLEW_LIMIT_DEG_PER_S: f64 = 150.0;
 
-/// The tuning cost of one configuration: the mean over the cases of each case's RMSE
-/// (m), plus (mean slew / [`SLEW_LIMIT_DEG_PER_S`] - 1) when that is positive (zero for every
-/// admissible candidate), infinity if a run fails.
+/// The tuning cost of one configuration, m: the mean over the cases of each case's RMSE plus
+/// the mean of each case's RMSE over its last quarter (where the steps and the ramp hold a
+/// level), plus (mean slew / [`SLEW_LIMIT_DEG_PER_S`] - 1) when that is positive (zero for
+/// every admissible candidate); infinity if a run fails. The whole-flight RMSE is decided by
+/// the transients, so alone it buys a faster climb with a limit cycle in the hold (seen: PID
+/// at +/-7 cm); the second term prices the hold as much as the flight.
 pub fn cost<P: ControlledPlant + Clone>(
     config: &ControllerConfig,
     cases: &[TrainingCase<P>],
@@ -255,9 +258,11 @@ pub fn cost_of(stats: &[RunStats]) -> f64 {
         return f64::INFINITY;
     }
     let n = stats.len() as f64;
-    let rmse = stats.iter().map(|s| s.rmse).sum::<f64>() / n;
-    let slew = stats.iter().map(|s| s.mean_abs_slew).sum::<f64>() / n;
-    rmse + (slew / SLEW_LIMIT_DEG_PER_S - 1.0).max(0.0)
+    let mean = |f: fn(&RunStats) -> f64| stats.iter().map(f).sum::<f64>() / n;
+    let rmse = mean(|s| s.rmse);
+    let settled = mean(|s| s.rmse_last_quarter);
+    let slew = mean(|s| s.mean_abs_slew);
+    rmse + settled + (slew / SLEW_LIMIT_DEG_PER_S - 1.0).max(0.0)
 }
 
 /// Statistics of each case's run, or None if the config is invalid or a run is not finite.
