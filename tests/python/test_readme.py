@@ -26,7 +26,7 @@ FIGURES = REPO / "docs" / "figures"
 BLESS = os.environ.get("FWMAV_BLESS") == "1"
 # The Quick start block: the fenced block right after this heading.
 BLOCK = re.compile(r"(## Quick start: what `scripts/paper` prints\n\n```\n)(.*?)(\n```)", re.S)
-WALL_TIME = re.compile(r"^\d+ communication steps of two FMUs in ")
+WALL_TIME = re.compile(r"^\d+ runs, \d+ communication steps of two FMUs on \d+ thread")
 
 
 @pytest.fixture(scope="module")
@@ -44,6 +44,9 @@ def paper(tmp_path_factory) -> tuple[str, Path]:
 def printed_table(stdout: str) -> list[str]:
     lines = stdout.splitlines()
     first = next(i for i, line in enumerate(lines) if line.startswith("reference "))
+    # With the title of the first table, when the command prints one.
+    if first > 0 and lines[first - 1].endswith("seed spread"):
+        first -= 1
     return lines[first:]
 
 
