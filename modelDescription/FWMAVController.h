@@ -2,7 +2,7 @@
 #ifndef FWMAVCONTROLLER_VALUE_REFERENCES_H
 #define FWMAVCONTROLLER_VALUE_REFERENCES_H
 
-#define FWMAVCONTROLLER_GUID "{f21569f3-9705-5d5e-b662-de21ab649ddc}"
+#define FWMAVCONTROLLER_GUID "{e9df87a7-74ae-56da-ae1b-40260435bcbd}"
 
 /* Real input [m]: Altitude reference, used when reference = 0 */
 #define FWMAVCONTROLLER_VR_ALTITUDE_REF 1u
@@ -38,7 +38,7 @@
 #define FWMAVCONTROLLER_VR_PLUMBING 202u
 /* Boolean parameter: The master applies a command one communication step after the step that computed it (Jacobi coupling, as FMPy's SSP simulation, libcosim and fwmav do); the observers model that delay */
 #define FWMAVCONTROLLER_VR_COUPLING_DELAY 203u
-/* Integer parameter: 0 = the altitude_ref input; 1 constant; 2 sine; 3 square; 4 10u(t-T); 5 5u(t)+5u(t-T); 6 -5u(t)+10u(t-T) */
+/* Integer parameter: 0 = the altitude_ref input; 1 = constant (ref_level); 2 = sine (ref_amplitude, ref_sine_frequency, ref_offset); 3 = square (ref_amplitude, ref_square_frequency, ref_offset); 4 = 10u(t-T), T = ref_step_time; 5 = 5u(t)+5u(t-T); 6 = -5u(t)+10u(t-T) */
 #define FWMAVCONTROLLER_VR_REFERENCE 201u
 /* Real parameter [m]: Level of reference 1 (constant) */
 #define FWMAVCONTROLLER_VR_REF_LEVEL 300u
@@ -200,20 +200,18 @@
 #define FWMAVCONTROLLER_VR_FIXED_FUZZY.SHARED.TEACH_LIMIT 1710u
 /* Real parameter: Extra loop gain beyond the zone, as a multiple of output_scale * rate_scale (fixed fuzzy on the shared plumbing) */
 #define FWMAVCONTROLLER_VR_FIXED_FUZZY.SHARED.FAR_GAIN 1711u
+/* Real parameter [rad/s]: Observer measurement: bandwidth of the climb-rate extended state observer (ADRC on the shared plumbing) */
+#define FWMAVCONTROLLER_VR_ADRC.SHARED.OBSERVER_BANDWIDTH 1800u
 /* Real parameter: Braking-curve demand: fraction of the braking authority the curve plans with (ADRC on the shared plumbing) */
-#define FWMAVCONTROLLER_VR_ADRC.SHARED.BRAKING_FRACTION 1800u
+#define FWMAVCONTROLLER_VR_ADRC.SHARED.BRAKING_FRACTION 1801u
 /* Real parameter [1/s2]: Learned offset: learning rate on the sliding error (ADRC on the shared plumbing) */
-#define FWMAVCONTROLLER_VR_ADRC.SHARED.OFFSET_RATE 1801u
+#define FWMAVCONTROLLER_VR_ADRC.SHARED.OFFSET_RATE 1802u
 /* Real parameter [m/s2]: Learned offset: bound on the offset (ADRC on the shared plumbing) */
-#define FWMAVCONTROLLER_VR_ADRC.SHARED.OFFSET_LIMIT 1802u
+#define FWMAVCONTROLLER_VR_ADRC.SHARED.OFFSET_LIMIT 1803u
 /* Real parameter [m/s]: Learned offset: learns only while the sliding error and the reference rate are below this (ADRC on the shared plumbing) */
-#define FWMAVCONTROLLER_VR_ADRC.SHARED.OFFSET_ZONE 1803u
+#define FWMAVCONTROLLER_VR_ADRC.SHARED.OFFSET_ZONE 1804u
 /* Real parameter [rad/s]: ADRC controller bandwidth w_c: both closed-loop poles at -w_c (ADRC on the shared plumbing) */
-#define FWMAVCONTROLLER_VR_ADRC.SHARED.CONTROLLER_BANDWIDTH 1804u
-/* Real parameter [rad/s]: ADRC extended state observer bandwidth w_o: all three observer poles at -w_o (ADRC on the shared plumbing) */
-#define FWMAVCONTROLLER_VR_ADRC.SHARED.OBSERVER_BANDWIDTH 1805u
-/* Real parameter: ADRC assumed gain from the command to the vertical acceleration (ADRC on the shared plumbing) */
-#define FWMAVCONTROLLER_VR_ADRC.SHARED.B0 1806u
+#define FWMAVCONTROLLER_VR_ADRC.SHARED.CONTROLLER_BANDWIDTH 1805u
 /* Real parameter [rad/s]: Observer measurement: bandwidth of the climb-rate extended state observer (paper fuzzy on the shared plumbing) */
 #define FWMAVCONTROLLER_VR_PAPER_FUZZY.SHARED.OBSERVER_BANDWIDTH 1900u
 /* Real parameter: Braking-curve demand: fraction of the braking authority the curve plans with (paper fuzzy on the shared plumbing) */

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="FWMAVController" guid="{f21569f3-9705-5d5e-b662-de21ab649ddc}" description="Altitude controller of the four-wing flapping MAV: FCM-based adaptive fuzzy, PID, fixed fuzzy, ADRC or the paper&apos;s fuzzy law, on plain or shared plumbing, with attitude hold and mixer" author="fwmav" version="0.1.0" generationTool="fwmav fmi2-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="FWMAVController" guid="{e9df87a7-74ae-56da-ae1b-40260435bcbd}" description="Altitude controller of the four-wing flapping MAV: FCM-based adaptive fuzzy, PID, fixed fuzzy, ADRC or the paper&apos;s fuzzy law, on plain or shared plumbing, with attitude hold and mixer" author="fwmav" version="0.1.0" generationTool="fwmav fmi2-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="FWMAVController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1/m">
@@ -121,7 +121,7 @@
       <Boolean start="true"/>
     </ScalarVariable>
     <!-- Index 18 -->
-    <ScalarVariable name="reference" valueReference="201" description="0 = the altitude_ref input; 1 constant; 2 sine; 3 square; 4 10u(t-T); 5 5u(t)+5u(t-T); 6 -5u(t)+10u(t-T)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="reference" valueReference="201" description="0 = the altitude_ref input; 1 = constant (ref_level); 2 = sine (ref_amplitude, ref_sine_frequency, ref_offset); 3 = square (ref_amplitude, ref_square_frequency, ref_offset); 4 = 10u(t-T), T = ref_step_time; 5 = 5u(t)+5u(t-T); 6 = -5u(t)+10u(t-T)" causality="parameter" variability="fixed" initial="exact">
       <Integer min="0" max="6" start="0"/>
     </ScalarVariable>
     <!-- Index 19 -->
@@ -445,78 +445,74 @@
       <Real min="0.0" max="1000.0" start="0.0"/>
     </ScalarVariable>
     <!-- Index 99 -->
-    <ScalarVariable name="adrc.shared.braking_fraction" valueReference="1800" description="Braking-curve demand: fraction of the braking authority the curve plans with (ADRC on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
-      <Real min="0.0" max="1.0" start="0.5"/>
+    <ScalarVariable name="adrc.shared.observer_bandwidth" valueReference="1800" description="Observer measurement: bandwidth of the climb-rate extended state observer (ADRC on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" min="0.0" max="1000.0" start="10.0"/>
     </ScalarVariable>
     <!-- Index 100 -->
-    <ScalarVariable name="adrc.shared.offset_rate" valueReference="1801" description="Learned offset: learning rate on the sliding error (ADRC on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s2" min="0.0" max="1000000.0" start="0.5"/>
+    <ScalarVariable name="adrc.shared.braking_fraction" valueReference="1801" description="Braking-curve demand: fraction of the braking authority the curve plans with (ADRC on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.0" max="1.0" start="0.5"/>
     </ScalarVariable>
     <!-- Index 101 -->
-    <ScalarVariable name="adrc.shared.offset_limit" valueReference="1802" description="Learned offset: bound on the offset (ADRC on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s2" min="0.0" max="50.0" start="5.0"/>
+    <ScalarVariable name="adrc.shared.offset_rate" valueReference="1802" description="Learned offset: learning rate on the sliding error (ADRC on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s2" min="0.0" max="1000000.0" start="0.5"/>
     </ScalarVariable>
     <!-- Index 102 -->
-    <ScalarVariable name="adrc.shared.offset_zone" valueReference="1803" description="Learned offset: learns only while the sliding error and the reference rate are below this (ADRC on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s" min="0.0" max="100.0" start="1.0"/>
+    <ScalarVariable name="adrc.shared.offset_limit" valueReference="1803" description="Learned offset: bound on the offset (ADRC on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s2" min="0.0" max="50.0" start="5.0"/>
     </ScalarVariable>
     <!-- Index 103 -->
-    <ScalarVariable name="adrc.shared.controller_bandwidth" valueReference="1804" description="ADRC controller bandwidth w_c: both closed-loop poles at -w_c (ADRC on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s" min="0.0" max="1000.0" start="3.0"/>
+    <ScalarVariable name="adrc.shared.offset_zone" valueReference="1804" description="Learned offset: learns only while the sliding error and the reference rate are below this (ADRC on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" min="0.0" max="100.0" start="1.0"/>
     </ScalarVariable>
     <!-- Index 104 -->
-    <ScalarVariable name="adrc.shared.observer_bandwidth" valueReference="1805" description="ADRC extended state observer bandwidth w_o: all three observer poles at -w_o (ADRC on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s" min="0.0" max="1000.0" start="12.0"/>
+    <ScalarVariable name="adrc.shared.controller_bandwidth" valueReference="1805" description="ADRC controller bandwidth w_c: both closed-loop poles at -w_c (ADRC on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" min="0.0" max="1000.0" start="3.0"/>
     </ScalarVariable>
     <!-- Index 105 -->
-    <ScalarVariable name="adrc.shared.b0" valueReference="1806" description="ADRC assumed gain from the command to the vertical acceleration (ADRC on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
-      <Real min="0.0" max="100.0" start="1.0"/>
-    </ScalarVariable>
-    <!-- Index 106 -->
     <ScalarVariable name="paper_fuzzy.shared.observer_bandwidth" valueReference="1900" description="Observer measurement: bandwidth of the climb-rate extended state observer (paper fuzzy on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad/s" min="0.0" max="1000.0" start="10.0"/>
     </ScalarVariable>
-    <!-- Index 107 -->
+    <!-- Index 106 -->
     <ScalarVariable name="paper_fuzzy.shared.braking_fraction" valueReference="1901" description="Braking-curve demand: fraction of the braking authority the curve plans with (paper fuzzy on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
       <Real min="0.0" max="1.0" start="0.5"/>
     </ScalarVariable>
-    <!-- Index 108 -->
+    <!-- Index 107 -->
     <ScalarVariable name="paper_fuzzy.shared.offset_rate" valueReference="1902" description="Learned offset: learning rate on the sliding error (paper fuzzy on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1/s2" min="0.0" max="1000000.0" start="0.5"/>
     </ScalarVariable>
-    <!-- Index 109 -->
+    <!-- Index 108 -->
     <ScalarVariable name="paper_fuzzy.shared.offset_limit" valueReference="1903" description="Learned offset: bound on the offset (paper fuzzy on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m/s2" min="0.0" max="50.0" start="5.0"/>
     </ScalarVariable>
-    <!-- Index 110 -->
+    <!-- Index 109 -->
     <ScalarVariable name="paper_fuzzy.shared.offset_zone" valueReference="1904" description="Learned offset: learns only while the sliding error and the reference rate are below this (paper fuzzy on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m/s" min="0.0" max="100.0" start="1.0"/>
     </ScalarVariable>
-    <!-- Index 111 -->
+    <!-- Index 110 -->
     <ScalarVariable name="paper_fuzzy.shared.error_scale" valueReference="1905" description="Input scaling of the error (paper fuzzy on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1/m" min="0.0" max="1000.0" start="0.375"/>
     </ScalarVariable>
-    <!-- Index 112 -->
+    <!-- Index 111 -->
     <ScalarVariable name="paper_fuzzy.shared.rate_scale" valueReference="1906" description="Input scaling of the error rate (paper fuzzy on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s/m" min="0.0" max="1000.0" start="0.25"/>
     </ScalarVariable>
-    <!-- Index 113 -->
+    <!-- Index 112 -->
     <ScalarVariable name="paper_fuzzy.shared.output_scale" valueReference="1907" description="Slope of the initial surface per unit of scaled input (paper fuzzy on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m/s2" min="0.0" max="10000.0" start="40.0"/>
     </ScalarVariable>
-    <!-- Index 114 -->
+    <!-- Index 113 -->
     <ScalarVariable name="paper_fuzzy.shared.width_scale" valueReference="1908" description="Multiplier on the FCM-derived set widths (paper fuzzy on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
       <Real min="0.0" max="100.0" start="1.0"/>
     </ScalarVariable>
-    <!-- Index 115 -->
+    <!-- Index 114 -->
     <ScalarVariable name="paper_fuzzy.shared.consequent_limit" valueReference="1909" description="Bound on every rule consequent (paper fuzzy on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m/s2" min="0.0" max="10000.0" start="100.0"/>
     </ScalarVariable>
-    <!-- Index 116 -->
+    <!-- Index 115 -->
     <ScalarVariable name="paper_fuzzy.shared.rate_consequent" valueReference="1910" description="Consequent learning rate on the error (paper fuzzy on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1/s3" min="0.0" max="1000000.0" start="1.0"/>
     </ScalarVariable>
-    <!-- Index 117 -->
+    <!-- Index 116 -->
     <ScalarVariable name="paper_fuzzy.shared.replacement" valueReference="1911" description="Fraction of the way the sets move to each new FCM placement (paper fuzzy on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
       <Real min="0.0" max="1.0" start="0.5"/>
     </ScalarVariable>

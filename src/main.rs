@@ -145,10 +145,12 @@ enum Command {
         #[arg(long, default_value = "dist")]
         dist: PathBuf,
     },
-    /// Write modelDescription/<id>.xml and <id>.h from the variable tables (or --check them).
+    /// Write modelDescription/<id>.xml and <id>.h and docs/interface.md from the variable
+    /// tables (or --check them).
     Describe {
-        #[arg(long, default_value = "modelDescription")]
-        out: PathBuf,
+        /// The workspace root, which holds modelDescription/ and docs/.
+        #[arg(long, default_value = ".")]
+        root: PathBuf,
         /// Exit non-zero if the files differ from what the code generates, instead of writing.
         #[arg(long)]
         check: bool,
@@ -208,7 +210,7 @@ fn main() -> ExitCode {
             trivial,
             platforms,
         } => dist::run(&out, trivial, platforms.as_deref()),
-        Command::Describe { out, check } => describe::run(&out, check),
+        Command::Describe { root, check } => describe::run(&root, check),
         Command::Benchmark {
             out,
             scenarios,

@@ -1,14 +1,40 @@
-//! The committed modelDescription/ files are exactly what the variable tables generate.
+//! The committed generated files (modelDescription/ and docs/interface.md) are exactly what the
+//! variable tables generate.
 
 #[test]
-fn committed_descriptions_match_the_code() {
-    let dir = fwmav::dist::workspace_root().join("modelDescription");
+fn committed_descriptions_and_interface_tables_match_the_code() {
+    let root = fwmav::dist::workspace_root();
     for (name, generated) in fwmav::describe::generated() {
-        let committed = std::fs::read_to_string(dir.join(&name)).unwrap_or_default();
+        let committed = std::fs::read_to_string(root.join(&name)).unwrap_or_default();
         assert!(
             committed == generated,
-            "modelDescription/{name} differs from the code: run `cargo run --release -- describe` and commit"
+            "{} differs from the code: run `cargo run --release -- describe` and commit",
+            name.display()
         );
+    }
+}
+
+#[test]
+fn the_interface_tables_list_every_variable_and_name_the_selectors_values() {
+    let (_, page) = fwmav::describe::generated()
+        .into_iter()
+        .find(|(name, _)| name.ends_with("docs/interface.md"))
+        .expect("describe generates docs/interface.md");
+    for spec in fwmav::fmus::shipped() {
+        for v in &spec.description.info.variables {
+            assert!(
+                page.contains(&format!("| `{}` |", v.name)),
+                "{} is missing",
+                v.name
+            );
+        }
+    }
+    for row in [
+        "| `model` | 1 | identified",
+        "| `law` | 1 | pid |",
+        "| `reference` | 3 | square",
+    ] {
+        assert!(page.contains(row), "no row {row:?}");
     }
 }
 

@@ -99,6 +99,11 @@ impl Description {
     pub fn c_header(&self) -> String {
         crate::header::value_references(self)
     }
+
+    /// The interface as Markdown tables (a `##` section), for the project's docs.
+    pub fn markdown(&self) -> String {
+        crate::doc::interface(self)
+    }
 }
 
 fn check(info: &ModelInfo) -> Result<(), String> {
@@ -161,6 +166,9 @@ fn check(info: &ModelInfo) -> Result<(), String> {
                 return Err(format!("{name}: min {lo} is above max {hi}"));
             }
         }
+        if !v.items.is_empty() {
+            check_items(v)?;
+        }
         if let crate::Dependencies::On(list) = &v.dependencies {
             for dep in list {
                 let is_input = info
@@ -174,4 +182,69 @@ fn check(info: &ModelInfo) -> Result<(), String> {
         }
     }
     Ok(())
+}
+
+/// A selector names each of its values once, and exactly the values min..=max.
+fn check_items(v: &Variable) -> Result<(), String> {
+    let name = &v.name;
+    if v.var_type != VarType::Integer {
+        return Err(format!(
+            "{name}: only an Integer variable can name its values"
+        ));
+    }
+    let (Some(lo), Some(hi)) = (v.min, v.max) else {
+        return Err(format!("{name}: a variable with items needs min and max"));
+    };
+    let mut values: Vec<f64> = v.items.iter().map(|(value, _)| f64::from(*value)).collect();
+    values.sort_by(f64::total_cmp);
+    let expected: Vec<f64> = (lo as i64..=hi as i64).map(|x| x as f64).collect();
+    if values != expected {
+        return Err(format!(
+            "{name}: the items must name each value from {lo} to {hi} once"
+        ));
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn with(v: Variable) -> Result<Description, String> {
+        Description::new(ModelInfo {
+            model_identifier: "T",
+            model_name: "T".into(),
+            description: String::new(),
+            author: String::new(),
+            version: String::new(),
+            variables: vec![v],
+            needs_resources: false,
+            default_stop_time: 1.0,
+            default_step_size: 0.01,
+        })
+    }
+
+    fn selector(min: f64, max: f64, items: &[(i32, &str)]) -> Variable {
+        Variable::parameter("mode", 1, Start::Integer(0))
+            .range(min, max)
+            .items(items)
+    }
+
+    #[test]
+    fn a_selector_names_each_value_from_min_to_max_once() {
+        let both = [(0, "off"), (1, "on")];
+        assert!(with(selector(0.0, 1.0, &both)).is_ok());
+        assert!(
+            with(selector(0.0, 2.0, &both)).is_err(),
+            "a value without a name"
+        );
+        assert!(with(selector(0.0, 1.0, &[(0, "off"), (0, "again"), (1, "on")])).is_err());
+        assert!(with(selector(0.0, 1.0, &[(0, "off"), (2, "on")])).is_err());
+        let unbounded = Variable::parameter("mode", 1, Start::Integer(0)).items(&both);
+        assert!(with(unbounded).is_err(), "items need min and max");
+        let real = Variable::parameter("gain", 1, Start::Real(0.0))
+            .range(0.0, 1.0)
+            .items(&both);
+        assert!(with(real).is_err(), "only an Integer names its values");
+    }
 }

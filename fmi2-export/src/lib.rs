@@ -6,10 +6,12 @@
 //! ABI under the standard names, with the state machine, argument checks, logging, FMU state
 //! save/restore/serialization and a panic barrier on every entry point, in the shape of the
 //! Modelica Association's Reference FMUs (one shared `fmi2Functions.c`, tiny model files).
-//! [`Description`] turns the table into modelDescription.xml and a C header of value references.
+//! [`Description`] turns the table into modelDescription.xml, a C header of value references
+//! and a Markdown page of the interface.
 
 pub mod abi;
 mod description;
+mod doc;
 mod header;
 mod instance;
 mod logger;
@@ -29,7 +31,7 @@ pub use model::{Context, Model, StepError};
 pub use units::{lookup as unit, UnitDef};
 pub use values::Values;
 pub use variables::{
-    Causality, Dependencies, Initial, Start, ValueRef, VarType, Variability, Variable,
+    items_text, Causality, Dependencies, Initial, Start, ValueRef, VarType, Variability, Variable,
 };
 
 /// fmi2Status.

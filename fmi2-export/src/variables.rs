@@ -127,6 +127,20 @@ pub struct Variable {
     pub description: String,
     /// Only meaningful for outputs.
     pub dependencies: Dependencies,
+    /// The named values of an Integer that selects one of a few alternatives, every value from
+    /// min to max. FMI 2.0 would declare an Enumeration type; a plain Integer keeps every
+    /// master's start-value handling simple, so the names go into the description (see
+    /// [`items_text`]) and the generated documentation instead of the XML's type definitions.
+    pub items: Vec<(i32, String)>,
+}
+
+/// `0 = physics; 1 = identified`: the items of a selector as its description spells them.
+pub fn items_text<S: AsRef<str>>(items: &[(i32, S)]) -> String {
+    items
+        .iter()
+        .map(|(value, name)| format!("{value} = {}", name.as_ref()))
+        .collect::<Vec<_>>()
+        .join("; ")
 }
 
 impl Variable {
@@ -149,6 +163,7 @@ impl Variable {
             max: None,
             description: String::new(),
             dependencies: Dependencies::None,
+            items: Vec::new(),
         }
     }
 
@@ -200,6 +215,16 @@ impl Variable {
 
     pub fn describe(mut self, description: &str) -> Self {
         self.description = description.to_owned();
+        self
+    }
+
+    /// Names the values of a selector (an Integer parameter); [`crate::Description::new`]
+    /// checks that they are exactly min..=max.
+    pub fn items<S: AsRef<str>>(mut self, items: &[(i32, S)]) -> Self {
+        self.items = items
+            .iter()
+            .map(|(value, name)| (*value, name.as_ref().to_owned()))
+            .collect();
         self
     }
 

@@ -2,7 +2,7 @@
 //! controller crate's knob tables: one parameter `<law>.<plumbing>.<knob>` per tuned knob of
 //! every law on every plumbing, starting at its shipped value.
 
-use fmi2_export::{ModelInfo, Start, VarType, Variable};
+use fmi2_export::{items_text, ModelInfo, Start, VarType, Variable};
 use mav_control::controller::GENERAL_KNOBS;
 use mav_control::{ControllerConfig, Knob, Law, Plumbing};
 
@@ -78,6 +78,20 @@ fn knob_parameter(name: &str, vr: u32, knob: &Knob, start: f64, description: &st
         .describe(description)
 }
 
+/// The values of `reference`: the altitude_ref input or one of the paper's six references.
+const REFERENCES: [(i32, &str); 7] = [
+    (0, "the altitude_ref input"),
+    (1, "constant (ref_level)"),
+    (2, "sine (ref_amplitude, ref_sine_frequency, ref_offset)"),
+    (
+        3,
+        "square (ref_amplitude, ref_square_frequency, ref_offset)",
+    ),
+    (4, "10u(t-T), T = ref_step_time"),
+    (5, "5u(t)+5u(t-T)"),
+    (6, "-5u(t)+10u(t-T)"),
+];
+
 pub fn info() -> ModelInfo {
     let mut v = vec![
         Variable::input("altitude_ref", vr::ALTITUDE_REF, Start::Real(0.0))
@@ -131,6 +145,12 @@ pub fn info() -> ModelInfo {
     v.push(
         Variable::parameter("law", vr::LAW, Start::Integer(Law::default().code()))
             .range(0.0, laws - 1.0)
+            .items(
+                &Law::ALL
+                    .iter()
+                    .map(|l| (l.code(), l.slug()))
+                    .collect::<Vec<_>>(),
+            )
             .describe(&format!(
                 "The altitude law: {}; its gains are the parameters <law>.<plumbing>.*",
                 Law::allowed()
@@ -143,6 +163,12 @@ pub fn info() -> ModelInfo {
             Start::Integer(Plumbing::default().code()),
         )
         .range(0.0, Plumbing::ALL.len() as f64 - 1.0)
+        .items(
+            &Plumbing::ALL
+                .iter()
+                .map(|p| (p.code(), p.slug()))
+                .collect::<Vec<_>>(),
+        )
         .describe(&format!(
             "The stages around the law: {} (plain: e and a filtered de/dt in, a collective linear in degrees out; shared: climb-rate observer, braking-curve demand, lift-law inversion, learned offset)",
             Plumbing::allowed()
@@ -154,8 +180,9 @@ pub fn info() -> ModelInfo {
     );
     v.push(
         Variable::parameter("reference", vr::REFERENCE, Start::Integer(0))
-            .range(0.0, 6.0)
-            .describe("0 = the altitude_ref input; 1 constant; 2 sine; 3 square; 4 10u(t-T); 5 5u(t)+5u(t-T); 6 -5u(t)+10u(t-T)"),
+            .range(0.0, REFERENCES.len() as f64 - 1.0)
+            .items(&REFERENCES)
+            .describe(&items_text(&REFERENCES)),
     );
     let refs: [(&str, u32, f64, &str, &str); 6] = [
         (

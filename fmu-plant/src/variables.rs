@@ -1,6 +1,6 @@
 //! The variable table of FWMAVPlant: names, value references, units and starts, declared once.
 
-use fmi2_export::{ModelInfo, Start, VarType, Variable};
+use fmi2_export::{items_text, ModelInfo, Start, VarType, Variable};
 use mav_physics::{PlantParams, PARAMS};
 
 pub mod vr {
@@ -51,6 +51,18 @@ const OUTPUTS: [(&str, &str, &str); 12] = [
     ("yaw", "rad", "Yaw angle (ZYX Euler), positive = nose right"),
 ];
 
+/// The values of `model`.
+const MODELS: [(i32, &str); 2] = [
+    (0, "physics simulator"),
+    (1, "identified Takagi-Sugeno fuzzy model"),
+];
+
+/// The values of `aero`.
+const AEROS: [(i32, &str); 2] = [
+    (0, "instantaneous (wingbeat resolved by internal sub-steps)"),
+    (1, "cycle-averaged"),
+];
+
 pub fn info() -> ModelInfo {
     let mut v = Vec::new();
     let wings = ["front-left", "rear-left", "front-right", "rear-right"];
@@ -90,7 +102,8 @@ pub fn info() -> ModelInfo {
     v.push(
         Variable::parameter("model", vr::MODEL, Start::Integer(0))
             .range(0.0, 1.0)
-            .describe("0 = physics simulator; 1 = identified Takagi-Sugeno fuzzy model (mass, lift_scale, flap_frequency, actuator_time_constant and payload act through the lift-to-weight ratio at its amplitude inputs; wind does not act)"),
+            .items(&MODELS)
+            .describe(&format!("{} (mass, lift_scale, flap_frequency, actuator_time_constant and payload act through the lift-to-weight ratio at its amplitude inputs; wind does not act)", items_text(&MODELS))),
     );
     v.push(
         Variable::parameter("model_file", vr::MODEL_FILE, Start::String(String::new())).describe(
@@ -100,9 +113,8 @@ pub fn info() -> ModelInfo {
     v.push(
         Variable::parameter("aero", vr::AERO, Start::Integer(1))
             .range(0.0, 1.0)
-            .describe(
-                "0 = instantaneous (wingbeat resolved by internal sub-steps); 1 = cycle-averaged",
-            ),
+            .items(&AEROS)
+            .describe(&items_text(&AEROS)),
     );
     let defaults = PlantParams::default();
     for (i, spec) in PARAMS.iter().enumerate() {
