@@ -17,10 +17,16 @@ count (all cores, for a problem this size). Each configuration counts its fastes
 --repeat runs; --rounds repeats the whole comparison, and the best round per configuration is
 reported (the machine may be shared), with every round's figures alongside.
 
-Needs numpy and scikit-fuzzy only. The Rust side is `fuzzy/examples/fcm_bench.rs`: pass its
-binary with --rust-bin, or the script builds it with cargo (release).
+Needs numpy and scikit-fuzzy 0.5.0, which imports scipy, packaging and networkx without
+declaring them; scripts/requirements-bench.txt pins them all:
 
-    python3 scripts/bench_fcm.py [--rust-bin PATH] [--seed 1] [--repeat 5] [--rounds 3] [--json-out FILE]
+    python3 -m venv .venv && .venv/bin/pip install -r scripts/requirements-bench.txt
+
+The Rust side is `fuzzy/examples/fcm_bench.rs`: pass its binary with --rust-bin, or the script
+builds it with cargo (release).
+
+    .venv/bin/python scripts/bench_fcm.py [--rust-bin PATH] [--seed 1] [--repeat 5] [--rounds 3]
+        [--json-out FILE]
 """
 
 import argparse
