@@ -8,12 +8,14 @@
 //! test executable, so no nested cargo (and no build-lock wait) is needed.
 #![cfg(target_os = "linux")]
 
+mod common;
+
+use common::{compile, lib_dir, run};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use mav_control::{AltitudeController, ControllerConfig, Law, Measurement, Plumbing};
 
-const CRATE_DIR: &str = env!("CARGO_MANIFEST_DIR");
 const STEPS: usize = 700;
 /// closed_loop.c flies one configuration per law, indexed by the law's code.
 const FLOWN: usize = 5;
@@ -44,74 +46,6 @@ fn expected_configs() -> Vec<(i32, &'static str, ControllerConfig)> {
             ControllerConfig::tuned(Law::PaperFuzzy, Plumbing::Shared),
         ),
     ]
-}
-
-/// The directory holding `libfwmav_controller.{a,so}` built alongside this test, or
-/// `FWMAV_LIB_DIR` when set (to test prebuilt libraries).
-fn lib_dir() -> PathBuf {
-    if let Some(dir) = std::env::var_os("FWMAV_LIB_DIR") {
-        return dir.into();
-    }
-    let exe = std::env::current_exe().expect("test executable path");
-    exe.ancestors()
-        .skip(1)
-        .take(2)
-        .find(|d| d.join("libfwmav_controller.a").is_file())
-        .unwrap_or_else(|| {
-            panic!(
-                "libfwmav_controller.a not found next to {}; build it with \
-                 `cargo build -p controller-capi` or set FWMAV_LIB_DIR",
-                exe.display()
-            )
-        })
-        .to_path_buf()
-}
-
-fn run(cmd: &mut Command) -> String {
-    let out = cmd
-        .output()
-        .unwrap_or_else(|e| panic!("cannot run {cmd:?}: {e} (is a C compiler installed?)"));
-    assert!(
-        out.status.success(),
-        "{cmd:?} failed ({}):\n{}{}",
-        out.status,
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8(out.stdout).expect("UTF-8 output")
-}
-
-/// Compiles closed_loop.c with the flags firmware builds would use and links it with
-/// `link` (the library arguments); returns the executable.
-fn compile(name: &str, link: &[String]) -> PathBuf {
-    let crate_dir = Path::new(CRATE_DIR);
-    let exe = Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
-    let cc = std::env::var("CC").unwrap_or_else(|_| "cc".into());
-    run(Command::new(cc)
-        .args([
-            "-std=c11",
-            "-Wall",
-            "-Wextra",
-            "-Werror",
-            "-pedantic",
-            "-O2",
-        ])
-        .arg(crate_dir.join("tests/c/closed_loop.c"))
-        .arg("-I")
-        .arg(crate_dir.join("include"))
-        .args(link)
-        // What `rustc --print native-static-libs` lists for this target (glibc Linux).
-        .args([
-            "-lgcc_s",
-            "-lutil",
-            "-lrt",
-            "-lpthread",
-            "-lm",
-            "-ldl",
-            "-o",
-        ])
-        .arg(&exe));
-    exe
 }
 
 fn num(s: &str) -> f64 {
@@ -296,10 +230,18 @@ fn check_output(out: &str) {
     assert_eq!(statuses, want_statuses);
 }
 
+fn closed_loop() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/c/closed_loop.c")
+}
+
 #[test]
 fn c_program_on_static_library_matches_rust() {
     let lib = lib_dir().join("libfwmav_controller.a");
-    let exe = compile("closed_loop_static", &[lib.display().to_string()]);
+    let exe = compile(
+        &closed_loop(),
+        "closed_loop_static",
+        &[lib.display().to_string()],
+    );
     let out = run(&mut Command::new(&exe));
     check_output(&out);
 }
@@ -311,6 +253,7 @@ fn c_program_on_shared_library_matches_rust() {
     let dir = lib_dir();
     assert!(dir.join("libfwmav_controller.so").is_file());
     let exe = compile(
+        &closed_loop(),
         "closed_loop_shared",
         &[
             format!("-L{}", dir.display()),
