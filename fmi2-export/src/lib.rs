@@ -45,3 +45,8 @@ pub enum Status {
     Fatal = 4,
     Pending = 5,
 }
+
+/// The examples of README.md, run as doctests so that they stay true.
+#[doc = include_str!("../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;

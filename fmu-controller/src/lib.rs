@@ -174,3 +174,8 @@ impl Model for ControllerFmu {
         Ok(())
     }
 }
+
+/// The examples of README.md, run as doctests so that they stay true.
+#[doc = include_str!("../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;

@@ -212,3 +212,8 @@ impl Model for PlantFmu {
         write_outputs(running, io)
     }
 }
+
+/// The examples of README.md, run as doctests so that they stay true.
+#[doc = include_str!("../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;

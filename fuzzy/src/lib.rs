@@ -43,3 +43,8 @@ pub use narx::{
 pub use normalise::{NormKind, Normaliser};
 pub use rng::{restart_seed, SplitMix64};
 pub use ts::{AffineModel, StaticMap, TsModel};
+
+/// The examples of README.md, run as doctests so that they stay true.
+#[doc = include_str!("../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;

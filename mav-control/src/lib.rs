@@ -67,3 +67,8 @@ pub use signals::{Command, Measurement};
 pub use sim::{run, ControlledPlant, RunStats, SensorNoise, VerticalSurrogate};
 pub use stages::{StageConfig, Stages};
 pub use tuning::{tune, TrainingCase, TuneResult, TunedParam};
+
+/// The examples of README.md, run as doctests so that they stay true.
+#[doc = include_str!("../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;

@@ -55,3 +55,8 @@ pub use plant::{
 };
 pub use pose::Pose;
 pub use rigid_body::BodyState;
+
+/// The examples of README.md, run as doctests so that they stay true.
+#[doc = include_str!("../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;
