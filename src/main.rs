@@ -91,7 +91,7 @@ enum Command {
     },
     /// Run a sweep of closed-loop runs from a TOML spec, in parallel, resumable.
     Sweep {
-        /// The spec (see examples/ and the README).
+        /// The spec (see examples/*.toml and docs/sweeps.md).
         spec: PathBuf,
         #[arg(long)]
         out: PathBuf,

@@ -38,7 +38,7 @@ STOP = 20.0
 SQUARE = 3  # the controller's built-in `reference` code of the square wave
 # Linux (glibc) and Wine (its own msvcrt maths) round some libm functions differently in the
 # last bit: the flights part after about 80-120 steps, by at most 1.2e-12 in 20 s (measured on
-# this machine, README). The bound:
+# this machine, docs/platforms.md). The bound:
 WINE_TOLERANCE = 1e-9
 
 LINUX_URI_FORMS = {"standard", "one slash", "localhost", "unencoded"}
