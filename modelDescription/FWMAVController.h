@@ -2,7 +2,7 @@
 #ifndef FWMAVCONTROLLER_VALUE_REFERENCES_H
 #define FWMAVCONTROLLER_VALUE_REFERENCES_H
 
-#define FWMAVCONTROLLER_GUID "{b5a5ddd7-98af-5478-bb64-b174073f0ea8}"
+#define FWMAVCONTROLLER_GUID "{2d4fe6f4-0df7-5b25-85d7-69fb9561b483}"
 
 /* Real input [m]: Altitude reference, used when reference = 0 */
 #define FWMAVCONTROLLER_VR_ALTITUDE_REF 1u
@@ -38,7 +38,7 @@
 #define FWMAVCONTROLLER_VR_PLUMBING 202u
 /* Boolean parameter: The master applies a command one communication step after the step that computed it (Jacobi coupling, as FMPy's SSP simulation, libcosim and fwmav do); the observers model that delay */
 #define FWMAVCONTROLLER_VR_COUPLING_DELAY 203u
-/* Integer parameter: 0 = the altitude_ref input; 1 constant; 2 sine; 3 square; 4 10u(t-T); 5 5u(t)+5u(t-T); 6 -5u(t)+10u(t-T) */
+/* Integer parameter: 0 = the altitude_ref input; 1 = constant (ref_level); 2 = sine (ref_amplitude, ref_sine_frequency, ref_offset); 3 = square (ref_amplitude, ref_square_frequency, ref_offset); 4 = 10u(t-T), T = ref_step_time; 5 = 5u(t)+5u(t-T); 6 = -5u(t)+10u(t-T) */
 #define FWMAVCONTROLLER_VR_REFERENCE 201u
 /* Real parameter [m]: Level of reference 1 (constant) */
 #define FWMAVCONTROLLER_VR_REF_LEVEL 300u

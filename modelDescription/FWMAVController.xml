@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="FWMAVController" guid="{b5a5ddd7-98af-5478-bb64-b174073f0ea8}" description="Altitude controller of the four-wing flapping MAV: FCM-based adaptive fuzzy, PID, fixed fuzzy, ADRC or the paper&apos;s fuzzy law, on plain or shared plumbing, with attitude hold and mixer" author="fwmav" version="0.1.0" generationTool="fwmav fmi2-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="FWMAVController" guid="{2d4fe6f4-0df7-5b25-85d7-69fb9561b483}" description="Altitude controller of the four-wing flapping MAV: FCM-based adaptive fuzzy, PID, fixed fuzzy, ADRC or the paper&apos;s fuzzy law, on plain or shared plumbing, with attitude hold and mixer" author="fwmav" version="0.1.0" generationTool="fwmav fmi2-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="FWMAVController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1/m">
@@ -121,7 +121,7 @@
       <Boolean start="true"/>
     </ScalarVariable>
     <!-- Index 18 -->
-    <ScalarVariable name="reference" valueReference="201" description="0 = the altitude_ref input; 1 constant; 2 sine; 3 square; 4 10u(t-T); 5 5u(t)+5u(t-T); 6 -5u(t)+10u(t-T)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="reference" valueReference="201" description="0 = the altitude_ref input; 1 = constant (ref_level); 2 = sine (ref_amplitude, ref_sine_frequency, ref_offset); 3 = square (ref_amplitude, ref_square_frequency, ref_offset); 4 = 10u(t-T), T = ref_step_time; 5 = 5u(t)+5u(t-T); 6 = -5u(t)+10u(t-T)" causality="parameter" variability="fixed" initial="exact">
       <Integer min="0" max="6" start="0"/>
     </ScalarVariable>
     <!-- Index 19 -->
