@@ -1,0 +1,5 @@
+#![no_main]
+
+libfuzzer_sys::fuzz_target!(
+    |data: &[u8]| fwmav_fuzz::state::run::<fmu_controller::ControllerFmu>(data)
+);

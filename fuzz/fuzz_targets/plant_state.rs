@@ -1,0 +1,3 @@
+#![no_main]
+
+libfuzzer_sys::fuzz_target!(|data: &[u8]| fwmav_fuzz::state::run::<fmu_plant::PlantFmu>(data));

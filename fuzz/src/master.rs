@@ -1,0 +1,143 @@
+//! A C-style master over the layer's ABI functions (`fmi2_export::abi`), which the exported
+//! `fmi2*` symbols call one to one: the same code a master reaches through the shared object,
+//! instrumented for coverage. Two FMUs cannot share one process's `fmi2*` symbols, which is why
+//! the targets call these functions and not `dlopen` the packaged binaries.
+
+use fmi2_export::abi::*;
+use fmi2_export::{Description, Model};
+use std::any::TypeId;
+use std::collections::HashMap;
+use std::ffi::{c_char, c_int, c_void, CStr, CString};
+use std::path::PathBuf;
+use std::sync::{Mutex, OnceLock};
+
+pub const OK: c_int = 0;
+pub const WARNING: c_int = 1;
+pub const DISCARD: c_int = 2;
+pub const ERROR: c_int = 3;
+pub const FATAL: c_int = 4;
+
+/// The model's description, built as `export_fmi2!` builds it (so the GUID is the shipped one).
+pub fn describe<M: Model>() -> &'static Description {
+    static ALL: OnceLock<Mutex<HashMap<TypeId, &'static Description>>> = OnceLock::new();
+    let mut all = ALL.get_or_init(Default::default).lock().unwrap();
+    all.entry(TypeId::of::<M>()).or_insert_with(|| {
+        Box::leak(Box::new(
+            Description::new(M::info()).expect("the model's description is valid"),
+        ))
+    })
+}
+
+/// `fmu-plant/resources`, as the `file:` URI a master passes (the plant needs its resources).
+pub fn resource_uri() -> CString {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../fmu-plant/resources");
+    let dir = dir.canonicalize().expect("fmu-plant/resources exists");
+    CString::new(format!("file://{}", dir.display())).unwrap()
+}
+
+/// One logged message: status, category, message.
+pub type Line = (c_int, String, String);
+
+/// What the FMU told the master.
+#[derive(Default)]
+pub struct Log(Mutex<Vec<Line>>);
+
+impl Log {
+    /// Everything logged since the last take.
+    pub fn take(&self) -> Vec<Line> {
+        std::mem::take(&mut *self.0.lock().unwrap())
+    }
+}
+
+// A master's logger is C-variadic; Rust cannot define one on stable, but with one pointer
+// argument after the format this signature is call-compatible on the 64-bit System V ABI.
+extern "C" fn record(
+    env: *mut c_void,
+    _name: *const c_char,
+    status: c_int,
+    category: *const c_char,
+    format: *const c_char,
+    message: *const c_char,
+) {
+    let log = unsafe { &*(env as *const Log) };
+    let text = |p: *const c_char| unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned();
+    assert_eq!(text(format), "%s", "a message must never be the format");
+    log.0
+        .lock()
+        .unwrap()
+        .push((status, text(category), text(message)));
+}
+
+/// The master: the logger and callbacks its instances share, at a fixed address.
+pub struct Master {
+    pub log: Box<Log>,
+    functions: Box<fmi2CallbackFunctions>,
+}
+
+impl Default for Master {
+    fn default() -> Self {
+        type Variadic =
+            unsafe extern "C" fn(*mut c_void, fmi2String, c_int, fmi2String, fmi2String, ...);
+        type Fixed = extern "C" fn(
+            *mut c_void,
+            *const c_char,
+            c_int,
+            *const c_char,
+            *const c_char,
+            *const c_char,
+        );
+        let log = Box::<Log>::default();
+        let fixed: Fixed = record;
+        let functions = Box::new(fmi2CallbackFunctions {
+            logger: Some(unsafe { std::mem::transmute::<Fixed, Variadic>(fixed) }),
+            allocate_memory: None,
+            free_memory: None,
+            step_finished: None,
+            component_environment: &*log as *const Log as *mut c_void,
+        });
+        Master { log, functions }
+    }
+}
+
+impl Master {
+    /// A Co-Simulation instance with the right GUID and resources; NULL if refused.
+    pub fn instantiate<M: Model>(&self, logging_on: bool) -> fmi2Component {
+        let desc = describe::<M>();
+        let name = c"fuzz";
+        let guid = CString::new(desc.guid.as_str()).unwrap();
+        let resources = resource_uri();
+        unsafe {
+            instantiate::<M>(
+                describe::<M>,
+                name.as_ptr(),
+                FMI2_CO_SIMULATION,
+                guid.as_ptr(),
+                resources.as_ptr(),
+                &*self.functions,
+                0,
+                c_int::from(logging_on),
+            )
+        }
+    }
+}
+
+/// Asserts the standard's promise that every status but fmi2OK comes with a log line of that
+/// status, and returns what was logged.
+pub fn check_logged(log: &Log, function: &str, status: c_int) -> Vec<Line> {
+    assert!(
+        (OK..=FATAL).contains(&status),
+        "{function} returned {status}, not an fmi2Status this FMU may return"
+    );
+    let lines = log.take();
+    // Warnings come from the model, which does not know the function; refusals name it.
+    let says_why = |(s, _, message): &Line| {
+        *s == status && (status == WARNING || message.starts_with(function))
+    };
+    if status != OK {
+        assert!(
+            lines.iter().any(says_why),
+            "{function} returned {status} without logging why (logged: {lines:?})"
+        );
+    }
+    lines
+}

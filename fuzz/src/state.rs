@@ -1,0 +1,168 @@
+//! `fmi2DeSerializeFMUstate` with arbitrary bytes, and with well-formed blobs (the right
+//! header and checksum) around an arbitrary payload, so that the fuzzer reaches the payload's
+//! parser instead of stopping at the checksum. A state the FMU accepts must then be usable:
+//! it is set, every variable read, stepped, and serialized again, and that blob must be
+//! accepted in turn.
+
+use crate::master::{check_logged, describe, Master, OK};
+use fmi2_export::abi::*;
+use fmi2_export::{Description, Model, VarType};
+use std::ffi::c_char;
+use std::ptr::null_mut;
+
+/// The layer's serialized-state layout (fmi2-export/src/state_blob.rs, written out again
+/// here from its documentation): magic, format version, identifier, GUID, payload length,
+/// CRC-32, payload; little endian.
+pub fn wrap(desc: &Description, payload: &[u8]) -> Vec<u8> {
+    let mut out = b"FMI2STAT".to_vec();
+    out.extend_from_slice(&1u32.to_le_bytes());
+    for field in [desc.model_identifier(), desc.guid.as_str()] {
+        out.extend_from_slice(&(field.len() as u16).to_le_bytes());
+        out.extend_from_slice(field.as_bytes());
+    }
+    out.extend_from_slice(&(payload.len() as u64).to_le_bytes());
+    out.extend_from_slice(&crc32fast::hash(payload).to_le_bytes());
+    out.extend_from_slice(payload);
+    out
+}
+
+/// The input's first byte picks the mode: even, the rest is the blob as given; odd, the rest
+/// is the payload of a well-formed blob.
+pub fn run<M: Model>(data: &[u8]) {
+    let desc = describe::<M>();
+    let (mode, rest) = data.split_first().map_or((0, &[][..]), |(m, r)| (*m, r));
+    let blob = if mode % 2 == 0 {
+        rest.to_vec()
+    } else {
+        wrap(desc, rest)
+    };
+    let master = Master::default();
+    let c = master.instantiate::<M>(false);
+    assert!(!c.is_null(), "instantiation: {:?}", master.log.take());
+    master.log.take();
+    let mut state: fmi2FMUstate = null_mut();
+    if deserialize::<M>(&master, c, &blob, &mut state) == OK {
+        exercise::<M>(&master, c, state);
+    } else {
+        assert!(state.is_null(), "a refused blob must not give a state");
+    }
+    unsafe {
+        let st = free_fmu_state::<M>(desc, c, &mut state);
+        check_logged(&master.log, "fmi2FreeFMUstate", st);
+        free_instance::<M>(desc, c);
+    }
+}
+
+/// fmi2DeSerializeFMUstate, its refusal checked for a reason.
+pub fn deserialize<M: Model>(
+    master: &Master,
+    c: fmi2Component,
+    blob: &[u8],
+    state: &mut fmi2FMUstate,
+) -> i32 {
+    let st = deserialize_unchecked::<M>(c, blob, state);
+    check_logged(&master.log, "fmi2DeSerializeFMUstate", st);
+    st
+}
+
+pub fn deserialize_unchecked<M: Model>(
+    c: fmi2Component,
+    blob: &[u8],
+    state: &mut fmi2FMUstate,
+) -> i32 {
+    unsafe {
+        deserialize_fmu_state::<M>(
+            describe::<M>(),
+            c,
+            blob.as_ptr() as *const c_char,
+            blob.len(),
+            state,
+        )
+    }
+}
+
+/// The blob of a state, through fmi2SerializedFMUstateSize and fmi2SerializeFMUstate.
+pub fn serialize<M: Model>(master: &Master, c: fmi2Component, state: fmi2FMUstate) -> Vec<u8> {
+    let desc = describe::<M>();
+    let mut size = 0;
+    let st = unsafe { serialized_fmu_state_size::<M>(desc, c, state, &mut size) };
+    check_logged(&master.log, "fmi2SerializedFMUstateSize", st);
+    assert_eq!(st, OK, "an accepted state must have a size");
+    let mut blob = vec![0u8; size];
+    let st = unsafe { serialize_fmu_state::<M>(desc, c, state, blob.as_mut_ptr() as *mut _, size) };
+    check_logged(&master.log, "fmi2SerializeFMUstate", st);
+    assert_eq!(st, OK, "an accepted state must serialize");
+    blob
+}
+
+/// Set the state, and check what a master does next works or is refused with a reason.
+fn exercise<M: Model>(master: &Master, c: fmi2Component, state: fmi2FMUstate) {
+    let desc = describe::<M>();
+    let st = unsafe { set_fmu_state::<M>(desc, c, state) };
+    check_logged(&master.log, "fmi2SetFMUstate", st);
+    assert_eq!(st, OK, "an accepted state must be settable");
+    round_trip::<M>(master, c, state);
+    read_all::<M>(master, c);
+    let mut t = 0.0;
+    let st = unsafe { get_real_status::<M>(desc, c, FMI2_LAST_SUCCESSFUL_TIME, &mut t) };
+    check_logged(&master.log, "fmi2GetRealStatus", st);
+    let h = desc.info.default_step_size;
+    for _ in 0..3 {
+        let st = unsafe { do_step::<M>(desc, c, t, h, 0) };
+        check_logged(&master.log, "fmi2DoStep", st);
+        t += h;
+    }
+    read_all::<M>(master, c);
+    let mut now: fmi2FMUstate = null_mut();
+    let st = unsafe { get_fmu_state::<M>(desc, c, &mut now) };
+    check_logged(&master.log, "fmi2GetFMUstate", st);
+    if st == OK {
+        round_trip::<M>(master, c, now);
+        let st = unsafe { free_fmu_state::<M>(desc, c, &mut now) };
+        check_logged(&master.log, "fmi2FreeFMUstate", st);
+    }
+}
+
+/// A state the FMU holds serializes into a blob it accepts.
+pub fn round_trip<M: Model>(master: &Master, c: fmi2Component, state: fmi2FMUstate) {
+    let blob = serialize::<M>(master, c, state);
+    let mut again: fmi2FMUstate = null_mut();
+    assert_eq!(
+        deserialize::<M>(master, c, &blob, &mut again),
+        OK,
+        "the FMU refused a blob it serialized itself"
+    );
+    let st = unsafe { free_fmu_state::<M>(describe::<M>(), c, &mut again) };
+    check_logged(&master.log, "fmi2FreeFMUstate", st);
+}
+
+/// fmi2Get* of every variable, one call per type.
+pub fn read_all<M: Model>(master: &Master, c: fmi2Component) {
+    let desc = describe::<M>();
+    let vrs = |t: VarType| -> Vec<u32> {
+        desc.info
+            .variables
+            .iter()
+            .filter(|v| v.var_type == t)
+            .map(|v| v.vr)
+            .collect()
+    };
+    unsafe {
+        let v = vrs(VarType::Real);
+        let mut out = vec![0.0; v.len()];
+        let st = get_real::<M>(desc, c, v.as_ptr(), v.len(), out.as_mut_ptr());
+        check_logged(&master.log, "fmi2GetReal", st);
+        let v = vrs(VarType::Integer);
+        let mut out = vec![0; v.len()];
+        let st = get_integer::<M>(desc, c, v.as_ptr(), v.len(), out.as_mut_ptr());
+        check_logged(&master.log, "fmi2GetInteger", st);
+        let v = vrs(VarType::Boolean);
+        let mut out = vec![0; v.len()];
+        let st = get_boolean::<M>(desc, c, v.as_ptr(), v.len(), out.as_mut_ptr());
+        check_logged(&master.log, "fmi2GetBoolean", st);
+        let v = vrs(VarType::String);
+        let mut out = vec![std::ptr::null(); v.len()];
+        let st = get_string::<M>(desc, c, v.as_ptr(), v.len(), out.as_mut_ptr());
+        check_logged(&master.log, "fmi2GetString", st);
+    }
+}
