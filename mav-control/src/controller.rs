@@ -27,6 +27,11 @@ use crate::{adrc, fuzzy_controller, paper_fuzzy, pid, tuned};
 /// (`hover_amplitude_cycle_averaged`), deg; a test keeps the two in step.
 pub const DEFAULT_HOVER_AMPLITUDE_DEG: f64 = 59.937_298_533_094_41;
 
+/// The shortest step the laws differentiate and discretise over, s. Shorter steps only
+/// amplify rounding (a difference over 5e-324 s is infinite, and below about 1e-154 s dt^2
+/// underflows to 0 in the observers), so they count as a repeated sample. Found by fuzzing.
+pub const MIN_STEP: f64 = 1e-9;
+
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct ControllerConfig {
@@ -372,8 +377,10 @@ impl AltitudeController {
 
     /// One control step of `dt` seconds. Non-finite measurements or reference repeat the
     /// last command without touching any state, so a sensor glitch cannot poison what the
-    /// laws have learned.
+    /// laws have learned. A step shorter than [`MIN_STEP`] counts as a repeated sample
+    /// (dt = 0).
     pub fn step(&mut self, meas: &Measurement, reference: f64, dt: f64) -> Command {
+        let dt = if dt < MIN_STEP { dt.min(0.0) } else { dt };
         let finite = reference.is_finite()
             && meas.altitude.is_finite()
             && meas.roll.is_finite()
