@@ -96,6 +96,13 @@ fn compile(name: &str, link: &[String]) -> PathBuf {
             "-pedantic",
             "-O2",
         ])
+        // Extra flags, such as scripts/sanitize's -fsanitize=address for a library built
+        // with AddressSanitizer.
+        .args(
+            std::env::var("FWMAV_CFLAGS")
+                .unwrap_or_default()
+                .split_whitespace(),
+        )
         .arg(crate_dir.join("tests/c/closed_loop.c"))
         .arg("-I")
         .arg(crate_dir.join("include"))
