@@ -53,6 +53,13 @@ pub fn compile(source: &Path, name: &str, link: &[String]) -> PathBuf {
             "-pedantic",
             "-O2",
         ])
+        // Extra flags, such as scripts/sanitize's -fsanitize=address for a library built
+        // with AddressSanitizer.
+        .args(
+            std::env::var("FWMAV_CFLAGS")
+                .unwrap_or_default()
+                .split_whitespace(),
+        )
         .arg(source)
         .arg("-I")
         .arg(crate_dir.join("include"))
