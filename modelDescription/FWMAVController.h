@@ -2,7 +2,7 @@
 #ifndef FWMAVCONTROLLER_VALUE_REFERENCES_H
 #define FWMAVCONTROLLER_VALUE_REFERENCES_H
 
-#define FWMAVCONTROLLER_GUID "{2d4fe6f4-0df7-5b25-85d7-69fb9561b483}"
+#define FWMAVCONTROLLER_GUID "{111ffdb2-288c-5064-bfb8-a5bc78150575}"
 
 /* Real input [m]: Altitude reference, used when reference = 0 */
 #define FWMAVCONTROLLER_VR_ALTITUDE_REF 1u

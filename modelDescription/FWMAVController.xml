@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="FWMAVController" guid="{2d4fe6f4-0df7-5b25-85d7-69fb9561b483}" description="Altitude controller of the four-wing flapping MAV: FCM-based adaptive fuzzy, PID, fixed fuzzy, ADRC or the paper&apos;s fuzzy law, on plain or shared plumbing, with attitude hold and mixer" author="fwmav" version="0.1.0" generationTool="fwmav fmi2-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="FWMAVController" guid="{111ffdb2-288c-5064-bfb8-a5bc78150575}" description="Altitude controller of the four-wing flapping MAV: FCM-based adaptive fuzzy, PID, fixed fuzzy, ADRC or the paper&apos;s fuzzy law, on plain or shared plumbing, with attitude hold and mixer" author="fwmav" version="0.1.0" generationTool="fwmav fmi2-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="FWMAVController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1/m">
@@ -270,35 +270,35 @@
     </ScalarVariable>
     <!-- Index 55 -->
     <ScalarVariable name="paper_fuzzy.plain.rate_filter_tau" valueReference="1400" description="Filtered-derivative measurement: time constant of the error-rate filter (paper fuzzy on the plain plumbing)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="0.0" max="10.0" start="0.18452599729098065"/>
+      <Real unit="s" min="0.0" max="10.0" start="0.11207244064009676"/>
     </ScalarVariable>
     <!-- Index 56 -->
     <ScalarVariable name="paper_fuzzy.plain.error_scale" valueReference="1401" description="Input scaling of the error (paper fuzzy on the plain plumbing)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/m" min="0.0" max="1000.0" start="1.2234156364152098"/>
+      <Real unit="1/m" min="0.0" max="1000.0" start="0.41100452986707325"/>
     </ScalarVariable>
     <!-- Index 57 -->
     <ScalarVariable name="paper_fuzzy.plain.rate_scale" valueReference="1402" description="Input scaling of the error rate (paper fuzzy on the plain plumbing)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s/m" min="0.0" max="1000.0" start="0.2619295556063048"/>
+      <Real unit="s/m" min="0.0" max="1000.0" start="0.06454749438876264"/>
     </ScalarVariable>
     <!-- Index 58 -->
     <ScalarVariable name="paper_fuzzy.plain.output_scale" valueReference="1403" description="Slope of the initial surface per unit of scaled input (paper fuzzy on the plain plumbing)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s2" min="0.0" max="10000.0" start="8.585714048988379"/>
+      <Real unit="m/s2" min="0.0" max="10000.0" start="37.2934913979863"/>
     </ScalarVariable>
     <!-- Index 59 -->
     <ScalarVariable name="paper_fuzzy.plain.width_scale" valueReference="1404" description="Multiplier on the FCM-derived set widths (paper fuzzy on the plain plumbing)" causality="parameter" variability="fixed" initial="exact">
-      <Real min="0.0" max="100.0" start="0.6801136046989786"/>
+      <Real min="0.0" max="100.0" start="3.999999999999999"/>
     </ScalarVariable>
     <!-- Index 60 -->
     <ScalarVariable name="paper_fuzzy.plain.consequent_limit" valueReference="1405" description="Bound on every rule consequent (paper fuzzy on the plain plumbing)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s2" min="0.0" max="10000.0" start="19.999999999999996"/>
+      <Real unit="m/s2" min="0.0" max="10000.0" start="58.27358026577306"/>
     </ScalarVariable>
     <!-- Index 61 -->
     <ScalarVariable name="paper_fuzzy.plain.rate_consequent" valueReference="1406" description="Consequent learning rate on the error (paper fuzzy on the plain plumbing)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s3" min="0.0" max="1000000.0" start="18.268669508990982"/>
+      <Real unit="1/s3" min="0.0" max="1000000.0" start="76.6028436101268"/>
     </ScalarVariable>
     <!-- Index 62 -->
     <ScalarVariable name="paper_fuzzy.plain.replacement" valueReference="1407" description="Fraction of the way the sets move to each new FCM placement (paper fuzzy on the plain plumbing)" causality="parameter" variability="fixed" initial="exact">
-      <Real min="0.0" max="1.0" start="0.0313386326505985"/>
+      <Real min="0.0" max="1.0" start="0.04692418742800265"/>
     </ScalarVariable>
     <!-- Index 63 -->
     <ScalarVariable name="adaptive_fuzzy.shared.observer_bandwidth" valueReference="1500" description="Observer measurement: bandwidth of the climb-rate extended state observer (adaptive fuzzy on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
@@ -470,15 +470,15 @@
     </ScalarVariable>
     <!-- Index 105 -->
     <ScalarVariable name="paper_fuzzy.shared.observer_bandwidth" valueReference="1900" description="Observer measurement: bandwidth of the climb-rate extended state observer (paper fuzzy on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s" min="0.0" max="1000.0" start="15.164814073581237"/>
+      <Real unit="rad/s" min="0.0" max="1000.0" start="21.708370362899707"/>
     </ScalarVariable>
     <!-- Index 106 -->
     <ScalarVariable name="paper_fuzzy.shared.braking_fraction" valueReference="1901" description="Braking-curve demand: fraction of the braking authority the curve plans with (paper fuzzy on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
-      <Real min="0.0" max="1.0" start="0.5540655417751339"/>
+      <Real min="0.0" max="1.0" start="0.7173467917751339"/>
     </ScalarVariable>
     <!-- Index 107 -->
     <ScalarVariable name="paper_fuzzy.shared.offset_rate" valueReference="1902" description="Learned offset: learning rate on the sliding error (paper fuzzy on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s2" min="0.0" max="1000000.0" start="5.030595317188292"/>
+      <Real unit="1/s2" min="0.0" max="1000000.0" start="2.1213844554225023"/>
     </ScalarVariable>
     <!-- Index 108 -->
     <ScalarVariable name="paper_fuzzy.shared.offset_limit" valueReference="1903" description="Learned offset: bound on the offset (paper fuzzy on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
@@ -486,7 +486,7 @@
     </ScalarVariable>
     <!-- Index 109 -->
     <ScalarVariable name="paper_fuzzy.shared.offset_zone" valueReference="1904" description="Learned offset: learns only while the sliding error and the reference rate are below this (paper fuzzy on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s" min="0.0" max="100.0" start="4.3298216168003245"/>
+      <Real unit="m/s" min="0.0" max="100.0" start="4.999999999999998"/>
     </ScalarVariable>
     <!-- Index 110 -->
     <ScalarVariable name="paper_fuzzy.shared.error_scale" valueReference="1905" description="Input scaling of the error (paper fuzzy on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
@@ -494,7 +494,7 @@
     </ScalarVariable>
     <!-- Index 111 -->
     <ScalarVariable name="paper_fuzzy.shared.rate_scale" valueReference="1906" description="Input scaling of the error rate (paper fuzzy on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s/m" min="0.0" max="1000.0" start="0.07717165323139114"/>
+      <Real unit="s/m" min="0.0" max="1000.0" start="0.07340970815365296"/>
     </ScalarVariable>
     <!-- Index 112 -->
     <ScalarVariable name="paper_fuzzy.shared.output_scale" valueReference="1907" description="Slope of the initial surface per unit of scaled input (paper fuzzy on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
@@ -502,11 +502,11 @@
     </ScalarVariable>
     <!-- Index 113 -->
     <ScalarVariable name="paper_fuzzy.shared.width_scale" valueReference="1908" description="Multiplier on the FCM-derived set widths (paper fuzzy on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
-      <Real min="0.0" max="100.0" start="2.661903431569016"/>
+      <Real min="0.0" max="100.0" start="3.0313453746906345"/>
     </ScalarVariable>
     <!-- Index 114 -->
     <ScalarVariable name="paper_fuzzy.shared.consequent_limit" valueReference="1909" description="Bound on every rule consequent (paper fuzzy on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s2" min="0.0" max="10000.0" start="183.78586793962614"/>
+      <Real unit="m/s2" min="0.0" max="10000.0" start="131.00887166971137"/>
     </ScalarVariable>
     <!-- Index 115 -->
     <ScalarVariable name="paper_fuzzy.shared.rate_consequent" valueReference="1910" description="Consequent learning rate on the error (paper fuzzy on the shared plumbing)" causality="parameter" variability="fixed" initial="exact">

@@ -261,6 +261,13 @@ fn c_program_on_shared_library_matches_rust() {
             format!("-Wl,-rpath,{}", dir.display()),
         ],
     );
-    let out = run(&mut Command::new(&exe));
+    // cargo's LD_LIBRARY_PATH names target/release too, where an older `cargo build` may have
+    // left a stale copy, and it comes before the rpath: this library, then, first.
+    let mut search = std::ffi::OsString::from(&dir);
+    if let Some(rest) = std::env::var_os("LD_LIBRARY_PATH") {
+        search.push(":");
+        search.push(rest);
+    }
+    let out = run(Command::new(&exe).env("LD_LIBRARY_PATH", search));
     check_output(&out);
 }

@@ -37,6 +37,12 @@ use crate::laws::LawInput;
 use crate::partition::{cluster_sets, place, spread, PartitionSpec};
 use crate::rule_base::{RuleBase, SETS};
 
+/// s: times this close count as equal in the window's and the placement period's
+/// comparisons. A time accumulated from the steps differs between masters in the last bits
+/// (libcosim's steps are differences of integer nanoseconds), and without it a placement or
+/// a sample at the boundary falls one step apart and the flights part by millimetres.
+const TIME_TOLERANCE: f64 = 1e-9;
+
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct PaperFuzzyConfig {
@@ -321,12 +327,12 @@ impl PaperFuzzy {
         while self
             .window
             .front()
-            .is_some_and(|&(t, _)| t <= self.time - c.window)
+            .is_some_and(|&(t, _)| t <= self.time - c.window + TIME_TOLERANCE)
             || self.window.len() > WINDOW_CAPACITY
         {
             self.window.pop_front();
         }
-        if self.time - self.placed_at >= c.period {
+        if self.time - self.placed_at >= c.period - TIME_TOLERANCE {
             self.placed_at = self.time;
             self.replace();
         }

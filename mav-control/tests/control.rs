@@ -522,8 +522,8 @@ fn known_windup(law: Law, plumbing: Plumbing, case: Saturation) -> Option<&'stat
         (Law::Adrc, _, Saturation::BelowTheFloor) => Some(
             "ADRC feeds its extended state observer's disturbance forward (its own observer on plain, the stage's on shared), which takes the floor's reaction for a disturbance and must unlearn it first",
         ),
-        (Law::PaperFuzzy, Plumbing::Shared, _) => Some(
-            "the paper's law has no learning zone and adapts through 60 s of saturated error: pinned high it overshoots to 11 m and is still near 6 m 30 s later, from the floor it overshoots to 3.6 m; on plain the same law recovers",
+        (Law::PaperFuzzy, _, Saturation::BelowTheFloor) => Some(
+            "the paper's law has no learning zone and adapts through 60 s of saturated error; docs/results.md has what each case does",
         ),
         _ => None,
     }

@@ -66,7 +66,7 @@ fn every_law_holds_3_m_on_the_cycle_averaged_plant() {
 
 /// How closely each shipped law holds a level under an unmodelled payload (last quarter's
 /// RMSE, m). The trim is wrong, so a law needs integral action: PID's integral, ADRC's
-/// disturbance estimate, the adaptation, the shared learned offset. Three on plain do not
+/// disturbance estimate, the adaptation, the shared learned offset. Two on plain do not
 /// remove the offset as shipped (docs/results.md), and are held to what they do.
 fn payload_tolerance(cfg: &ControllerConfig) -> f64 {
     match (cfg.law, cfg.plumbing) {
@@ -75,9 +75,6 @@ fn payload_tolerance(cfg: &ControllerConfig) -> f64 {
         // The tune drove ki to its search's lower bound (0.05, on three of four seeds): a PD
         // in effect, 0.088 m low after 60 s.
         (Law::Pid, Plumbing::Plain) => 0.15,
-        // Integrates through its consequents' adaptation from e and hunts about the level:
-        // 0.078 m, 42 deg/s of mean slew.
-        (Law::PaperFuzzy, Plumbing::Plain) => 0.15,
         _ => 0.03,
     }
 }

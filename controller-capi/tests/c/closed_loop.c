@@ -138,7 +138,7 @@ static void fly(int law, const char *config) {
             printf("reset,%d,%d\n", law, k);
         }
     }
-    /* The paper's law on the shared plumbing, as shipped, hunts about +/-0.35 m at about
+    /* The paper's law on the shared plumbing, as shipped, hunts about +/-0.45 m at about
      * 0.7 Hz on this drag-free toy and has not settled after 7 s (docs/results.md); the others
      * end within 0.01 m. */
     double tolerance = law == FWMAV_LAW_PAPER_FUZZY ? 0.5 : 0.05;
