@@ -1,8 +1,9 @@
 //! The Windows and macOS binaries, built on Linux. rustup cannot fetch other targets' standard
 //! libraries here, so Debian's Rust (`rustc-web`, `cargo-web`) builds std from Debian's source
 //! of it (`rust-web-src`) with `-Zbuild-std`; mingw-w64 links the Windows DLLs and
-//! cargo-zigbuild, with zig from PyPI, links both macOS architectures and merges them into one
-//! universal dylib. `scripts/toolchains` installs all of it.
+//! cargo-zigbuild, with zig from PyPI, links both macOS architectures, which
+//! [`crate::universal`] merges into one universal dylib per FMU. `scripts/toolchains` installs
+//! all of it.
 //!
 //! std is built with `panic_unwind`, so the FMI layer's panic barrier (`catch_unwind`) holds in
 //! these binaries as in the Linux one.
@@ -18,8 +19,8 @@ const RUSTC: &str = "/usr/bin/rustc";
 const STD_SOURCE: &str = "/usr/lib/rustlib/src/rust/library/Cargo.toml";
 const MINGW_LINKER: &str = "x86_64-w64-mingw32-gcc";
 const WINDOWS_TARGET: &str = "x86_64-pc-windows-gnu";
-/// cargo-zigbuild's name for "x86_64 and aarch64, merged into one fat binary".
-const MACOS_TARGET: &str = "universal2-apple-darwin";
+/// The two macOS architectures, built as thin targets in one call and merged per FMU.
+const MACOS_TARGETS: [&str; 2] = ["x86_64-apple-darwin", "aarch64-apple-darwin"];
 /// The virtual environment `scripts/toolchains` makes for ziglang and cargo-zigbuild.
 const TOOLCHAIN_VENV: &str = ".venv-toolchains";
 const HINT: &str = "run scripts/toolchains to install the cross toolchains";
@@ -84,12 +85,12 @@ pub fn build(platform: Platform, specs: &[&FmuSpec]) -> Result<Vec<PathBuf>, Str
     if let Some(why) = missing(platform) {
         return Err(format!("cannot build {platform}: {why}"));
     }
-    let (mut cmd, target) = match platform {
+    let (mut cmd, targets): (Command, &[&str]) = match platform {
         Platform::Linux64 => return Err("linux64 is built by the host toolchain".into()),
         Platform::Win64 => {
             let mut cmd = Command::new(CARGO);
             cmd.env("CARGO_TARGET_X86_64_PC_WINDOWS_GNU_LINKER", MINGW_LINKER);
-            (cmd, WINDOWS_TARGET)
+            (cmd, &[WINDOWS_TARGET])
         }
         Platform::Darwin64 => {
             let zigbuild = zigbuild().expect("checked by missing()");
@@ -114,7 +115,7 @@ pub fn build(platform: Platform, specs: &[&FmuSpec]) -> Result<Vec<PathBuf>, Str
                     "-Zosx-rpath-install-name",
                 );
             }
-            (cmd, MACOS_TARGET)
+            (cmd, &MACOS_TARGETS)
         }
     };
     cmd.current_dir(crate::dist::workspace_root())
@@ -125,13 +126,10 @@ pub fn build(platform: Platform, specs: &[&FmuSpec]) -> Result<Vec<PathBuf>, Str
         // The Linux binary keeps line tables for backtraces; these would only grow (the DLLs
         // 4x) and take longer to build.
         .env("CARGO_PROFILE_RELEASE_DEBUG", "false")
-        .args([
-            "build",
-            "--release",
-            "-Zbuild-std=std,panic_unwind",
-            "--target",
-            target,
-        ]);
+        .args(["build", "--release", "-Zbuild-std=std,panic_unwind"]);
+    for target in targets {
+        cmd.args(["--target", target]);
+    }
     for spec in specs {
         if spec.example {
             return Err(format!(
@@ -149,9 +147,25 @@ pub fn build(platform: Platform, specs: &[&FmuSpec]) -> Result<Vec<PathBuf>, Str
             "building the {platform} binaries failed ({status})"
         ));
     }
-    let dir = target_dir().join(target).join("release");
-    Ok(specs
+    let built = |target: &str, spec: &FmuSpec| {
+        target_dir()
+            .join(target)
+            .join("release")
+            .join(platform.cargo_file_name(spec.description.model_identifier()))
+    };
+    if targets.len() == 1 {
+        return Ok(specs.iter().map(|s| built(targets[0], s)).collect());
+    }
+    let dir = target_dir().join("universal-apple-darwin").join("release");
+    std::fs::create_dir_all(&dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+    specs
         .iter()
-        .map(|s| dir.join(platform.cargo_file_name(s.description.model_identifier())))
-        .collect())
+        .map(|s| {
+            let thin: Vec<PathBuf> = targets.iter().map(|t| built(t, s)).collect();
+            let thin: Vec<&Path> = thin.iter().map(PathBuf::as_path).collect();
+            let fat = dir.join(platform.cargo_file_name(s.description.model_identifier()));
+            crate::universal::merge_files(&thin, &fat).map_err(|e| e.to_string())?;
+            Ok(fat)
+        })
+        .collect()
 }

@@ -14,3 +14,4 @@ pub mod platform;
 pub mod plot;
 pub mod ssp;
 pub mod sweep;
+pub mod universal;
