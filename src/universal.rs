@@ -15,6 +15,7 @@ const ALIGN_LOG2: u32 = 14;
 pub enum UniversalError {
     NotThin(String),
     Read(String, String),
+    Write(String, String),
     SameCpu(i32),
     TooLarge,
 }
@@ -23,7 +24,8 @@ impl std::fmt::Display for UniversalError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             UniversalError::NotThin(name) => write!(f, "{name}: not a thin 64-bit Mach-O file"),
-            UniversalError::Read(name, why) => write!(f, "{name}: {why}"),
+            UniversalError::Read(name, why) => write!(f, "cannot read {name}: {why}"),
+            UniversalError::Write(name, why) => write!(f, "cannot write {name}: {why}"),
             UniversalError::SameCpu(cpu) => write!(f, "two slices for CPU type {cpu:#x}"),
             UniversalError::TooLarge => write!(f, "a universal file over 4 GiB"),
         }
@@ -101,7 +103,7 @@ pub fn merge_files(inputs: &[&Path], output: &Path) -> Result<(), UniversalError
         .collect();
     let fat = merge(&slices)?;
     std::fs::write(output, fat)
-        .map_err(|e| UniversalError::Read(output.display().to_string(), e.to_string()))
+        .map_err(|e| UniversalError::Write(output.display().to_string(), e.to_string()))
 }
 
 #[cfg(test)]
