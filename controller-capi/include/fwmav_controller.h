@@ -46,6 +46,13 @@ typedef enum {
    * output holds the last good command.
    */
   FWMAV_ERR_INTERNAL = -4,
+  /**
+   * The step's signals came out NaN or infinite (a dt far longer than the laws can
+   * discretise, a measurement beyond any physical range): the controller's state is lost
+   * and every step returns this until `fwmav_controller_reset`; the output holds the
+   * last finite command.
+   */
+  FWMAV_ERR_DIVERGED = -5,
 } fwmav_status;
 
 /**
@@ -229,7 +236,8 @@ fwmav_controller *fwmav_controller_new_default(int law, int plumbing);
  * Returns `FWMAV_OK`, or: `FWMAV_ERR_NULL` if `controller`, `m` or `out` is NULL (nothing
  * written); `FWMAV_ERR_NONFINITE` if the reference or a measurement is NaN or infinite and
  * `FWMAV_ERR_DT` if `dt` is not finite and > 0 (state unchanged, `out` holds the previous
- * command); `FWMAV_ERR_INTERNAL` after an internal error (see its description).
+ * command); `FWMAV_ERR_INTERNAL` after an internal error and `FWMAV_ERR_DIVERGED` once the
+ * state is lost (see their descriptions).
  *
  * # Safety
  * Each pointer is NULL or valid for the access its type implies; `controller` came from

@@ -36,6 +36,11 @@ pub enum Status {
     /// half-updated, so it refuses to step until `fwmav_controller_reset` is called; the
     /// output holds the last good command.
     FWMAV_ERR_INTERNAL = -4,
+    /// The step's signals came out NaN or infinite (a dt far longer than the laws can
+    /// discretise, a measurement beyond any physical range): the controller's state is lost
+    /// and every step returns this until `fwmav_controller_reset`; the output holds the
+    /// last finite command.
+    FWMAV_ERR_DIVERGED = -5,
 }
 
 pub use Status::*;
@@ -297,7 +302,8 @@ pub extern "C" fn fwmav_controller_new_default(law: c_int, plumbing: c_int) -> *
 /// Returns `FWMAV_OK`, or: `FWMAV_ERR_NULL` if `controller`, `m` or `out` is NULL (nothing
 /// written); `FWMAV_ERR_NONFINITE` if the reference or a measurement is NaN or infinite and
 /// `FWMAV_ERR_DT` if `dt` is not finite and > 0 (state unchanged, `out` holds the previous
-/// command); `FWMAV_ERR_INTERNAL` after an internal error (see its description).
+/// command); `FWMAV_ERR_INTERNAL` after an internal error and `FWMAV_ERR_DIVERGED` once the
+/// state is lost (see their descriptions).
 ///
 /// # Safety
 /// Each pointer is NULL or valid for the access its type implies; `controller` came from
@@ -324,6 +330,7 @@ pub unsafe extern "C" fn fwmav_controller_step(
     } else {
         let m = m.to_rust();
         match catch_unwind(AssertUnwindSafe(|| c.inner.step(&m, reference, dt))) {
+            Ok(_) if c.inner.diverged() => FWMAV_ERR_DIVERGED,
             Ok(cmd) => {
                 *out = Command::from(&cmd);
                 return FWMAV_OK.code();
@@ -725,6 +732,34 @@ mod tests {
                 FWMAV_OK.code()
             );
             fwmav_controller_free(h);
+        }
+    }
+
+    /// The observer of the shared plumbing cannot take a step of 1e190 s (the first crash
+    /// `scripts/fuzz` found, through the controller FMU): the state is lost, and says so
+    /// until a reset.
+    #[test]
+    fn a_diverged_controller_says_so_until_reset() {
+        for law in mc::Law::ALL {
+            let h = fwmav_controller_new_default(law.code(), mc::Plumbing::Shared.code());
+            let mut out = Command::default();
+            unsafe {
+                for _ in 0..6 {
+                    let s = fwmav_controller_step(h, &meas(0.0), 1.0, 0.01, &mut out);
+                    assert_eq!(s, FWMAV_OK.code());
+                }
+                let held = out;
+                for dt in [1.184_461_842_281_160_5e190, 0.01] {
+                    let s = fwmav_controller_step(h, &meas(0.0), 1.0, dt, &mut out);
+                    assert_eq!(s, FWMAV_ERR_DIVERGED.code(), "{law}, dt {dt}");
+                    assert_eq!(out, held, "{law}: the last finite command is held");
+                }
+                fwmav_controller_reset(h);
+                let s = fwmav_controller_step(h, &meas(0.0), 1.0, 0.01, &mut out);
+                assert_eq!(s, FWMAV_OK.code(), "{law}");
+                assert!(out.collective.is_finite());
+                fwmav_controller_free(h);
+            }
         }
     }
 

@@ -489,8 +489,20 @@ impl<M: Model> Instance<M> {
     }
 
     pub fn serialize(&mut self, snapshot: &Snapshot<M>) -> Result<Vec<u8>, Status> {
+        // JSON has no NaN or infinity (serde_json writes them as null), so a state holding one
+        // would serialize into a blob that no instance reads back: refuse it now, by name.
         let r = serde_json::to_vec(snapshot)
-            .map_err(|e| Failure::from(format!("cannot serialize the state: {e}")));
+            .map_err(|e| format!("cannot serialize the state: {e}"))
+            .and_then(
+                |payload| match serde_json::from_slice::<Snapshot<M>>(&payload) {
+                    Ok(_) => Ok(payload),
+                    Err(e) => Err(format!(
+                        "the state holds a value the serialized format cannot carry (a NaN or an \
+                     infinity: {e}); it stays usable in memory with fmi2SetFMUstate"
+                    )),
+                },
+            )
+            .map_err(Failure::from);
         match r {
             Ok(payload) => Ok(state_blob::encode(
                 self.desc.model_identifier(),

@@ -217,6 +217,29 @@ fn start_values_read_back_during_initialization() {
     );
 }
 
+/// Found by scripts/fuzz on the controller: a state that went infinite serialized as JSON
+/// `null` and the FMU then refused its own blob. Such a state is refused at serialization.
+#[test]
+fn a_state_holding_an_infinity_is_refused_at_serialization_not_at_reading() {
+    let f = Fmu::running();
+    let d = f.desc;
+    f.set(trivial::U, 1e308);
+    assert_eq!(f.step(0.0, 1e10), OK);
+    assert_eq!(f.get(trivial::X), f64::INFINITY);
+    let mut s: fmi2FMUstate = null_mut();
+    assert_eq!(unsafe { get_fmu_state::<Trivial>(d, f.c, &mut s) }, OK);
+    let mut size = 0;
+    assert_eq!(
+        unsafe { serialized_fmu_state_size::<Trivial>(d, f.c, s, &mut size) },
+        ERROR
+    );
+    assert!(f.logged("cannot carry"), "{}", f.last_log());
+    // In memory the state still restores, and the instance works on.
+    assert_eq!(unsafe { set_fmu_state::<Trivial>(d, f.c, s) }, OK);
+    assert_eq!(f.step(1e10, 0.01), OK);
+    assert_eq!(unsafe { free_fmu_state::<Trivial>(d, f.c, &mut s) }, OK);
+}
+
 #[test]
 fn fmu_state_round_trips_in_memory_and_serialized() {
     let f = Fmu::running();

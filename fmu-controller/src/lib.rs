@@ -170,6 +170,13 @@ impl Model for ControllerFmu {
         }
         let r = running.reference_at(t, io);
         let command = running.controller.step(&measurement(io), r, h);
+        if running.controller.diverged() {
+            return Err(StepError::Error(format!(
+                "the controller's signals are not finite after a step of {h} s from t = {t} \
+                 (a step far longer than {tuned} s, or a measurement beyond any physical \
+                 range); its state is lost: restore a saved FMU state, or reset"
+            )));
+        }
         write(io, &command, r);
         Ok(())
     }

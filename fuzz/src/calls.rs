@@ -290,6 +290,9 @@ impl<M: Model> Run<'_, M> {
                     1 => h0 * 2.0,
                     _ => h0,
                 };
+                if std::env::var_os("FWMAV_FUZZ_TRACE").is_some() {
+                    eprintln!("do_step t = {t:e}, h = {h:e}");
+                }
                 let st = unsafe { do_step::<M>(desc, c, t, h, 0) };
                 let to = Some(Shadow {
                     state: StepComplete,
@@ -301,6 +304,9 @@ impl<M: Model> Run<'_, M> {
                 let vrs = self.vrs(b, VarType::Real);
                 let xs: Vec<f64> = vrs.iter().map(|&vr| self.real(b, vr)).collect();
                 let (pv, px) = (Self::ptr(b, &vrs), Self::ptr(b, &xs));
+                if std::env::var_os("FWMAV_FUZZ_TRACE").is_some() {
+                    eprintln!("set_real {vrs:?} = {xs:?}");
+                }
                 let st = unsafe { set_real::<M>(desc, c, pv, vrs.len(), px) };
                 self.expect("fmi2SetReal", SET, st, None);
             }
@@ -424,8 +430,12 @@ impl<M: Model> Run<'_, M> {
                     check_logged(&self.master.log, "fmi2DeSerializeFMUstate", st);
                     assert_eq!(st, ERROR, "a damaged blob must be refused");
                 } else {
+                    let lines = self.master.log.peek();
                     self.expect("fmi2DeSerializeFMUstate", ANY, st, None);
-                    assert_eq!(st, OK, "the FMU refused a blob it serialized itself");
+                    assert_eq!(
+                        st, OK,
+                        "the FMU refused a blob it serialized itself: {lines:?}"
+                    );
                     self.states[i].1 = saved;
                 }
             }

@@ -47,6 +47,11 @@ impl Log {
     pub fn take(&self) -> Vec<Line> {
         std::mem::take(&mut *self.0.lock().unwrap())
     }
+
+    /// Everything logged since the last take, left in place for the next check.
+    pub fn peek(&self) -> Vec<Line> {
+        self.0.lock().unwrap().clone()
+    }
 }
 
 // A master's logger is C-variadic; Rust cannot define one on stable, but with one pointer

@@ -303,6 +303,10 @@ pub struct AltitudeController {
     attitude: AttitudeHold,
     mixer: Mixer,
     last: Command,
+    /// A step produced a non-finite signal (a step far longer than the laws can discretise,
+    /// a measurement beyond any physical range): the state is lost until [`Self::reset`].
+    #[serde(default)]
+    diverged: bool,
 }
 
 impl AltitudeController {
@@ -335,6 +339,7 @@ impl AltitudeController {
                 limit_deg: config.amplitude_limit_deg,
             },
             last: Command::default(),
+            diverged: false,
             config,
         };
         c.last = c.idle_command();
@@ -373,15 +378,18 @@ impl AltitudeController {
         self.previous_command = 0.0;
         self.applied = 0.0;
         self.last = self.idle_command();
+        self.diverged = false;
     }
 
     /// One control step of `dt` seconds. Non-finite measurements or reference repeat the
     /// last command without touching any state, so a sensor glitch cannot poison what the
     /// laws have learned. A step shorter than [`MIN_STEP`] counts as a repeated sample
-    /// (dt = 0).
+    /// (dt = 0). A step whose signals come out non-finite (see [`Self::diverged`]) also
+    /// repeats the last command, and so does every step after it until [`Self::reset`].
     pub fn step(&mut self, meas: &Measurement, reference: f64, dt: f64) -> Command {
         let dt = if dt < MIN_STEP { dt.min(0.0) } else { dt };
-        let finite = reference.is_finite()
+        let finite = !self.diverged
+            && reference.is_finite()
             && meas.altitude.is_finite()
             && meas.roll.is_finite()
             && meas.pitch.is_finite()
@@ -446,6 +454,20 @@ impl AltitudeController {
                 dt,
             );
         }
+        // Every state feeds one of these, so a state gone to NaN or infinity shows here
+        // (the actuator range would otherwise clamp it into a plausible command).
+        let signals = [
+            e_law,
+            de,
+            disturbance.unwrap_or(0.0),
+            reference_rate,
+            self.applied,
+            v,
+        ];
+        if !signals.iter().all(|x| x.is_finite()) {
+            self.diverged = true;
+            return self.last;
+        }
         self.previous_command = self.last_command;
         self.last_command = v.clamp(lo, hi);
         let level = self.stages.output.collective(&lift, self.last_command);
@@ -459,6 +481,13 @@ impl AltitudeController {
             saturated: v > hi || v < lo,
         };
         self.last
+    }
+
+    /// True once a step's signals came out non-finite: the state (observer, integrators,
+    /// learned rules) is lost, the command stays at the last finite one, and only
+    /// [`Self::reset`] brings the controller back.
+    pub fn diverged(&self) -> bool {
+        self.diverged
     }
 
     pub fn last_command(&self) -> &Command {

@@ -1,0 +1,64 @@
+//! Regression test for the first crash `scripts/fuzz` found (controller_calls): a
+//! communication step of 1.18e190 s was taken, the observer's state became NaN, and the FMU
+//! went on stepping and serialized a state it could not read back (serde_json writes NaN as
+//! `null`). A step whose result is not finite must be refused, and every state the FMU hands
+//! out must deserialize.
+
+use fmi2_export::{Description, FsmState, Instance, Logger, Model, Sink, Status};
+use fmu_controller::ControllerFmu;
+use std::sync::{Arc, Mutex, OnceLock};
+
+fn desc() -> &'static Description {
+    static D: OnceLock<Description> = OnceLock::new();
+    D.get_or_init(|| Description::new(ControllerFmu::info()).unwrap())
+}
+
+fn instance() -> (Instance<ControllerFmu>, Arc<Mutex<Vec<String>>>) {
+    let log = Arc::new(Mutex::new(Vec::new()));
+    let l = log.clone();
+    let sink: Sink = Box::new(move |_, _, m| l.lock().unwrap().push(m.to_owned()));
+    let mut inst = Instance::new(desc(), "controller", None, Logger::new(Some(sink), false))
+        .expect("instantiate");
+    assert_eq!(inst.setup_experiment(0.0, None), Status::Ok);
+    assert_eq!(inst.enter_initialization_mode(), Status::Ok);
+    assert_eq!(inst.exit_initialization_mode(), Status::Ok);
+    (inst, log)
+}
+
+/// The fuzzer's input, reduced: six steps of 0.01 s, then one of 1.18e190 s.
+const HUGE_STEP: f64 = 1.184_461_842_281_160_5e190;
+
+#[test]
+fn a_step_that_makes_the_state_non_finite_is_refused_and_a_saved_state_restores() {
+    let (mut inst, log) = instance();
+    let mut t = 0.0;
+    for _ in 0..6 {
+        assert_eq!(inst.do_step(t, 0.01), Status::Ok);
+        t += 0.01;
+    }
+    let saved = inst.get_fmu_state().expect("state before the huge step");
+
+    let st = inst.do_step(t, HUGE_STEP);
+    assert_eq!(st, Status::Error, "log: {:?}", log.lock().unwrap());
+    assert_eq!(inst.state(), FsmState::Error);
+    let said = log.lock().unwrap().join("\n");
+    assert!(
+        said.contains("fmi2DoStep") && said.contains("not finite"),
+        "the refusal must say why: {said}"
+    );
+    // No state of the diverged controller can be taken, so none can be written out.
+    assert!(inst.get_fmu_state().is_err());
+
+    // The master loses nothing: the state saved before the step restores, round-trips
+    // through serialization, and flies on.
+    assert_eq!(inst.set_fmu_state(&saved), Status::Ok);
+    let blob = inst.serialize(&saved).expect("serialize");
+    let back = inst
+        .deserialize(&blob)
+        .expect("a blob the FMU wrote must read back");
+    assert_eq!(inst.set_fmu_state(&back), Status::Ok);
+    for _ in 0..3 {
+        assert_eq!(inst.do_step(t, 0.01), Status::Ok);
+        t += 0.01;
+    }
+}
