@@ -8,6 +8,7 @@ FWMAVTrivial.fmu test FMU). FWMAV_FMUS=a.fmu:b.fmu tests other FMUs instead.
 from __future__ import annotations
 
 import os
+import subprocess
 import sys
 from pathlib import Path
 
@@ -20,6 +21,7 @@ REPO = Path(__file__).resolve().parents[2]
 DIST = REPO / "dist"
 REQUIRED = ("FWMAVPlant.fmu", "FWMAVController.fmu")
 BUILD_HINT = "run `cargo run --release -- dist --trivial` at the repository root first"
+BINARY = REPO / "target" / "release" / "fwmav"
 
 
 def fmu_paths() -> list[Path]:
@@ -70,6 +72,20 @@ def fmu(request, tmp_path_factory):
 @pytest.fixture
 def trivial(request, tmp_path_factory):
     return _load(request, tmp_path_factory)
+
+
+@pytest.fixture(scope="session")
+def paper(tmp_path_factory) -> tuple[str, Path]:
+    """The stdout and output directory of one full `fwmav paper` run (the six references, both
+    plants, every column with every seeded tune), shared by test_readme.py and
+    test_paper_claims.py."""
+    if not BINARY.is_file():
+        pytest.skip(f"{BINARY.relative_to(REPO)} is missing: run `cargo build --release` first")
+    out = tmp_path_factory.mktemp("paper")
+    proc = subprocess.run([str(BINARY), "paper", "--out", str(out)], cwd=REPO, capture_output=True,
+                          text=True, timeout=900)
+    assert proc.returncode == 0, proc.stderr
+    return proc.stdout, out
 
 
 @pytest.hookimpl(hookwrapper=True)

@@ -8,12 +8,17 @@ RFC 4180 CSV, and its statistics are what scipy and numpy compute from its own r
 - summary.csv: the mean cost and its 95 % percentile bootstrap interval, equal to the same
   resampling redone here with the generator `fwmav` uses (SplitMix64), and close to
   scipy.stats.bootstrap's interval (a different random stream: within 15 % of its width).
+- The pairs docs/results.md reports over the full 200 scenarios bound those of the first few:
+  `--scenarios N` flies the first N of them (each scenario is drawn from its own seed,
+  scenarios::generate), so no pair has more wins here than there, a pair documented with no
+  win has none here, and no run fails (none of the 16 000 did).
 """
 
 from __future__ import annotations
 
 import csv
 import math
+import re
 import subprocess
 from collections import defaultdict
 from pathlib import Path
@@ -32,6 +37,25 @@ PAIR_COLUMNS = ["plant", "plumbing", "law_a", "law_b", "wins_a", "wins_b", "ties
 LAWS = ["adaptive_fuzzy", "pid", "fixed_fuzzy", "adrc", "paper_fuzzy"]
 PLUMBINGS = ["plain", "shared"]
 PLANTS = {"1": "identified", "0": "physics"}
+# docs/results.md, "The pairs that decide the targets" (200 scenarios per plant, seed 2026):
+# (plant, plumbing, law_a, law_b) -> (wins_a, wins_b, ties).
+DOCUMENTED_PAIRS = {
+    ("identified", "shared", "adaptive_fuzzy", "pid"): (1, 11, 188),
+    ("identified", "shared", "adaptive_fuzzy", "fixed_fuzzy"): (0, 6, 194),
+    ("identified", "shared", "adaptive_fuzzy", "adrc"): (13, 11, 176),
+    ("identified", "shared", "adaptive_fuzzy", "paper_fuzzy"): (123, 0, 77),
+    ("physics", "shared", "adaptive_fuzzy", "pid"): (0, 9, 191),
+    ("physics", "shared", "adaptive_fuzzy", "fixed_fuzzy"): (0, 2, 198),
+    ("physics", "shared", "adaptive_fuzzy", "adrc"): (21, 7, 172),
+    ("physics", "shared", "adaptive_fuzzy", "paper_fuzzy"): (112, 0, 88),
+    ("identified", "plain", "paper_fuzzy", "pid"): (21, 6, 173),
+    ("physics", "plain", "paper_fuzzy", "pid"): (24, 3, 173),
+    ("identified", "plain", "adaptive_fuzzy", "pid"): (14, 4, 182),
+    ("physics", "plain", "adaptive_fuzzy", "pid"): (13, 15, 172),
+}
+DOCUMENTED_SCENARIOS = 200
+PAIR_ROW = re.compile(r"^\| (identified|physics) \| (plain|shared) \| (\w+) vs (\w+) \| (\d+) \| (\d+) \| "
+                      r"(\d+) \| [^|]+ \|$", re.M)
 BOOTSTRAP_RESAMPLES = 4000
 EXACT_MAX = 50
 MASK = (1 << 64) - 1
@@ -181,3 +205,25 @@ def test_summary_means_and_bootstrap_intervals(bench):
             width = ref.high - ref.low
             assert abs(lo - ref.low) <= 0.15 * width and abs(hi - ref.high) <= 0.15 * width, (
                 row, (lo, hi), ref)
+
+
+def test_the_first_scenarios_respect_the_pairs_the_docs_report(bench):
+    text = (REPO / "docs" / "results.md").read_text()
+    shown = {(m[0], m[1], m[2], m[3]): (int(m[4]), int(m[5]), int(m[6]))
+             for m in PAIR_ROW.findall(text)}
+    assert shown == DOCUMENTED_PAIRS, "docs/results.md's pairs table is not the one tested here"
+    for wins in DOCUMENTED_PAIRS.values():
+        assert sum(wins) == DOCUMENTED_SCENARIOS
+    _, pairs = read(bench / "pairs.csv")
+    got = {}
+    for r in pairs:  # either way round: the docs name the law of the claim first
+        a, b = int(r["wins_a"]), int(r["wins_b"])
+        got[(r["plant"], r["plumbing"], r["law_a"], r["law_b"])] = (a, b)
+        got[(r["plant"], r["plumbing"], r["law_b"], r["law_a"])] = (b, a)
+    for key, (wins_a, wins_b, _) in DOCUMENTED_PAIRS.items():
+        a, b = got[key]
+        assert a <= wins_a and b <= wins_b, (
+            f"{key}: {a} wins to {b} on the first {SCENARIOS} scenarios, more than the {wins_a} to "
+            f"{wins_b} docs/results.md reports on all {DOCUMENTED_SCENARIOS}")
+    _, summary = read(bench / "summary.csv")
+    assert all(int(r["failures"]) == 0 for r in summary), [r for r in summary if r["failures"] != "0"]

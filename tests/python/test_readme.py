@@ -7,38 +7,25 @@ After a change that moves the results, refresh both with
 
     FWMAV_BLESS=1 .venv/bin/python -m pytest tests/python/test_readme.py
 
-which rewrites docs/figures and the table in README.md; review the diff and commit it.
+which rewrites docs/figures and the table in README.md; review the diff and commit it. A bless
+changes figures only: what the table claims (who wins where, the bounds every law is inside) is
+asserted on the same run by test_paper_claims.py, which no bless rewrites. The `paper` fixture
+(conftest.py) is that one `fwmav paper` run.
 """
 
 from __future__ import annotations
 
 import os
 import re
-import subprocess
 from pathlib import Path
 
-import pytest
-
 REPO = Path(__file__).resolve().parents[2]
-BINARY = REPO / "target" / "release" / "fwmav"
 README = REPO / "README.md"
 FIGURES = REPO / "docs" / "figures"
 BLESS = os.environ.get("FWMAV_BLESS") == "1"
 # The Quick start block: the fenced block right after this heading.
 BLOCK = re.compile(r"(## Quick start: what `scripts/paper` prints\n\n```\n)(.*?)(\n```)", re.S)
 WALL_TIME = re.compile(r"^\d+ runs, \d+ communication steps of two FMUs on \d+ thread")
-
-
-@pytest.fixture(scope="module")
-def paper(tmp_path_factory) -> tuple[str, Path]:
-    """The stdout and output directory of one full `fwmav paper` run."""
-    if not BINARY.is_file():
-        pytest.skip(f"{BINARY.relative_to(REPO)} is missing: run `cargo build --release` first")
-    out = tmp_path_factory.mktemp("paper")
-    proc = subprocess.run([str(BINARY), "paper", "--out", str(out)], cwd=REPO, capture_output=True,
-                          text=True, timeout=900)
-    assert proc.returncode == 0, proc.stderr
-    return proc.stdout, out
 
 
 def printed_table(stdout: str) -> list[str]:
