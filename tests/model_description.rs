@@ -39,17 +39,105 @@ fn the_interface_tables_list_every_variable_and_name_the_selectors_values() {
 }
 
 #[test]
-fn every_shipped_fmu_declares_a_co_simulation_interface_with_a_stable_guid() {
+fn every_shipped_fmu_declares_a_co_simulation_interface() {
     for spec in fwmav::fmus::shipped() {
         let d = &spec.description;
-        let again = fmi2_export::Description::new(d.info.clone()).unwrap();
-        assert_eq!(
-            d.guid, again.guid,
-            "the GUID is a function of the description"
-        );
         let xml = d.xml();
         assert!(xml.contains(&format!("modelIdentifier=\"{}\"", d.model_identifier())));
+        assert!(xml.contains(&format!("guid=\"{}\"", d.guid)));
         assert!(xml.contains("stepSize=\"0.01\""));
         assert!(!xml.contains("<Derivatives"));
+    }
+}
+
+/// The GUID is what lets a binary refuse a stale modelDescription.xml, so every change a
+/// master can see must change it: each edit below gives a GUID of its own, and the same table
+/// built again gives the same GUID. (tests/python/test_validation.py recomputes the packaged
+/// GUIDs from their XML with Python's uuid5.)
+#[test]
+fn the_guid_changes_whenever_the_interface_does() {
+    use fmi2_export::{Description, ModelInfo, Start, VarType};
+    for spec in fwmav::fmus::shipped() {
+        let info = spec.description.info.clone();
+        let guid = |info: ModelInfo| {
+            Description::new(info)
+                .unwrap_or_else(|e| panic!("{e}"))
+                .guid
+        };
+        let shipped = guid(info.clone());
+        assert_eq!(shipped, spec.description.guid);
+        type Edit = Box<dyn Fn(&mut ModelInfo)>;
+        let edits: Vec<(&str, Edit)> = vec![
+            (
+                "a variable renamed",
+                Box::new(|i| i.variables[0].name.push('_')),
+            ),
+            (
+                "a start value moved",
+                Box::new(|i| {
+                    let v = i
+                        .variables
+                        .iter_mut()
+                        .find(|v| match v.start {
+                            Some(Start::Real(x)) => v.max.is_none_or(|m| x + 1.0 <= m),
+                            _ => false,
+                        })
+                        .unwrap();
+                    if let Some(Start::Real(x)) = &mut v.start {
+                        *x += 1.0;
+                    }
+                }),
+            ),
+            (
+                "a range widened",
+                Box::new(|i| {
+                    let v = i
+                        .variables
+                        .iter_mut()
+                        .find(|v| v.var_type == VarType::Real && v.max.is_some())
+                        .unwrap();
+                    v.max = v.max.map(|m| m + 1.0);
+                }),
+            ),
+            (
+                "a description reworded",
+                Box::new(|i| i.variables[1].description.push('.')),
+            ),
+            (
+                "a value reference moved",
+                Box::new(|i| {
+                    let free = i.variables.iter().map(|v| v.vr).max().unwrap() + 1;
+                    i.variables.last_mut().unwrap().vr = free;
+                }),
+            ),
+            (
+                "a variable dropped",
+                Box::new(|i| {
+                    let last = i.variables.len() - 1;
+                    i.variables.remove(last);
+                }),
+            ),
+            (
+                "the default step changed",
+                Box::new(|i| i.default_step_size = 0.02),
+            ),
+            (
+                "the version changed",
+                Box::new(|i| i.version.push_str(".1")),
+            ),
+        ];
+        let mut seen = vec![shipped.clone()];
+        for (what, edit) in &edits {
+            let mut changed = info.clone();
+            edit(&mut changed);
+            let g = guid(changed);
+            assert!(
+                !seen.contains(&g),
+                "{}: {what} left the GUID {g} unchanged or equal to another edit's",
+                spec.description.model_identifier()
+            );
+            seen.push(g);
+        }
+        assert_eq!(guid(info), shipped, "the same table, the same GUID");
     }
 }

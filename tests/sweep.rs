@@ -201,7 +201,13 @@ fn a_sweep_of_failures_alone_writes_no_summary() {
         !dir.join("out/summary.csv").exists(),
         "a summary of failures was left"
     );
-    assert_eq!(rows(&dir.join("out/runs.csv")).1.len(), 4);
+    let (_, lines) = rows(&dir.join("out/runs.csv"));
+    assert_eq!(lines.len(), 4);
+    assert!(
+        lines.iter().all(|l| l
+            .contains("fmi2ExitInitializationMode: Error: cannot read the identified model /n")),
+        "{lines:#?}"
+    );
 }
 
 #[test]

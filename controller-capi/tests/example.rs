@@ -44,8 +44,10 @@ fn the_c_example_holds_its_vehicle_at_the_reference() {
     for config in [None, Some(r#"{"law": "pid", "plumbing": "plain"}"#)] {
         let (rmse, last) = fly(&exe, config);
         // A 1 m step from rest: the error starts at 1 m, so the RMSE is well above 0, and a
-        // loop that holds the reference ends within a few centimetres of it.
-        assert!((0.05..0.6).contains(&rmse), "{config:?}: rmse {rmse}");
-        assert!((last - 1.0).abs() < 0.05, "{config:?}: ends at {last} m");
+        // loop that holds the reference ends near it. Measured (commit 1fef7a3): RMSE 0.166 m
+        // (default) and 0.199 m (PID), ending 1.1 mm and 0.5 mm off; a third to three times
+        // the RMSE, and 3.5 mm, are allowed.
+        assert!((0.055..0.6).contains(&rmse), "{config:?}: rmse {rmse}");
+        assert!((last - 1.0).abs() < 3.5e-3, "{config:?}: ends at {last} m");
     }
 }

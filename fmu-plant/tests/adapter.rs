@@ -54,27 +54,33 @@ fn hold(inst: &mut Instance<PlantFmu>, amp: f64, steps: usize) {
 
 #[test]
 fn the_identified_model_flies_like_the_physics_on_average() {
-    let mut altitude = Vec::new();
-    for model in [0, 1] {
-        let (mut inst, _) = instance();
-        assert_eq!(inst.set_integer(&[vr("model")], &[model]), Status::Ok);
-        assert_eq!(inst.set_real(&[vr("amplitude_0")], &[60.0]), Status::Ok);
-        assert_eq!(inst.exit_initialization_mode(), Status::Ok);
-        hold(&mut inst, 75.0, 200);
-        altitude.push(get(&mut inst, "altitude"));
+    // Altitude after 2 s from rest at 60 deg, below and above the hover trim (59.94 deg). The
+    // identified model is a data fit, not the physics: measured (commit 1fef7a3) it is 1.4 %
+    // to 10.6 % off, worst at 80 deg (4.04 m physics, 4.47 m identified); allowed 20 %.
+    for amp in [50.0, 55.0, 65.0, 75.0, 80.0, 90.0] {
+        let mut altitude = Vec::new();
+        for model in [0, 1] {
+            let (mut inst, _) = instance();
+            assert_eq!(inst.set_integer(&[vr("model")], &[model]), Status::Ok);
+            assert_eq!(inst.set_real(&[vr("amplitude_0")], &[60.0]), Status::Ok);
+            assert_eq!(inst.exit_initialization_mode(), Status::Ok);
+            hold(&mut inst, amp, 200);
+            altitude.push(get(&mut inst, "altitude"));
+            // Symmetric inputs: the physics stays exactly level (measured 0); the identified
+            // model's fitted rate models leak a little (measured at most 2.08e-4 rad, at 90 deg).
+            let roll = get(&mut inst, "roll").abs();
+            let limit = if model == 0 { 0.0 } else { 3.0 * 2.08e-4 };
+            assert!(
+                roll <= limit,
+                "model {model} at {amp} deg: roll {roll:e} under symmetric inputs"
+            );
+        }
+        let off = (altitude[1] - altitude[0]).abs() / altitude[0].abs();
         assert!(
-            get(&mut inst, "roll").abs() < 0.05,
-            "model {model}: level under symmetric inputs"
+            altitude[0].signum() == altitude[1].signum() && off <= 0.2,
+            "{amp} deg: {altitude:?} m"
         );
     }
-    assert!(
-        altitude[0] > 1.0 && altitude[1] > 1.0,
-        "both climb at 75 deg: {altitude:?}"
-    );
-    // The identified model is a data fit, not the physics: within a factor of 1.5 here
-    // (measured: 3.07 m physics, 4.39 m identified after 2 s at 75 deg).
-    let ratio = altitude[1] / altitude[0];
-    assert!((1.0 / 1.5..1.5).contains(&ratio), "{altitude:?}");
 }
 
 #[test]

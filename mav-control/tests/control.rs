@@ -67,6 +67,8 @@ fn inference_matches_hand_computed_example() {
     };
     let inf = rb.infer([0.25, -0.5]);
     assert!((inf.u - 25.682_005_5).abs() < 1e-6, "u = {}", inf.u);
+    // A PIN of this implementation's full-precision value, meaningful beside the hand
+    // computation above, which fixes it to 1e-6.
     assert!((inf.u - 25.682_005_489_517_916).abs() < 1e-12);
     let sum: f64 = inf.wbar.iter().sum();
     assert!((sum - 1.0).abs() < 1e-12);
@@ -80,6 +82,7 @@ fn inference_matches_hand_computed_example() {
     };
     // e = 0.5 m: a demand of lambda e = 1 m/s.
     let fc = FuzzyController::new(cfg, false, rb);
+    // The pin above, through the scaling.
     assert!((fc.evaluate(1.0, -2.0, 0.0) - 25.682_005_489_517_916).abs() < 1e-12);
     // Inputs beyond the range are clipped to its edge.
     assert_eq!(fc.evaluate(200.0, 0.0, 0.0), fc.evaluate(4.0, 0.0, 0.0));
@@ -296,7 +299,8 @@ fn adaptation_lowers_the_error_over_time_after_a_gain_change() {
     }
     println!("RMSE per 20 s period: {period_rmse:.3?}");
     let last = *period_rmse.last().unwrap();
-    assert!(last < 0.8 * period_rmse[0], "{period_rmse:?}");
+    // Measured (commit 1fef7a3): 0.946 in the first period, 0.455 from the second on.
+    assert!(last < 0.6 * period_rmse[0], "{period_rmse:?}");
 }
 
 #[test]
@@ -530,7 +534,9 @@ fn known_windup(law: Law, plumbing: Plumbing, case: Saturation) -> Option<&'stat
 }
 
 /// Asserts the recovery is no worse than a fresh step, or, for a documented windup, that it
-/// still is (when a change fixes it, this fails and the docs must say so).
+/// still is: a PIN of a limitation, meaningful beside the same law's fresh step from rest,
+/// which settles within 0.1 m of 2 m (when a change fixes it, this fails and the docs must say
+/// so).
 fn assert_recovers(name: &str, why: Option<&str>, fresh: &FreshStep, run: (f64, f64, f64)) {
     let worse = windup(name, fresh, run);
     match why {
@@ -836,9 +842,9 @@ fn tuner_spends_its_budget_and_improves_on_a_poor_start() {
     let space = tuning::space(Law::Pid, Plumbing::Plain);
     let r = tuning::tune(&base, &space, &cases, 12, 1, DT);
     assert_eq!(r.evaluations, 12);
-    // Measured: 1.33 -> 0.79 from kp = 2 in 12 evaluations.
+    // Measured (commit 1fef7a3): 1.131 -> 0.397 from kp = 2 in 12 evaluations.
     assert!(
-        r.cost < 0.9 * r.initial_cost,
+        r.cost < 0.5 * r.initial_cost,
         "{} -> {}",
         r.initial_cost,
         r.cost
@@ -941,7 +947,13 @@ fn refinement_starts_from_its_base_and_spends_no_more_than_its_budget() {
     let r = tuning::refine(&base, &space, &cases, 40, DT);
     assert_eq!(r.initial_cost, tuning::cost(&base, &cases, DT));
     assert!(r.evaluations <= 40);
-    assert!(r.cost < r.initial_cost, "{} -> {}", r.initial_cost, r.cost);
+    // Measured (commit 1fef7a3): 0.818 -> 0.651 in 40 evaluations, a fifth off.
+    assert!(
+        r.cost < 0.85 * r.initial_cost,
+        "{} -> {}",
+        r.initial_cost,
+        r.cost
+    );
     // No random phase: with budget for the base and one compass move, the result is the base
     // or one step of the first coordinate from it.
     let one = tuning::refine(&base, &space, &cases, 2, DT);

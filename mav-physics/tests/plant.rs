@@ -190,20 +190,24 @@ fn instantaneous_mean_matches_cycle_average() {
             let (f, m) = instantaneous_mean(&plant, &amp, v, w, 50);
             let ca = aero.cycle_averaged_wrench(&amp, v, w);
             let fz = ca.force.z;
+            // 50 wingbeats sampled at midpoints against the closed form: measured (commit
+            // 1fef7a3) at most 6.2e-7 on the vertical force, 2.1e-6 on the whole force (both
+            // relative to it) and 4.7e-7 on the moment (relative to a tenth of it); about 3x
+            // each is allowed.
             assert!(
-                (f.z - fz).abs() < 0.02 * fz.abs(),
+                (f.z - fz).abs() < 2e-6 * fz.abs(),
                 "{f:?} vs {:?}",
                 ca.force
             );
             // Every component, on the scale of the vertical force and its moments.
             let m_scale = fz.abs() * 0.1;
             assert!(
-                (f - ca.force).norm() < 0.02 * fz.abs(),
+                (f - ca.force).norm() < 6e-6 * fz.abs(),
                 "{f:?} vs {:?}",
                 ca.force
             );
             assert!(
-                (m - ca.moment).norm() < 0.02 * m_scale,
+                (m - ca.moment).norm() < 1.5e-6 * m_scale,
                 "{m:?} vs {:?}",
                 ca.moment
             );
@@ -220,7 +224,8 @@ fn instantaneous_mean_matches_cycle_average() {
         alt.push(out.last().unwrap().altitude);
     }
     assert!(alt[1] > 1.0);
-    assert!((alt[0] - alt[1]).abs() < 0.02 * alt[1], "{alt:?}");
+    // Measured: 4.961 m against 4.984 m, 0.45 % apart.
+    assert!((alt[0] - alt[1]).abs() < 0.014 * alt[1], "{alt:?}");
 }
 
 #[test]
@@ -316,7 +321,15 @@ fn communication_step_independence() {
         h_max_cycle_averaged: 3.5e-3,
         ..PlantParams::default()
     };
-    for (params, spread) in [(PlantParams::default(), 10.0), (odd_grid, 1.0)] {
+    // Relative tolerances, about 3x the largest difference measured over the 5 s (commit
+    // 1fef7a3), per grid and mode: to rounding on the coinciding grid (2.2e-12 instantaneous,
+    // 2.2e-13 cycle-averaged); 3.5e-4 and 1.3e-7 on the odd one.
+    let tolerance = |odd: bool, mode: AeroMode| match (odd, mode) {
+        (false, _) => 1e-11,
+        (true, AeroMode::Instantaneous) => 1e-3,
+        (true, AeroMode::CycleAveraged) => 4e-7,
+    };
+    for (params, spread, odd) in [(PlantParams::default(), 10.0, false), (odd_grid, 1.0, true)] {
         for mode in MODES {
             let mut a = Plant::new(params.clone(), mode).unwrap();
             let mut b = a.clone();
@@ -325,7 +338,7 @@ fn communication_step_independence() {
                 a.step(&u, H).unwrap();
                 b.step(&u, H / 2.0).unwrap();
                 b.step(&u, H / 2.0).unwrap();
-                close(&a.outputs(), &b.outputs(), 1e-3)
+                close(&a.outputs(), &b.outputs(), tolerance(odd, mode))
                     .map_err(|e| format!("{mode:?} t={}: {e}", a.time()))
                     .unwrap();
             }

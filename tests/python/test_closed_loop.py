@@ -2,15 +2,10 @@
 
 The FMPy loop of scripts/paper_masters.py (the Rust master's protocol) runs the plant and the
 controller for 30 s from rest at 0 m in hover trim, controller reference 1 (constant) with
-ref_level = 3 m. Measured on the FMUs of 2026-12-13 01:30:
-
-plant       algorithm        max |z - 3 m| (last 10 s)   peak     max |roll|, |pitch| (whole run)
-physics     adaptive fuzzy   0.0016 m                    3.16 m   0 (the physics plant stays level)
-physics     PID              0.0002 m                    3.05 m   0
-physics     fixed fuzzy      < 1e-4 m                    3.09 m   0
-identified  adaptive fuzzy   0.0016 m                    3.12 m   4.4e-5, 1.4e-4 rad
-identified  PID              0.0008 m                    3.06 m   4.2e-5, 9.9e-5 rad
-identified  fixed fuzzy      < 1e-4 m                    3.31 m   3.9e-5, 9.9e-5 rad
+ref_level = 3 m. Each law may be up to 3x as far from 3 m over the last 10 s as it was when
+measured (MEASURED, commit 1fef7a3), and no less than 1 um where its hold is exact to rounding.
+The physics plant stays exactly level (equal amplitudes on a symmetric vehicle); the identified
+model's roll and pitch may be up to 3x what they were (at most 4.62e-5 and 1.26e-4 rad).
 
 The identified model is fitted at rest at the physics hover trim (`fwmav identify`,
 model.rest_at_trim), so every law holds it as it holds the physics plant.
@@ -31,8 +26,32 @@ sys.path.insert(0, str(REPO / "scripts"))
 import paper_masters as pm  # noqa: E402
 
 LEVEL, DURATION, HOLD = 3.0, 30.0, 10.0  # m, s, s: the last HOLD seconds must stay near LEVEL
-ALTITUDE_TOL = 0.2  # m
-ATTITUDE_TOL = 0.01  # rad, |roll| and |pitch| over the whole run
+# max |z - 3 m| over the last 10 s, m
+MEASURED = {
+    ("physics", "adaptive_fuzzy", "plain"): 5.05e-3,
+    ("physics", "adaptive_fuzzy", "shared"): 1.51e-4,
+    ("physics", "pid", "plain"): 1.25e-3,
+    ("physics", "pid", "shared"): 2.19e-7,
+    ("physics", "fixed_fuzzy", "plain"): 1.95e-13,
+    ("physics", "fixed_fuzzy", "shared"): 9.28e-5,
+    ("physics", "adrc", "plain"): 1.13e-11,
+    ("physics", "adrc", "shared"): 8.28e-6,
+    ("physics", "paper_fuzzy", "plain"): 1.53e-2,  # it hunts (docs/results.md)
+    ("physics", "paper_fuzzy", "shared"): 3.15e-3,
+    ("identified", "adaptive_fuzzy", "plain"): 3.93e-3,
+    ("identified", "adaptive_fuzzy", "shared"): 2.56e-4,
+    ("identified", "pid", "plain"): 6.41e-4,
+    ("identified", "pid", "shared"): 2.98e-7,
+    ("identified", "fixed_fuzzy", "plain"): 2.95e-10,
+    ("identified", "fixed_fuzzy", "shared"): 3.74e-5,
+    ("identified", "adrc", "plain"): 9.16e-7,
+    ("identified", "adrc", "shared"): 1.88e-5,
+    ("identified", "paper_fuzzy", "plain"): 1.46e-2,
+    ("identified", "paper_fuzzy", "shared"): 2.84e-3,
+}
+GROWTH, FLOOR = 3.0, 1e-6  # the tolerance: GROWTH x MEASURED, at least FLOOR m
+# max |roll|, |pitch| over the whole run on the identified model, rad: 3x the worst law's
+ATTITUDE_TOL = {"physics": (0.0, 0.0), "identified": (3 * 4.62e-5, 3 * 1.26e-4)}
 
 
 @pytest.mark.parametrize("plumbing", pm.PLUMBINGS)
@@ -53,9 +72,10 @@ def test_holds_3_m(plant, law, plumbing):
     last = t >= DURATION - HOLD - 1e-9
     err = np.abs(z[last] - LEVEL)
     k = int(np.argmax(err))
-    assert err[k] <= ALTITUDE_TOL, (
-        f"{plant} plant, {algorithm}: altitude {z[last][k]:.3f} m at t = {t[last][k]:.2f} s, "
-        f"more than {ALTITUDE_TOL} m from {LEVEL} m in the last {HOLD} s")
-    for name, j in (("roll", 7), ("pitch", 8)):
+    tolerance = max(GROWTH * MEASURED[(plant, law, plumbing)], FLOOR)
+    assert err[k] <= tolerance, (
+        f"{plant} plant, {algorithm}: altitude {z[last][k]:.6f} m at t = {t[last][k]:.2f} s, "
+        f"more than {tolerance:.3g} m from {LEVEL} m in the last {HOLD} s")
+    for (name, j), limit in zip((("roll", 7), ("pitch", 8)), ATTITUDE_TOL[plant]):
         worst = float(np.max(np.abs(rows[:, j])))
-        assert worst <= ATTITUDE_TOL, f"{plant} plant, {algorithm}: |{name}| reaches {worst:.3g} rad"
+        assert worst <= limit, f"{plant} plant, {algorithm}: |{name}| reaches {worst:.3g} rad"

@@ -49,14 +49,16 @@ def paper_rmse(tmp_path: Path, law: str, plumbing: str) -> float:
 ])
 def test_the_example_flies_the_run_fwmav_paper_flies(tmp_path, law, plumbing, codes):
     rmse, plot, table = example(tmp_path, *codes)
-    assert rmse == pytest.approx(paper_rmse(tmp_path, law, plumbing), rel=1e-9, abs=1e-12)
+    # The same run, summed in the same order: equal to the last bit (measured at commit 1fef7a3).
+    assert rmse == paper_rmse(tmp_path, law, plumbing)
     with open(table, newline="") as f:
         rows = list(csv.DictReader(f))
     assert len(rows) == round(DURATION / 0.01)
     assert [float(rows[k]["t"]) for k in (0, 1, -1)] == [0.0, 0.01, DURATION - 0.01]
-    # The square reference steps between +1 m and -1 m every 5 s, and the loop follows it.
+    # The square reference steps between +1 m and -1 m every 5 s, and the loop follows it: it
+    # ends 1.5 mm (adaptive fuzzy) and 3.2 mm (PID) off (measured at commit 1fef7a3).
     assert {float(r["reference"]) for r in rows} == {1.0, -1.0}
-    assert abs(float(rows[-1]["altitude"]) - float(rows[-1]["reference"])) < 0.2
+    assert abs(float(rows[-1]["altitude"]) - float(rows[-1]["reference"])) < 0.01
     svg = plot.read_text()
     assert svg.startswith("<svg") and svg.count("<polyline") == 2
 

@@ -52,5 +52,8 @@ def test_libcosim_steps(fmu):
         ours = s.getReal(fmu.output_vrs)
     finally:
         close(s)
+    # libcosim's times are integer nanoseconds, so its step sizes differ from 0.01 in the last
+    # bits: measured (commit 1fef7a3) every output equal but the controller's error_rate, 3.8e-16
+    # relative apart.
     for var, a, b in zip(fmu.real_outputs, later, ours):
-        assert a == pytest.approx(b, rel=1e-9, abs=1e-12), f"{var.name}: libcosim {a} vs FMPy {b}"
+        assert a == pytest.approx(b, rel=1.2e-15, abs=0.0), f"{var.name}: libcosim {a} vs FMPy {b}"

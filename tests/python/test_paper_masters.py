@@ -2,25 +2,24 @@
 
 The Rust built-in master (`target/release/fwmav paper`, which first rebuilds the FMU libraries and
 repackages dist/ when they are stale) is the reference; scripts/paper_masters.py runs the same
-experiment through FMPy, libcosim and FMPy's simulate_ssp. Measured on the FMUs of 2026-12-12 18:09
-(max abs difference to the Rust run over the 2000 rows; in brackets the worst of all 36 runs of
-references 1..6, both plants and the three controllers over 40 s):
+experiment through FMPy, libcosim and FMPy's simulate_ssp. Measured at commit 1fef7a3 (max abs
+difference to the Rust run over the 2000 rows, for the three controllers below), and asserted
+at about 3x that, or exactly where it is 0:
 
-fmpy   The Rust master's protocol: bit-identical, 0.0 on every column [0.0].
+fmpy   The Rust master's protocol: bit-identical, 0.0 on every column. Asserted exact.
 cosim  The same Jacobi coupling, first step included (libcosim transfers the outputs after
        exitInitializationMode), but libcosim's times are integer nanoseconds converted to seconds:
        fmi2DoStep gets t_k = k*1e7/1e9 and h_k = t_{k+1} - t_k (0.009999999999999787, ...) instead
-       of k*0.01 and 0.01. Altitude 8.0e-15 (PID), 2.3e-14 (adaptive fuzzy), 1.2e-14 (fixed fuzzy)
-       [1.9e-13]; reference 0 [5.6e-14, the sine]; RMSE 3e-16. Asserted to 1e-9 on altitude and
-       reference, and to 1e-12 (measured: 0) against the FMPy loop fed libcosim's times.
+       of k*0.01 and 0.01. Altitude 1.4e-14 (PID), 8.0e-15 (adaptive fuzzy), 2.7e-15 (the paper's
+       law), asserted to 5e-14; reference 0, asserted exact; and exactly the FMPy loop fed
+       libcosim's times.
 ssp    Jacobi too, but every connector starts at 0.0: the plant's first 0.01 s runs with
        amp_1..4 = 0 (the controller's with altitude etc. = 0, as they are anyway), and time is
        accumulated (t += h). The lost lift delays the climb: altitude 0.067..0.068 m off around
-       t = 1.2..1.4 s for each controller [0.089 m], decaying to below 1e-3 m by t = 20 s; RMSE
-       0.012 m higher [0.013]; reference identical [one row of the square reference (3) switches a
-       step apart with accumulated time: 2 m]. Asserted within 0.1 m (altitude), 0.05 m (RMSE),
-       1e-9 (reference), 1e-3 m on the last row, and to 1e-12 (measured: 0) against the FMPy loop
-       with zero first inputs and accumulated time.
+       t = 1.2..1.4 s for each controller, asserted within 0.1 m, decaying to 2.8e-4 m (the
+       paper's law; 2e-8 PID) on the last row, asserted within 8e-4 m; RMSE 0.0122..0.0123 m
+       higher, asserted within 0.037 m; reference identical, asserted exact. Exactly the FMPy
+       loop with zero first inputs and accumulated time.
 """
 
 from __future__ import annotations
@@ -90,7 +89,7 @@ def test_fmpy_loop_matches_rust(rust_runs, controller):
     ours = pm.run_fmpy(experiment(controller), callbacks=[log.callbacks for log in logs])
     assert ours.shape == rust_runs[controller].shape
     for column in pm.COLUMNS:
-        assert_close(ours, rust_runs[controller], column, 1e-9, "FMPy loop")
+        assert_close(ours, rust_runs[controller], column, 0.0, "FMPy loop")
     for log in logs:
         assert not log.errors(), log.text()
 
@@ -100,12 +99,12 @@ def test_libcosim_matches_rust(rust_runs, controller):
     ours = pm.run_cosim(experiment(controller))
     rust = rust_runs[controller]
     assert ours.shape == rust.shape
-    for column in ("altitude", "reference"):
-        assert_close(ours, rust, column, 1e-9, "libcosim")
-    # The whole difference is libcosim's nanosecond times: the FMPy loop fed them agrees to rounding.
+    assert_close(ours, rust, "altitude", 5e-14, "libcosim")
+    assert_close(ours, rust, "reference", 0.0, "libcosim")
+    # The whole difference is libcosim's nanosecond times: the FMPy loop fed them is the same run.
     same = pm.run_fmpy(experiment(controller), times="ns")
     for column in pm.COLUMNS:
-        assert_close(ours, same, column, 1e-12, "libcosim vs the FMPy loop on libcosim's times")
+        assert_close(ours, same, column, 0.0, "libcosim vs the FMPy loop on libcosim's times")
 
 
 @pytest.mark.parametrize("controller", CONTROLLERS, ids=lambda c: "/".join(c))
@@ -113,15 +112,15 @@ def test_simulate_ssp_close_to_rust(rust_runs, controller):
     ours = pm.run_ssp(experiment(controller))
     rust = rust_runs[controller]
     assert ours.shape == rust.shape
-    assert_close(ours, rust, "reference", 1e-9, "simulate_ssp")
+    assert_close(ours, rust, "reference", 0.0, "simulate_ssp")
     assert_close(ours, rust, "altitude", 0.1, "simulate_ssp")
-    assert abs(ours[-1, 2] - rust[-1, 2]) <= 1e-3, "simulate_ssp: the first-step difference did not decay"
-    assert abs(pm.rmse(ours) - pm.rmse(rust)) <= 0.05, (pm.rmse(ours), pm.rmse(rust))
+    assert abs(ours[-1, 2] - rust[-1, 2]) <= 8e-4, "simulate_ssp: the first-step difference did not decay"
+    assert abs(pm.rmse(ours) - pm.rmse(rust)) <= 0.037, (pm.rmse(ours), pm.rmse(rust))
     # The difference is the first step's zero inputs (and accumulated time): the FMPy loop doing
-    # the same agrees to rounding from t = h on (row 0 of simulate_ssp holds its initial 0.0).
+    # the same is the same run from t = h on (row 0 of simulate_ssp holds its initial 0.0).
     same = pm.run_fmpy(experiment(controller), times="accumulated", zero_first_inputs=True)
     for column in pm.COLUMNS:
-        assert_close(ours[1:], same[1:], column, 1e-12, "simulate_ssp vs the FMPy loop doing the same")
+        assert_close(ours[1:], same[1:], column, 0.0, "simulate_ssp vs the FMPy loop doing the same")
 
 
 def test_simulate_ssp_sees_exactly_the_declared_connections():

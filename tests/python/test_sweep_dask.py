@@ -12,8 +12,8 @@ payload step, a vertical gust and altitude noise, 5 s each: 8 runs. The referenc
 
 - The Rust engine (fwmav on chunks of 2 runs, shipped to the workers): runs.csv holds the same rows
   byte for byte (in the order they finished), summary.csv is the same file.
-- The FMPy engine (scripts/sweep_fmpy.py, an independent master): every measure within 1e-9
-  relative (measured on the FMUs of 2026-12-12: bit-identical).
+- The FMPy engine (scripts/sweep_fmpy.py, an independent master): every measure and the
+  summary equal to the last bit (measured at commit 1fef7a3: bit-identical).
 - Failures: the status carries the FMU's own message, the command exits non-zero saying how many
   failed, and a sweep of failures alone writes no summary.
 """
@@ -41,7 +41,7 @@ DIST = REPO / "dist"
 PYTHON = sys.executable
 MEASURES = ["rmse", "iae", "max_error", "overshoot", "settling_time", "saturation_fraction",
             "command_tv"]
-REL = 1e-9
+REL = 0.0  # relative difference allowed between the engines' measures: none (measured)
 TIMEOUT = 300  # s, for any one command
 
 SPEC = """\

@@ -3,6 +3,8 @@
 import re
 import subprocess
 import sys
+import uuid
+import zipfile
 from pathlib import Path
 
 from fmpy.validation import validate_fmu
@@ -40,3 +42,15 @@ def test_fmutool_check(fmu):
     assert bad == [], "fmutool -check reported errors:\n" + "\n".join(bad)
     assert "compliant with FMI-2.0" in out, f"fmutool did not report FMI-2.0 compliance:\n{out}"
     assert "No semantic error" in out, f"fmutool did not report a clean semantic check:\n{out}"
+
+
+def test_the_guid_is_the_uuid5_of_the_description_without_it(fmu):
+    """The layer's GUID rule recomputed with Python's uuid module: any change to the
+    interface a master sees changes the GUID (tests/model_description.rs edits one), so a
+    binary refuses an XML of another build."""
+    with zipfile.ZipFile(fmu.path) as z:
+        xml = z.read("modelDescription.xml").decode("utf-8")
+    signed = f'guid="{fmu.md.guid}"'
+    assert xml.count(signed) == 1, fmu.md.guid
+    unsigned = xml.replace(signed, 'guid=""')
+    assert fmu.md.guid == "{%s}" % uuid.uuid5(uuid.NAMESPACE_OID, unsigned)

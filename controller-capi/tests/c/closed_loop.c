@@ -138,11 +138,19 @@ static void fly(int law, const char *config) {
             printf("reset,%d,%d\n", law, k);
         }
     }
-    /* The paper's law on the shared plumbing, as shipped, hunts about +/-0.45 m at about
-     * 0.7 Hz on this drag-free toy and has not settled after 7 s (docs/results.md); the others
-     * end within 0.01 m. */
-    double tolerance = law == FWMAV_LAW_PAPER_FUZZY ? 0.5 : 0.05;
-    expect(fabs(z - reference_at(STEPS * DT)) < tolerance, "the loop ends near the reference");
+    /* The four other laws end within 0.0085 m (measured at commit 1fef7a3, adaptive fuzzy
+     * the farthest): that this toy can be flown to the reference is what makes the pin
+     * below meaningful.
+     * A PIN of a limitation: the paper's law on the shared plumbing, as shipped, hunts about
+     * +/-0.45 m at about 0.7 Hz on this drag-free toy and has not settled after 7 s
+     * (docs/results.md); it ends about 0.4 m off. It must still be more than 0.1 m off, so that a
+     * fix shows here (then update docs/results.md), and less than 0.5 m. */
+    double off = fabs(z - reference_at(STEPS * DT));
+    if (law == FWMAV_LAW_PAPER_FUZZY) {
+        expect(off > 0.1 && off < 0.5, "the paper's law still hunts, within 0.5 m");
+    } else {
+        expect(off < 0.03, "the loop ends near the reference");
+    }
 
     fwmav_learned l;
     expect(fwmav_controller_learned(ctl, &l) == FWMAV_OK, "learned succeeds");
