@@ -120,3 +120,82 @@ fn fmu_state_round_trips_through_serialization() {
         );
     }
 }
+
+/// The identified plant (`model = 1`) is a different state from the physics one (the NARX
+/// models' output and input histories): restored from get/set, from a serialized blob in the
+/// same instance and in a fresh one, it continues exactly as the run it was taken from. The
+/// four amplitudes differ and vary, so the input history and the rates matter.
+#[test]
+fn identified_plant_state_round_trips_through_serialization() {
+    let import: Fmi2Import = fmi::import::from_path(packaged("FWMAVPlant")).unwrap();
+    let plant = &fwmav::fmus::shipped()[0].description;
+    let vr = |name: &str| plant.variable_by_name(name).unwrap().vr;
+    let wings: Vec<u32> = (1..=4).map(|i| vr(&format!("amp_{i}"))).collect();
+    let outputs = fwmav::master::output_vrs(&import);
+    let amplitudes = |k: usize| -> Vec<f64> {
+        (0..4)
+            .map(|i| 62.0 + 6.0 * (0.07 * k as f64 + i as f64).sin())
+            .collect()
+    };
+    let start = |name: &str| {
+        let mut inst = import.instantiate_cs(name, false, false).unwrap();
+        inst.setup_experiment(None, 0.0, None).unwrap();
+        inst.enter_initialization_mode().unwrap();
+        inst.set_integer(&[vr("model")], &[1]).unwrap();
+        inst.set_real(&[vr("amplitude_0")], &[60.0]).unwrap();
+        inst.exit_initialization_mode().unwrap();
+        inst
+    };
+    let run = |inst: &mut fmi::fmi2::instance::InstanceCS, steps: std::ops::Range<usize>| {
+        let mut rows = Vec::new();
+        for k in steps {
+            inst.set_real(&wings, &amplitudes(k)).unwrap();
+            inst.do_step(k as f64 * 0.01, 0.01, true).unwrap();
+            let mut v = vec![0.0; outputs.len()];
+            inst.get_real(&outputs, &mut v).unwrap();
+            rows.push(v);
+        }
+        rows
+    };
+    let mut inst = start("identified");
+    run(&mut inst, 0..100);
+    let state = inst.get_fmu_state().unwrap();
+    let blob = inst.serialize_fmu_state(&state).unwrap();
+    let first = run(&mut inst, 100..200);
+    let altitude = outputs.iter().position(|&v| v == vr("altitude")).unwrap();
+    let roll = outputs.iter().position(|&v| v == vr("roll")).unwrap();
+    assert!(
+        first.windows(2).all(|w| w[0] != w[1]) && first[99][roll] != 0.0,
+        "the continuation moves, off level"
+    );
+    assert!(
+        first[99][altitude] > first[0][altitude],
+        "it climbs above trim"
+    );
+
+    let restored: Result<fmi::fmi2::Fmi2Res, fmi::fmi2::Fmi2Error> =
+        inst.set_fmu_state(&state).into();
+    restored.unwrap();
+    assert_eq!(run(&mut inst, 100..200), first, "after set_fmu_state");
+    let from_blob = inst.deserialize_fmu_state(&blob).unwrap();
+    let restored: Result<fmi::fmi2::Fmi2Res, fmi::fmi2::Fmi2Error> =
+        inst.set_fmu_state(&from_blob).into();
+    restored.unwrap();
+    assert_eq!(run(&mut inst, 100..200), first, "after deserialization");
+
+    // A fresh instance, on the physics until the blob turns it into the identified plant
+    // 1 s into its flight.
+    let mut other = import.instantiate_cs("other", false, false).unwrap();
+    other.setup_experiment(None, 0.0, None).unwrap();
+    other.enter_initialization_mode().unwrap();
+    other.exit_initialization_mode().unwrap();
+    let from_blob = other.deserialize_fmu_state(&blob).unwrap();
+    let restored: Result<fmi::fmi2::Fmi2Res, fmi::fmi2::Fmi2Error> =
+        other.set_fmu_state(&from_blob).into();
+    restored.unwrap();
+    assert_eq!(
+        run(&mut other, 100..200),
+        first,
+        "in another instance after deserialization"
+    );
+}

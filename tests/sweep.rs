@@ -296,3 +296,69 @@ fn partial_sweeps_and_bad_run_lists_are_refused() {
     );
     assert!(!dir.join("out/summary.csv").exists());
 }
+
+/// A sweep whose process is killed outright (SIGKILL: no destructor, no flush, no clean-up)
+/// part of the way through, then run again, ends with the rows and summary of the same sweep
+/// run without interruption.
+#[test]
+fn a_sweep_killed_mid_run_resumes_to_the_rows_of_an_uninterrupted_one() {
+    // 20 runs of 30 s, tens of milliseconds each: it is killed once 3 are in runs.csv
+    // (measured: 3 done, 17 to do when it was run again).
+    let dir = sweep_dir(
+        "killed",
+        "duration = 30.0\n[fixed]\nreference = 3\n[grid]\nlaw = [\"pid\", \"adaptive_fuzzy\", \"fixed_fuzzy\", \"adrc\", \"paper_fuzzy\"]\n\"plant.mass\" = [0.038, 0.04, 0.042, 0.044]\n",
+    );
+    let total = 20;
+    let (ok, text) = sweep(&dir, "whole", &["--jobs", "2"]);
+    assert!(ok, "{text}");
+    let whole = rows(&dir.join("whole/runs.csv"));
+    assert_eq!(whole.1.len(), total);
+
+    let out = dir.join("killed");
+    let runs = out.join("runs.csv");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_fwmav"))
+        .current_dir(fwmav::dist::workspace_root())
+        .args(["sweep", dir.join("spec.toml").to_str().unwrap()])
+        .args(["--out", out.to_str().unwrap(), "--no-plots", "--jobs", "2"])
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let started = std::time::Instant::now();
+    // Whole rows only: the kill may cut the last one.
+    let finished = |text: &str| {
+        text.split_inclusive('\n')
+            .filter(|l| l.ends_with(",ok\n"))
+            .count()
+    };
+    while finished(&std::fs::read_to_string(&runs).unwrap_or_default()) < 3 {
+        assert!(
+            child.try_wait().unwrap().is_none(),
+            "the sweep ended before it was killed"
+        );
+        assert!(
+            started.elapsed().as_secs() < 120,
+            "no run finished in 120 s"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(2));
+    }
+    child.kill().unwrap(); // SIGKILL on Unix
+    child.wait().unwrap();
+    let done = finished(&std::fs::read_to_string(&runs).unwrap());
+    assert!(
+        (3..total).contains(&done),
+        "killed with {done} of {total} runs done"
+    );
+
+    let (ok, text) = sweep(&dir, "killed", &["--jobs", "2"]);
+    assert!(
+        ok && text.contains(&format!("{done} already in"))
+            && text.contains(&format!("{} to do", total - done)),
+        "{text}"
+    );
+    assert_eq!(rows(&runs), whole, "runs.csv row for row");
+    assert_eq!(
+        std::fs::read(out.join("summary.csv")).unwrap(),
+        std::fs::read(dir.join("whole/summary.csv")).unwrap()
+    );
+}

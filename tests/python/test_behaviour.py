@@ -7,7 +7,7 @@ import threading
 import pytest
 from fmpy.fmi1 import FMICallException
 
-from fmuutil import STEP, close, initialise, new_slave, run_steps
+from fmuutil import STEP, close, initialise, load_fmu, new_slave, run_steps
 
 STEPS = 200
 
@@ -68,20 +68,29 @@ def test_start_values_read_back(fmu):
 # --- determinism across threads ----------------------------------------------------------------
 
 
-def test_threads_match_single_thread(fmu):
-    expected = bits(reference_run(fmu))
+def test_threads_match_single_thread(fmu, tmp_path):
+    """Four instances stepped on four threads give the single-threaded run bit for bit.
+
+    The threads' instances come from a copy of the FMU unpacked for this test alone, so its
+    binary is loaded afresh and whatever it keeps per process (the controller's cache of
+    fuzzy-set placements) starts cold whichever test ran before: the four threads initialise
+    at once and race to fill it. The reference run uses the session's copy.
+    """
+    cold = load_fmu(fmu.path, tmp_path)
+    assert cold.unzipdir != fmu.unzipdir
     n = 4
     # FMU2Slave's constructor changes the working directory, so build the instances here and
-    # only step them in the threads (ctypes releases the GIL, so the FMU code runs in parallel).
-    slaves = [new_slave(fmu, f"thread{i}")[0] for i in range(n)]
+    # only initialise and step them in the threads (ctypes releases the GIL, so the FMU code
+    # runs in parallel).
+    slaves = [new_slave(cold, f"thread{i}")[0] for i in range(n)]
     results, errors = [None] * n, []
     barrier = threading.Barrier(n)
 
     def work(i):
         try:
+            barrier.wait(timeout=60)  # initialise together: the placements race
             initialise(slaves[i])
-            barrier.wait(timeout=60)
-            results[i] = bits(run_steps(slaves[i], fmu, STEPS))
+            results[i] = bits(run_steps(slaves[i], cold, STEPS))
         except Exception as e:  # reported below, in the main thread
             errors.append(f"thread {i}: {e!r}")
             barrier.abort()
@@ -95,6 +104,7 @@ def test_threads_match_single_thread(fmu):
     for s in slaves:
         close(s)
     assert not errors, "\n".join(errors)
+    expected = bits(reference_run(fmu))
     for i, r in enumerate(results):
         assert r == expected, f"thread {i} differs from the single-threaded run"
 
