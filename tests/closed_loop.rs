@@ -1,18 +1,12 @@
 //! The packaged controller closes the loop on the packaged plant in the built-in master.
 
+mod common;
+
 use fwmav::master::{Fmu, Loop, StartValues};
 use mav_control::{Law, Plumbing};
 
 fn dist(id: &str) -> Fmu {
-    let path = fwmav::dist::workspace_root()
-        .join("dist")
-        .join(format!("{id}.fmu"));
-    assert!(
-        path.exists(),
-        "{} is missing: run `cargo run --release -- dist`",
-        path.display()
-    );
-    Fmu::load(&path).unwrap()
+    Fmu::load(&common::packaged(id)).unwrap()
 }
 
 /// How far from 3 m each law on each plumbing was over the last 10 s when measured (commit

@@ -2,22 +2,12 @@
 //! crate (rust-fmi), which unpacks the archive, parses the XML and calls the C ABI.
 //! Needs `cargo run --release -- dist` first (the test command does it).
 
+mod common;
+
+use common::packaged;
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common};
 use fmi::traits::FmiImport;
-use std::path::PathBuf;
-
-fn packaged(id: &str) -> PathBuf {
-    let path = fwmav::dist::workspace_root()
-        .join("dist")
-        .join(format!("{id}.fmu"));
-    assert!(
-        path.exists(),
-        "{} is missing: run `cargo run --release -- dist` first",
-        path.display()
-    );
-    path
-}
 
 fn ids() -> Vec<&'static str> {
     fwmav::fmus::shipped()

@@ -1,6 +1,8 @@
 //! Every binary in the packaged FMUs passes the platform check `fwmav dist` applies before it
 //! packages them, and the check refuses what a master on the platform could not load.
 
+mod common;
+
 use fwmav::binary_check;
 use fwmav::platform::Platform;
 use std::io::Read;
@@ -9,7 +11,7 @@ const HINT: &str = "run scripts/toolchains, then `cargo run --release -- dist`";
 
 /// The binary of every platform in dist/<id>.fmu.
 fn binaries(id: &str) -> Vec<(Platform, Vec<u8>)> {
-    let path = fwmav::dist::workspace_root().join(format!("dist/{id}.fmu"));
+    let path = common::packaged(id);
     let file =
         std::fs::File::open(&path).unwrap_or_else(|e| panic!("{}: {e}: {HINT}", path.display()));
     let mut zip = zip::ZipArchive::new(file).unwrap();

@@ -10,6 +10,15 @@ from fmpy.fmi1 import FMICallException
 from fmuutil import STEP, close, initialise, load_fmu, new_slave, run_steps
 
 STEPS = 200
+# This project's FMUs declare every capability these tests use: for them a missing one is a
+# failure, not a reason to skip (an FMU given through FWMAV_FMUS may lack it).
+OURS = {"FWMAVPlant", "FWMAVController", "FWMAVTrivial"}
+
+
+def skip_unless(fmu, capable: bool, why: str):
+    assert capable or fmu.name not in OURS, f"{fmu.name}: {why}"
+    if not capable:
+        pytest.skip(why)
 
 
 def bits(rows):
@@ -113,8 +122,7 @@ def test_threads_match_single_thread(fmu, tmp_path):
 
 
 def test_get_set_state_round_trip(fmu):
-    if not fmu.cs.canGetAndSetFMUstate:
-        pytest.skip("canGetAndSetFMUstate is false")
+    skip_unless(fmu, fmu.cs.canGetAndSetFMUstate, "canGetAndSetFMUstate is false")
     s, _log = new_slave(fmu)
     try:
         initialise(s)
@@ -132,8 +140,7 @@ def test_get_set_state_round_trip(fmu):
 
 
 def test_serialized_state(fmu):
-    if not fmu.cs.canSerializeFMUstate:
-        pytest.skip("canSerializeFMUstate is false")
+    skip_unless(fmu, fmu.cs.canSerializeFMUstate, "canSerializeFMUstate is false")
     s, log = new_slave(fmu, "source")
     other, other_log = new_slave(fmu, "target")
     try:
@@ -204,8 +211,7 @@ def test_unknown_value_reference(fmu):
 
 
 def test_non_finite_input_refused(fmu):
-    if not fmu.real_inputs:
-        pytest.skip("no Real input")
+    skip_unless(fmu, bool(fmu.real_inputs), "no Real input")
     s, log = new_slave(fmu)
     try:
         initialise(s)

@@ -28,7 +28,6 @@ import pytest
 from scipy import stats
 
 REPO = Path(__file__).resolve().parents[2]
-BINARY = REPO / "target" / "release" / "fwmav"
 SCENARIOS = 6
 
 SUMMARY_COLUMNS = ["plant", "plumbing", "law", "scenarios", "mean_cost", "ci95_low", "ci95_high",
@@ -87,10 +86,9 @@ def read(path: Path) -> tuple[list[str], list[dict[str, str]]]:
 
 
 @pytest.fixture(scope="module")
-def bench(tmp_path_factory) -> Path:
-    assert BINARY.is_file(), f"{BINARY.relative_to(REPO)} is missing: scripts/test builds it"
+def bench(fwmav, tmp_path_factory) -> Path:
     out = tmp_path_factory.mktemp("benchmark")
-    cmd = [str(BINARY), "benchmark", "--scenarios", str(SCENARIOS), "--out", str(out),
+    cmd = [str(fwmav), "benchmark", "--scenarios", str(SCENARIOS), "--out", str(out),
            "--no-plots", "--no-steps", "--dist", str(REPO / "dist")]
     proc = subprocess.run(cmd, cwd=REPO, capture_output=True, text=True, timeout=900)
     assert proc.returncode == 0, f"{' '.join(cmd)} failed:\n{proc.stdout}\n{proc.stderr}"

@@ -14,7 +14,6 @@ import pytest
 
 REPO = Path(__file__).resolve().parents[2]
 EXAMPLE = REPO / "examples" / "python" / "closed_loop.py"
-BINARY = REPO / "target" / "release" / "fwmav"
 # The square reference on the physics plant, for 20 s: short, and the controllers differ on it.
 REFERENCE, DURATION = 3, 20.0
 
@@ -29,11 +28,9 @@ def example(tmp_path: Path, *args: str) -> tuple[float, Path, Path]:
     return float(line.split(",")[1]), plot, table
 
 
-def paper_rmse(tmp_path: Path, law: str, plumbing: str) -> float:
-    if not BINARY.is_file():
-        pytest.skip(f"{BINARY.relative_to(REPO)} is missing: run `cargo build --release` first")
+def paper_rmse(fwmav: Path, tmp_path: Path, law: str, plumbing: str) -> float:
     out = tmp_path / "paper"
-    proc = subprocess.run([str(BINARY), "paper", "--reference", str(REFERENCE), "--plant",
+    proc = subprocess.run([str(fwmav), "paper", "--reference", str(REFERENCE), "--plant",
                            "physics", "--law", law, "--plumbing", plumbing, "--seeds", "1",
                            "--duration", str(DURATION), "--no-plots", "--out", str(out)],
                           cwd=REPO, capture_output=True, text=True, timeout=900)
@@ -47,10 +44,10 @@ def paper_rmse(tmp_path: Path, law: str, plumbing: str) -> float:
     ("adaptive_fuzzy", "shared", []),  # the example's defaults
     ("pid", "plain", ["--law", "1", "--plumbing", "0"]),
 ])
-def test_the_example_flies_the_run_fwmav_paper_flies(tmp_path, law, plumbing, codes):
+def test_the_example_flies_the_run_fwmav_paper_flies(fwmav, tmp_path, law, plumbing, codes):
     rmse, plot, table = example(tmp_path, *codes)
     # The same run, summed in the same order: equal to the last bit (measured at commit 1fef7a3).
-    assert rmse == paper_rmse(tmp_path, law, plumbing)
+    assert rmse == paper_rmse(fwmav, tmp_path, law, plumbing)
     with open(table, newline="") as f:
         rows = list(csv.DictReader(f))
     assert len(rows) == round(DURATION / 0.01)

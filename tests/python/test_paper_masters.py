@@ -37,7 +37,6 @@ REPO = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(REPO / "scripts"))
 import paper_masters as pm  # noqa: E402
 
-BINARY = REPO / "target" / "release" / "fwmav"
 REFERENCE, PLANT, DURATION = 5, "physics", 20.0
 # (law, plumbing): the shared plumbing's PID and adaptive fuzzy law, and the paper's law.
 CONTROLLERS = [("pid", "shared"), ("adaptive_fuzzy", "shared"), ("paper_fuzzy", "plain")]
@@ -50,12 +49,10 @@ def experiment(controller: tuple[str, str]) -> pm.Experiment:
 
 
 @pytest.fixture(scope="module")
-def rust_runs(tmp_path_factory) -> dict[str, np.ndarray]:
+def rust_runs(fwmav, tmp_path_factory) -> dict[str, np.ndarray]:
     """The Rust master's runs/<plant>_ref5_<plumbing>_<law>.csv of the shipped gains (one call)."""
-    if not BINARY.is_file():
-        pytest.skip(f"{BINARY.relative_to(REPO)} is missing: run `cargo build --release` first")
     out = tmp_path_factory.mktemp("rust_paper")
-    cmd = [str(BINARY), "paper", "--reference", str(REFERENCE), "--plant", PLANT,
+    cmd = [str(fwmav), "paper", "--reference", str(REFERENCE), "--plant", PLANT,
            "--duration", str(DURATION), "--seeds", "1", "--no-plots", "--out", str(out),
            "--dist", str(pm.DIST)]
     proc = subprocess.run(cmd, cwd=REPO, capture_output=True, text=True, timeout=900)

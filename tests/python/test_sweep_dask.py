@@ -36,7 +36,6 @@ import dask_processes  # noqa: E402
 import sweep  # noqa: E402
 import sweep_fmpy  # noqa: E402
 
-BINARY = REPO / "target" / "release" / "fwmav"
 DIST = REPO / "dist"
 PYTHON = sys.executable
 MEASURES = ["rmse", "iae", "max_error", "overshoot", "settling_time", "saturation_fraction",
@@ -94,9 +93,7 @@ def run_sweep(*args, cwd: Path) -> subprocess.CompletedProcess:
 
 
 @pytest.fixture(scope="module")
-def spec_dir(tmp_path_factory) -> Path:
-    if not BINARY.is_file():  # scripts/test builds it; say so rather than skip
-        raise pytest.UsageError(f"{BINARY} is missing: run `cargo build --release` first")
+def spec_dir(fwmav, tmp_path_factory) -> Path:
     d = tmp_path_factory.mktemp("sweep_spec")
     (d / "spec.toml").write_text(SPEC)
     (d / "tables").mkdir()
@@ -105,9 +102,9 @@ def spec_dir(tmp_path_factory) -> Path:
 
 
 @pytest.fixture(scope="module")
-def rust(spec_dir) -> Path:
+def rust(fwmav, spec_dir) -> Path:
     out = spec_dir / "rust"
-    cmd = [str(BINARY), "sweep", str(spec_dir / "spec.toml"), "--out", str(out), "--jobs", "1",
+    cmd = [str(fwmav), "sweep", str(spec_dir / "spec.toml"), "--out", str(out), "--jobs", "1",
            "--no-plots", "--dist", str(DIST)]
     proc = subprocess.run(cmd, cwd=REPO, capture_output=True, text=True, timeout=TIMEOUT)
     assert proc.returncode == 0, f"{' '.join(cmd)} failed:\n{proc.stdout}\n{proc.stderr}"
@@ -293,12 +290,12 @@ def test_numbers_and_noise_as_in_rust():
     assert sweep_fmpy.rust_round(2.5) == 3 and sweep_fmpy.rust_round(0.5) == 1
 
 
-def test_the_benchmark_spec_runs_on_the_cluster_as_it_does_locally(cluster, tmp_path):
+def test_the_benchmark_spec_runs_on_the_cluster_as_it_does_locally(fwmav, cluster, tmp_path):
     """`fwmav benchmark` is a sweep spec underneath: scripts/sweep.py flies its scenarios on the
     cluster with the Rust engine and gets the benchmark's own runs.csv, row for row."""
     address, _ = cluster
     local = tmp_path / "benchmark"
-    cmd = [str(BINARY), "benchmark", "--scenarios", "2", "--out", str(local), "--no-plots",
+    cmd = [str(fwmav), "benchmark", "--scenarios", "2", "--out", str(local), "--no-plots",
            "--no-steps", "--dist", str(DIST)]
     proc = subprocess.run(cmd, cwd=REPO, capture_output=True, text=True, timeout=TIMEOUT)
     assert proc.returncode == 0, f"{' '.join(cmd)} failed:\n{proc.stdout}\n{proc.stderr}"
