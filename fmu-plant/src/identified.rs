@@ -161,14 +161,7 @@ impl IdentifiedPlant {
 
     /// Advance by `h`, a whole number of sample times, with the amplitudes held.
     pub fn step(&mut self, amp_deg: [f64; 4], h: f64) -> Result<(), String> {
-        let n = (h / self.sample_time).round();
-        if n < 1.0 || (n * self.sample_time - h).abs() > 1e-9 * h.max(1.0) {
-            return Err(format!(
-                "the identified model runs at its sample time {} s: use a communication step that is a whole multiple of it (got {h})",
-                self.sample_time
-            ));
-        }
-        for _ in 0..n as usize {
+        for _ in 0..samples(h, self.sample_time)? {
             let mut y = [0.0; 6];
             for (o, sim) in self.sims.iter_mut().enumerate() {
                 y[o] = sim.step(&amp_deg)[0];
@@ -191,6 +184,24 @@ impl IdentifiedPlant {
     pub fn pose(&self) -> &Pose {
         &self.pose
     }
+}
+
+/// The number of samples of `ts` in a step of `h`: a whole number, at least one and no more
+/// than the physics plant's sub-steps in one step.
+fn samples(h: f64, ts: f64) -> Result<usize, String> {
+    let n = (h / ts).round();
+    if n.is_nan() || n < 1.0 || (n * ts - h).abs() > 1e-9 * h.max(1.0) {
+        return Err(format!(
+            "the identified model runs at its sample time {ts} s: use a communication step that is a whole multiple of it (got {h})"
+        ));
+    }
+    if n > mav_physics::MAX_SUBSTEPS {
+        return Err(format!(
+            "a step of {h} s is {n} samples of {ts} s, more than the {} one step may take; use smaller steps",
+            mav_physics::MAX_SUBSTEPS
+        ));
+    }
+    Ok(n as usize)
 }
 
 /// How the flown vehicle differs from the one the model was identified on (the default
@@ -253,15 +264,10 @@ impl IdentifiedVehicle {
     /// Advance by `h` (a whole number of sample times) with the amplitudes and payload held.
     pub fn step(&mut self, amp_deg: [f64; 4], payload: f64, h: f64) -> Result<(), String> {
         let ts = self.plant.sample_time();
-        let n = (h / ts).round();
-        if n < 1.0 || (n * ts - h).abs() > 1e-9 * h.max(1.0) {
-            return Err(format!(
-                "the identified model runs at its sample time {ts} s: use a communication step that is a whole multiple of it (got {h})"
-            ));
-        }
+        let n = samples(h, ts)?;
         let k = self.change.amplitude_factor(payload);
         let tau = self.change.extra_lag;
-        for _ in 0..n as usize {
+        for _ in 0..n {
             for (l, a) in self.lagged.iter_mut().zip(amp_deg) {
                 let target = k * a;
                 *l = if tau > 0.0 {

@@ -120,3 +120,28 @@ fn a_custom_model_file_is_the_model_flown() {
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// Found by scripts/fuzz (plant_calls, a timeout): one step of 5.65e14 s on the identified
+/// plant ran its 0.01 s sample 5.65e16 times. The physics plant refuses a step that needs
+/// more than 1e7 sub-steps; the identified one refuses it too, at once, by name.
+#[test]
+fn a_step_of_more_samples_than_the_physics_allows_is_refused_at_once() {
+    let mut inst = Instance::<PlantFmu>::new(
+        desc(),
+        "identified",
+        Some(Path::new(env!("CARGO_MANIFEST_DIR")).join("resources")),
+        Logger::new(None, false),
+    )
+    .unwrap();
+    assert_eq!(inst.setup_experiment(0.0, None), Status::Ok);
+    assert_eq!(inst.enter_initialization_mode(), Status::Ok);
+    assert_eq!(inst.set_integer(&[vr("model")], &[1]), Status::Ok);
+    assert_eq!(inst.exit_initialization_mode(), Status::Ok);
+    let started = std::time::Instant::now();
+    assert_eq!(inst.do_step(0.0, 5.650_115_378_467_201e14), Status::Error);
+    assert!(
+        started.elapsed().as_secs_f64() < 1.0,
+        "refused only after {:?}",
+        started.elapsed()
+    );
+}

@@ -51,7 +51,7 @@ pub use coefficients::{Aerofoil, CoefficientSet};
 pub use params::{ParamSpec, PlantParams, PARAMS};
 pub use plant::{
     hover_amplitude_cycle_averaged, AeroMode, Plant, PlantInputs, PlantOutputs, StepReport,
-    AMPLITUDE_LIMIT_DEG,
+    AMPLITUDE_LIMIT_DEG, MAX_SUBSTEPS,
 };
 pub use pose::Pose;
 pub use rigid_body::BodyState;

@@ -13,8 +13,9 @@ use crate::rigid_body::{
 /// Inputs outside [-AMPLITUDE_LIMIT_DEG, AMPLITUDE_LIMIT_DEG] are clamped.
 pub const AMPLITUDE_LIMIT_DEG: f64 = 90.0;
 
-/// Guards against a caller passing a huge communication step by mistake.
-const MAX_SUBSTEPS: f64 = 1.0e7;
+/// Guards against a caller passing a huge communication step by mistake: the most sub-steps
+/// (or, for a sampled model, samples) one step may take.
+pub const MAX_SUBSTEPS: f64 = 1.0e7;
 
 /// How the wingbeat enters the force model.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
