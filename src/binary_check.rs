@@ -3,6 +3,7 @@
 //! machine of that platform has (the macOS binaries cannot be run here, so this is their test).
 
 use crate::platform::Platform;
+use anyhow::anyhow;
 use object::read::macho::{FatArch, MachOFatFile32, MachOFatFile64};
 use object::{Architecture, FileKind, Object};
 use std::collections::BTreeSet;
@@ -26,8 +27,8 @@ pub struct Slice {
 pub const MACOS_MIN: (u32, u32) = (11, 0);
 
 /// Every architecture held by a binary (more than one only in a universal Mach-O file).
-pub fn inspect(bytes: &[u8]) -> Result<Vec<Slice>, String> {
-    let kind = FileKind::parse(bytes).map_err(|e| format!("not an object file: {e}"))?;
+pub fn inspect(bytes: &[u8]) -> anyhow::Result<Vec<Slice>> {
+    let kind = FileKind::parse(bytes).map_err(|e| anyhow!("not an object file: {e}"))?;
     match kind {
         FileKind::MachOFat32 => fat_slices(MachOFatFile32::parse(bytes), bytes),
         FileKind::MachOFat64 => fat_slices(MachOFatFile64::parse(bytes), bytes),
@@ -38,22 +39,22 @@ pub fn inspect(bytes: &[u8]) -> Result<Vec<Slice>, String> {
 fn fat_slices<A: FatArch>(
     fat: object::Result<object::read::macho::MachOFatFile<'_, A>>,
     bytes: &[u8],
-) -> Result<Vec<Slice>, String> {
-    let fat = fat.map_err(|e| format!("bad universal Mach-O header: {e}"))?;
+) -> anyhow::Result<Vec<Slice>> {
+    let fat = fat.map_err(|e| anyhow!("bad universal Mach-O header: {e}"))?;
     fat.arches()
         .iter()
         .map(|arch| {
             slice(
                 arch.data(bytes)
-                    .map_err(|e| format!("bad fat slice: {e}"))?,
+                    .map_err(|e| anyhow!("bad fat slice: {e}"))?,
             )
         })
         .collect()
 }
 
-fn slice(bytes: &[u8]) -> Result<Slice, String> {
-    let file = object::File::parse(bytes).map_err(|e| format!("cannot parse: {e}"))?;
-    let bad = |e: object::Error| format!("cannot read the {:?} file: {e}", file.format());
+fn slice(bytes: &[u8]) -> anyhow::Result<Slice> {
+    let file = object::File::parse(bytes).map_err(|e| anyhow!("cannot parse: {e}"))?;
+    let bad = |e: object::Error| anyhow!("cannot read the {:?} file: {e}", file.format());
     let macho = file.format() == object::BinaryFormat::MachO;
     let exports = file
         .exports()
@@ -94,26 +95,26 @@ fn slice(bytes: &[u8]) -> Result<Slice, String> {
 }
 
 /// An ELF file's DT_NEEDED entries.
-fn needed(elf: &object::read::elf::ElfFile64<'_>) -> Result<BTreeSet<String>, String> {
+fn needed(elf: &object::read::elf::ElfFile64<'_>) -> anyhow::Result<BTreeSet<String>> {
     use object::read::elf::Dyn;
     let endian = elf.endian();
     let sections = elf.elf_section_table();
     let Some((entries, strings_index)) = sections
         .dynamic(endian, elf.data())
-        .map_err(|e| format!("bad ELF dynamic section: {e}"))?
+        .map_err(|e| anyhow!("bad ELF dynamic section: {e}"))?
     else {
         return Ok(BTreeSet::new());
     };
     let strings = sections
         .strings(endian, elf.data(), strings_index)
-        .map_err(|e| format!("bad ELF string table: {e}"))?;
+        .map_err(|e| anyhow!("bad ELF string table: {e}"))?;
     entries
         .iter()
         .filter(|d| d.d_tag(endian) == u64::from(object::elf::DT_NEEDED))
         .map(|d| {
             d.string(endian, strings)
                 .map(|s| String::from_utf8_lossy(s).into_owned())
-                .map_err(|e| format!("bad DT_NEEDED entry: {e}"))
+                .map_err(|e| anyhow!("bad DT_NEEDED entry: {e}"))
         })
         .collect()
 }
@@ -123,9 +124,9 @@ type MachOFacts = (BTreeSet<String>, bool, Option<(u32, u32)>);
 /// A Mach-O file's loaded dylibs, whether it is code-signed, and its minimum macOS.
 fn dylibs(
     m: &object::read::macho::MachOFile64<'_, object::Endianness>,
-) -> Result<MachOFacts, String> {
+) -> anyhow::Result<MachOFacts> {
     use object::read::macho::LoadCommandVariant;
-    let bad = |e: object::Error| format!("bad Mach-O load command: {e}");
+    let bad = |e: object::Error| anyhow!("bad Mach-O load command: {e}");
     let endian = m.endian();
     let mut commands = m.macho_load_commands().map_err(bad)?;
     let (mut libraries, mut signed, mut min) = (BTreeSet::new(), false, None);
@@ -206,7 +207,7 @@ fn is_system_library(platform: Platform, name: &str) -> bool {
 }
 
 /// Checks a binary for `platform`; returns its slices, or every problem found.
-pub fn check(platform: Platform, bytes: &[u8]) -> Result<Vec<Slice>, String> {
+pub fn check(platform: Platform, bytes: &[u8]) -> anyhow::Result<Vec<Slice>> {
     let slices = inspect(bytes)?;
     let mut problems = Vec::new();
     let held: Vec<Architecture> = slices.iter().map(|s| s.architecture).collect();
@@ -261,7 +262,7 @@ pub fn check(platform: Platform, bytes: &[u8]) -> Result<Vec<Slice>, String> {
     if problems.is_empty() {
         Ok(slices)
     } else {
-        Err(problems.join("; "))
+        Err(anyhow!(problems.join("; ")))
     }
 }
 

@@ -10,6 +10,7 @@
 
 use crate::fmus::FmuSpec;
 use crate::platform::Platform;
+use anyhow::anyhow;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -81,12 +82,12 @@ pub fn target_dir() -> PathBuf {
 
 /// Builds the binaries of `specs` for `platform` (not linux64) in one cargo call; returns
 /// each one's path, in the order of `specs`.
-pub fn build(platform: Platform, specs: &[&FmuSpec]) -> Result<Vec<PathBuf>, String> {
+pub fn build(platform: Platform, specs: &[&FmuSpec]) -> anyhow::Result<Vec<PathBuf>> {
     if let Some(why) = missing(platform) {
-        return Err(format!("cannot build {platform}: {why}"));
+        return Err(anyhow!("cannot build {platform}: {why}"));
     }
     let (mut cmd, targets): (Command, &[&str]) = match platform {
-        Platform::Linux64 => return Err("linux64 is built by the host toolchain".into()),
+        Platform::Linux64 => return Err(anyhow!("linux64 is built by the host toolchain")),
         Platform::Win64 => {
             let mut cmd = Command::new(CARGO);
             cmd.env("CARGO_TARGET_X86_64_PC_WINDOWS_GNU_LINKER", MINGW_LINKER);
@@ -99,7 +100,7 @@ pub fn build(platform: Platform, specs: &[&FmuSpec]) -> Result<Vec<PathBuf>, Str
             path.extend(std::env::split_paths(
                 &std::env::var_os("PATH").unwrap_or_default(),
             ));
-            let path = std::env::join_paths(path).map_err(|e| format!("PATH: {e}"))?;
+            let path = std::env::join_paths(path).map_err(|e| anyhow!("PATH: {e}"))?;
             let mut cmd = Command::new(&zigbuild);
             cmd.env("PATH", path);
             // zig would otherwise declare its own default (macOS 15) as the minimum.
@@ -132,7 +133,7 @@ pub fn build(platform: Platform, specs: &[&FmuSpec]) -> Result<Vec<PathBuf>, Str
     }
     for spec in specs {
         if spec.example {
-            return Err(format!(
+            return Err(anyhow!(
                 "{} is a cargo example, built for linux64 only",
                 spec.description.model_identifier()
             ));
@@ -141,9 +142,9 @@ pub fn build(platform: Platform, specs: &[&FmuSpec]) -> Result<Vec<PathBuf>, Str
     }
     let status = cmd
         .status()
-        .map_err(|e| format!("cannot run {:?}: {e}", cmd.get_program()))?;
+        .map_err(|e| anyhow!("cannot run {:?}: {e}", cmd.get_program()))?;
     if !status.success() {
-        return Err(format!(
+        return Err(anyhow!(
             "building the {platform} binaries failed ({status})"
         ));
     }
@@ -157,14 +158,14 @@ pub fn build(platform: Platform, specs: &[&FmuSpec]) -> Result<Vec<PathBuf>, Str
         return Ok(specs.iter().map(|s| built(targets[0], s)).collect());
     }
     let dir = target_dir().join("universal-apple-darwin").join("release");
-    std::fs::create_dir_all(&dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+    std::fs::create_dir_all(&dir).map_err(|e| anyhow!("cannot create {}: {e}", dir.display()))?;
     specs
         .iter()
         .map(|s| {
             let thin: Vec<PathBuf> = targets.iter().map(|t| built(t, s)).collect();
             let thin: Vec<&Path> = thin.iter().map(PathBuf::as_path).collect();
             let fat = dir.join(platform.cargo_file_name(s.description.model_identifier()));
-            crate::universal::merge_files(&thin, &fat).map_err(|e| e.to_string())?;
+            crate::universal::merge_files(&thin, &fat)?;
             Ok(fat)
         })
         .collect()

@@ -3,6 +3,7 @@
 //! `docs/interface.md`.
 
 use crate::fmus;
+use anyhow::anyhow;
 use std::path::{Path, PathBuf};
 
 const INTERFACE_INTRO: &str = "\
@@ -63,7 +64,7 @@ pub fn generated() -> Vec<(PathBuf, String)> {
 
 /// Writes the generated files under `root` (the workspace root), or with `check` only reports
 /// the ones that differ.
-pub fn run(root: &Path, check: bool) -> Result<(), String> {
+pub fn run(root: &Path, check: bool) -> anyhow::Result<()> {
     let mut stale = Vec::new();
     for (name, content) in generated() {
         let path = root.join(&name);
@@ -76,17 +77,17 @@ pub fn run(root: &Path, check: bool) -> Result<(), String> {
         } else {
             if let Some(dir) = path.parent() {
                 std::fs::create_dir_all(dir)
-                    .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+                    .map_err(|e| anyhow!("cannot create {}: {e}", dir.display()))?;
             }
             std::fs::write(&path, content)
-                .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+                .map_err(|e| anyhow!("cannot write {}: {e}", path.display()))?;
             println!("wrote {}", path.display());
         }
     }
     if stale.is_empty() {
         Ok(())
     } else {
-        Err(format!(
+        Err(anyhow!(
             "{} differ from the variable tables; run `cargo run --release -- describe` and commit them",
             stale.join(", ")
         ))

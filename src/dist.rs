@@ -6,6 +6,7 @@ use crate::binary_check;
 use crate::cross;
 use crate::fmus::{self, FmuSpec};
 use crate::platform::Platform;
+use anyhow::anyhow;
 use fmi2_export::{Causality, Description, Start};
 use std::collections::BTreeSet;
 use std::io::Write;
@@ -19,7 +20,7 @@ pub fn workspace_root() -> PathBuf {
 }
 
 /// Build the Linux shared object of `spec` (one cargo call each: `--example` would apply to all).
-pub fn build(spec: &FmuSpec) -> Result<(), String> {
+pub fn build(spec: &FmuSpec) -> anyhow::Result<()> {
     let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
     let status = Command::new(&cargo)
         .current_dir(workspace_root())
@@ -27,7 +28,7 @@ pub fn build(spec: &FmuSpec) -> Result<(), String> {
         .args(spec.cargo_args)
         .status()
         .map_err(|e| {
-            format!(
+            anyhow!(
                 "cannot run {}: {e} (is cargo on PATH?)",
                 Path::new(&cargo).display()
             )
@@ -35,7 +36,7 @@ pub fn build(spec: &FmuSpec) -> Result<(), String> {
     if status.success() {
         Ok(())
     } else {
-        Err(format!(
+        Err(anyhow!(
             "building {} failed ({status})",
             spec.description.model_identifier()
         ))
@@ -44,7 +45,7 @@ pub fn build(spec: &FmuSpec) -> Result<(), String> {
 
 /// The platforms to build: all of `requested`, each of which must have its toolchain here, or
 /// when nothing was requested every platform whose toolchain is here.
-pub fn choose(requested: Option<&[Platform]>) -> Result<BTreeSet<Platform>, String> {
+pub fn choose(requested: Option<&[Platform]>) -> anyhow::Result<BTreeSet<Platform>> {
     match requested {
         Some(list) => {
             let missing: Vec<String> = list
@@ -54,7 +55,7 @@ pub fn choose(requested: Option<&[Platform]>) -> Result<BTreeSet<Platform>, Stri
             if missing.is_empty() {
                 Ok(list.iter().copied().collect())
             } else {
-                Err(missing.join("; "))
+                Err(anyhow!(missing.join("; ")))
             }
         }
         None => Ok(Platform::ALL
@@ -79,7 +80,7 @@ fn cross_build(
     specs: &[FmuSpec],
     platforms: &BTreeSet<Platform>,
     binaries: &mut [Binaries],
-) -> Result<(), String> {
+) -> anyhow::Result<()> {
     let packages: Vec<usize> = (0..specs.len()).filter(|&i| !specs[i].example).collect();
     for &platform in platforms.iter().filter(|p| **p != Platform::Linux64) {
         let started = Instant::now();
@@ -95,13 +96,13 @@ fn cross_build(
     Ok(())
 }
 
-pub fn run(out: &Path, trivial: bool, requested: Option<&[Platform]>) -> Result<(), String> {
+pub fn run(out: &Path, trivial: bool, requested: Option<&[Platform]>) -> anyhow::Result<()> {
     let platforms = choose(requested)?;
     let mut specs = fmus::shipped();
     if trivial {
         specs.push(fmus::trivial());
     }
-    std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+    std::fs::create_dir_all(out).map_err(|e| anyhow!("cannot create {}: {e}", out.display()))?;
     let mut binaries: Vec<Binaries> = vec![Vec::new(); specs.len()];
     if platforms.contains(&Platform::Linux64) {
         for (spec, b) in specs.iter().zip(&mut binaries) {
@@ -125,9 +126,10 @@ fn platform_list(binaries: &Binaries) -> String {
     names.join(", ")
 }
 
-fn write_ssp(out: &Path) -> Result<(), String> {
+fn write_ssp(out: &Path) -> anyhow::Result<()> {
     let shipped = fmus::shipped();
-    let path = crate::ssp::package(out, &shipped[0].description, &shipped[1].description)?;
+    let path = crate::ssp::package(out, &shipped[0].description, &shipped[1].description)
+        .map_err(anyhow::Error::msg)?;
     println!("wrote {}", path.display());
     Ok(())
 }
@@ -148,8 +150,8 @@ pub fn carried(fmu: &Path) -> BTreeSet<Platform> {
 
 /// Build every shipped FMU and repackage those whose Linux binary or resources are newer than
 /// the .fmu, with the platforms the .fmu carried (and linux64, which the built-in master needs).
-pub fn ensure(out: &Path) -> Result<(), String> {
-    std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+pub fn ensure(out: &Path) -> anyhow::Result<()> {
+    std::fs::create_dir_all(out).map_err(|e| anyhow!("cannot create {}: {e}", out.display()))?;
     let mut repackaged = false;
     for spec in fmus::shipped() {
         build(&spec)?;
@@ -179,20 +181,20 @@ pub fn ensure(out: &Path) -> Result<(), String> {
 
 /// Zip one FMU, after checking each binary for its platform. The archive is written beside its
 /// final name and renamed, so an interrupted run never leaves a truncated .fmu.
-pub fn package(spec: &FmuSpec, out: &Path, binaries: &Binaries) -> Result<PathBuf, String> {
+pub fn package(spec: &FmuSpec, out: &Path, binaries: &Binaries) -> anyhow::Result<PathBuf> {
     let d = &spec.description;
     let id = d.model_identifier();
     let mut entries = Vec::new();
     for (platform, file) in binaries {
         let bytes =
-            std::fs::read(file).map_err(|e| format!("cannot read {}: {e}", file.display()))?;
+            std::fs::read(file).map_err(|e| anyhow!("cannot read {}: {e}", file.display()))?;
         binary_check::check(*platform, &bytes)
-            .map_err(|e| format!("{} is not fit to ship: {e}", file.display()))?;
+            .map_err(|e| anyhow!("{} is not fit to ship: {e}", file.display()))?;
         entries.push((platform.archive_path(id), bytes));
     }
     for (name, source) in &spec.resources {
         let bytes = std::fs::read(source).map_err(|e| {
-            format!(
+            anyhow!(
                 "cannot read the resource {}: {e} (run `cargo run --release -- identify --install` to produce it)",
                 source.display()
             )
@@ -224,9 +226,9 @@ pub fn package(spec: &FmuSpec, out: &Path, binaries: &Binaries) -> Result<PathBu
         zip.finish()?;
         Ok(())
     };
-    write().map_err(|e| format!("cannot write {}: {e}", partial.display()))?;
+    write().map_err(|e| anyhow!("cannot write {}: {e}", partial.display()))?;
     std::fs::rename(&partial, &path)
-        .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        .map_err(|e| anyhow!("cannot write {}: {e}", path.display()))?;
     Ok(path)
 }
 

@@ -1,5 +1,6 @@
 //! `fwmav`: builds and packages the FMUs, and runs the project's experiments on them.
 
+use anyhow::anyhow;
 use clap::{Parser, Subcommand};
 use fwmav::paper::{self, Column, PlantKind, ReferenceSource};
 use fwmav::platform::Platform;
@@ -47,10 +48,10 @@ enum Command {
         #[arg(long, conflicts_with = "reference")]
         reference_csv: Option<PathBuf>,
         /// Only this law (adaptive_fuzzy, pid, fixed_fuzzy, adrc, paper_fuzzy).
-        #[arg(long, value_parser = parse_law)]
+        #[arg(long, value_parser = Law::from_slug)]
         law: Option<Law>,
         /// Only this plumbing (plain, shared).
-        #[arg(long, value_parser = parse_plumbing)]
+        #[arg(long, value_parser = Plumbing::from_slug)]
         plumbing: Option<Plumbing>,
         /// Fly this many of each law's seeded tunes (1 = the shipped gains only, no seed
         /// spread; default: all).
@@ -182,18 +183,10 @@ impl log::Log for StderrLog {
 
 static LOGGER: StderrLog = StderrLog;
 
-fn parse_law(s: &str) -> Result<Law, String> {
-    Law::from_slug(s).map_err(|e| e.to_string())
-}
-
-fn parse_plumbing(s: &str) -> Result<Plumbing, String> {
-    Plumbing::from_slug(s).map_err(|e| e.to_string())
-}
-
 /// `--jobs`, or every core.
-fn jobs_or_cores(jobs: Option<usize>) -> Result<usize, String> {
+fn jobs_or_cores(jobs: Option<usize>) -> anyhow::Result<usize> {
     match jobs {
-        Some(0) => Err("--jobs must be at least 1".into()),
+        Some(0) => Err(anyhow!("--jobs must be at least 1")),
         Some(n) => Ok(n),
         None => Ok(std::thread::available_parallelism().map_or(1, |n| n.get())),
     }
@@ -281,8 +274,7 @@ fn main() -> ExitCode {
             no_plots,
         } => (|| {
             if print_config {
-                let text = toml::to_string(&identify::config::Config::default())
-                    .map_err(|e| e.to_string())?;
+                let text = toml::to_string(&identify::config::Config::default())?;
                 print!("{text}");
                 return Ok(());
             }
@@ -306,7 +298,7 @@ fn main() -> ExitCode {
             dist: dist_dir,
         } => (|| {
             if !(duration.is_finite() && duration >= paper::STEP) {
-                return Err(format!(
+                return Err(anyhow!(
                     "--duration {duration} must be at least one step ({} s)",
                     paper::STEP
                 ));
@@ -322,7 +314,7 @@ fn main() -> ExitCode {
                 .filter(|c| plumbing.is_none_or(|p| c.plumbing == p))
                 .collect();
             if columns.is_empty() {
-                return Err(format!(
+                return Err(anyhow!(
                     "the paper table has no column for {} on {}: its columns are {}",
                     law.map_or("any law".into(), |l| l.to_string()),
                     plumbing.map_or("any plumbing".into(), |p| p.to_string()),
@@ -352,7 +344,7 @@ fn main() -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(message) => {
-            eprintln!("fwmav: error: {message}");
+            eprintln!("fwmav: error: {message:#}");
             ExitCode::FAILURE
         }
     }

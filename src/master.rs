@@ -5,6 +5,7 @@
 //! output to the target's input, then every FMU steps from t to t + h. FMPy's `simulate_ssp` and
 //! libcosim's fixed-step algorithm do the same, so the three masters agree to rounding.
 
+use anyhow::anyhow;
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
 use fmi::fmi2::schema::Causality;
@@ -93,13 +94,13 @@ impl Drop for HoldScope {
 
 /// A failed FMI call of `instance` (of the FMU `id`), with what the instance logged in this scope
 /// (taken: not passed on again).
-fn failure(id: &str, instance: &str, what: &str, e: &dyn std::fmt::Display) -> String {
+fn failure(id: &str, instance: &str, what: &str, e: &dyn std::fmt::Display) -> anyhow::Error {
     // FMUs often start a message with the function's name, which `what` has said already.
     let call = what
         .split(|c: char| !c.is_ascii_alphanumeric())
         .next()
         .unwrap_or(what);
-    format!("{id} ({instance}): {what}: {e}{}", said(instance, call))
+    anyhow!("{id} ({instance}): {what}: {e}{}", said(instance, call))
 }
 
 /// What `instance` logged so far in this scope, taken, as `: a; b`, without `call: ` before each.
@@ -155,18 +156,18 @@ pub struct Fmu {
 }
 
 impl Fmu {
-    pub fn load(path: &Path) -> Result<Fmu, String> {
+    pub fn load(path: &Path) -> anyhow::Result<Fmu> {
         let import: Fmi2Import = fmi::import::from_path(path)
-            .map_err(|e| format!("cannot load {}: {e}", path.display()))?;
+            .map_err(|e| anyhow!("cannot load {}: {e}", path.display()))?;
         let md = import.model_description();
         let id = md
             .co_simulation
             .as_ref()
             .map(|cs| cs.model_identifier.clone())
-            .ok_or_else(|| format!("{} has no CoSimulation interface", path.display()))?;
+            .ok_or_else(|| anyhow!("{} has no CoSimulation interface", path.display()))?;
         let binary = import
             .binding(&id)
-            .map_err(|e| format!("cannot load the binary of {}: {e}", path.display()))?;
+            .map_err(|e| anyhow!("cannot load the binary of {}: {e}", path.display()))?;
         let vars = &md.model_variables.variables;
         let vrs = vars
             .iter()
@@ -185,11 +186,11 @@ impl Fmu {
         })
     }
 
-    pub fn vr(&self, name: &str) -> Result<u32, String> {
+    pub fn vr(&self, name: &str) -> anyhow::Result<u32> {
         self.vrs
             .get(name)
             .copied()
-            .ok_or_else(|| format!("{} has no variable {name:?}", self.id))
+            .ok_or_else(|| anyhow!("{} has no variable {name:?}", self.id))
     }
 
     /// The variable as modelDescription.xml declares it.
@@ -236,7 +237,7 @@ fn instantiate(
     name: &str,
     starts: &StartValues,
     stop: f64,
-) -> Result<InstanceCS, String> {
+) -> anyhow::Result<InstanceCS> {
     let fail = |what: &str, e: &dyn std::fmt::Display| failure(&fmu.id, name, what, e);
     let mut inst = fmu
         .import
@@ -305,7 +306,7 @@ impl<'a> Loop<'a> {
         b: &'a Fmu,
         b_starts: &StartValues,
         stop: f64,
-    ) -> Result<Loop<'a>, String> {
+    ) -> anyhow::Result<Loop<'a>> {
         let _held = HoldScope::begin();
         let fmus = [a, b];
         let (mut links, mut link_names) = (Vec::new(), Vec::new());
@@ -337,7 +338,7 @@ impl<'a> Loop<'a> {
         self.links.len()
     }
 
-    pub fn probe(&self, fmu: usize, name: &str) -> Result<Probe, String> {
+    pub fn probe(&self, fmu: usize, name: &str) -> anyhow::Result<Probe> {
         Ok(Probe {
             fmu,
             vr: self.fmus[fmu].vr(name)?,
@@ -345,12 +346,12 @@ impl<'a> Loop<'a> {
     }
 
     /// A failed call of instance `i`.
-    fn fail(&self, i: usize, what: &str, e: &dyn std::fmt::Display) -> String {
+    fn fail(&self, i: usize, what: &str, e: &dyn std::fmt::Display) -> anyhow::Error {
         failure(&self.fmus[i].id, &self.names[i], what, e)
     }
 
     /// Copy every connected output (all read before any is written: Jacobi).
-    fn exchange(&mut self, drive: &mut dyn Drive) -> Result<(), String> {
+    fn exchange(&mut self, drive: &mut dyn Drive) -> anyhow::Result<()> {
         for (k, &(src, vr, _)) in self.links.iter().enumerate() {
             let mut x = [0.0];
             if let Err(e) = self.insts[src].get_real(&[vr], &mut x) {
@@ -368,7 +369,7 @@ impl<'a> Loop<'a> {
     }
 
     /// Read every probe into a new row.
-    fn record(&mut self, probes: &[Probe]) -> Result<Vec<f64>, String> {
+    fn record(&mut self, probes: &[Probe]) -> anyhow::Result<Vec<f64>> {
         let mut row = Vec::with_capacity(probes.len());
         for p in probes {
             let mut x = [0.0];
@@ -382,7 +383,7 @@ impl<'a> Loop<'a> {
 
     /// Run `steps` steps of `h` from t = 0, recording `probes` at every communication point
     /// (including t = 0): row k holds the values at t = k h.
-    pub fn run(&mut self, h: f64, steps: usize, probes: &[Probe]) -> Result<Vec<Vec<f64>>, String> {
+    pub fn run(&mut self, h: f64, steps: usize, probes: &[Probe]) -> anyhow::Result<Vec<Vec<f64>>> {
         self.run_with(h, steps, probes, &mut NoDrive)
     }
 
@@ -393,7 +394,7 @@ impl<'a> Loop<'a> {
         steps: usize,
         probes: &[Probe],
         drive: &mut dyn Drive,
-    ) -> Result<Vec<Vec<f64>>, String> {
+    ) -> anyhow::Result<Vec<Vec<f64>>> {
         let _held = HoldScope::begin();
         let mut driven = Vec::new();
         let mut rows = Vec::with_capacity(steps + 1);

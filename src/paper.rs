@@ -13,6 +13,7 @@
 
 use crate::master::{Drive, Fmu, Loop, Probe, StartValues};
 use crate::plot::{self, Series, COLORS};
+use anyhow::anyhow;
 use mav_control::{ControllerConfig, Law, Plumbing};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -126,9 +127,9 @@ impl ReferenceSource {
     }
 
     /// Read `t,z` rows (a header line is allowed), times strictly increasing.
-    pub fn from_csv(path: &Path) -> Result<Self, String> {
+    pub fn from_csv(path: &Path) -> anyhow::Result<Self> {
         let text = std::fs::read_to_string(path)
-            .map_err(|e| format!("cannot read reference file {}: {e}", path.display()))?;
+            .map_err(|e| anyhow!("cannot read reference file {}: {e}", path.display()))?;
         let mut samples: Vec<(f64, f64)> = Vec::new();
         for (i, line) in text.lines().enumerate() {
             let line = line.trim();
@@ -143,7 +144,7 @@ impl ReferenceSource {
             match parsed {
                 Some((t, z)) if t.is_finite() && z.is_finite() => {
                     if samples.last().is_some_and(|&(t0, _)| t <= t0) {
-                        return Err(format!(
+                        return Err(anyhow!(
                             "{}:{}: times must increase strictly",
                             path.display(),
                             i + 1
@@ -153,7 +154,7 @@ impl ReferenceSource {
                 }
                 None if samples.is_empty() && i == 0 => {} // header
                 _ => {
-                    return Err(format!(
+                    return Err(anyhow!(
                     "{}:{}: expected two numbers `t,z` (time in s, altitude in m), got {line:?}",
                     path.display(),
                     i + 1
@@ -162,7 +163,7 @@ impl ReferenceSource {
             }
         }
         if samples.is_empty() {
-            return Err(format!("{} holds no `t,z` samples", path.display()));
+            return Err(anyhow!("{} holds no `t,z` samples", path.display()));
         }
         let name = path
             .file_stem()
@@ -237,7 +238,7 @@ pub struct LoopSpec<'a> {
 }
 
 /// Run the controller FMU against the plant FMU and return the realigned rows.
-pub fn closed_loop(plant: &Fmu, controller: &Fmu, spec: LoopSpec) -> Result<Vec<Row>, String> {
+pub fn closed_loop(plant: &Fmu, controller: &Fmu, spec: LoopSpec) -> anyhow::Result<Vec<Row>> {
     let mut lp = Loop::new(
         plant,
         &spec.plant,
@@ -270,7 +271,7 @@ pub fn closed_loop(plant: &Fmu, controller: &Fmu, spec: LoopSpec) -> Result<Vec<
         })
         .collect();
     if rows.iter().any(|r| !r[2].is_finite()) {
-        return Err("the closed loop diverged (non-finite altitude)".into());
+        return Err(anyhow!("the closed loop diverged (non-finite altitude)"));
     }
     Ok(rows)
 }
@@ -280,15 +281,15 @@ pub fn rmse(rows: &[Row]) -> f64 {
 }
 
 /// The plant starts in hover trim: its actuators at the controller's `hover_amplitude`.
-pub fn hover_trim(controller: &Fmu) -> Result<f64, String> {
+pub fn hover_trim(controller: &Fmu) -> anyhow::Result<f64> {
     controller
         .real_start("hover_amplitude")
-        .ok_or_else(|| "FWMAVController declares no hover_amplitude start value".to_string())
+        .ok_or_else(|| anyhow!("FWMAVController declares no hover_amplitude start value"))
 }
 
 /// The controller's start values for a law on a plumbing with the gains of the `rank`-th
 /// seeded tune (0 = shipped, the FMU's own defaults).
-pub fn controller_starts(law: Law, plumbing: Plumbing, rank: usize) -> Result<StartValues, String> {
+pub fn controller_starts(law: Law, plumbing: Plumbing, rank: usize) -> anyhow::Result<StartValues> {
     let mut starts = StartValues {
         integers: vec![
             ("law".into(), law.code()),
@@ -298,7 +299,7 @@ pub fn controller_starts(law: Law, plumbing: Plumbing, rank: usize) -> Result<St
     };
     if rank > 0 {
         let config = ControllerConfig::tuned_rank(law, plumbing, rank).ok_or_else(|| {
-            format!("the shipped tune of {law} on {plumbing} has no seed of rank {rank}")
+            anyhow!("the shipped tune of {law} on {plumbing} has no seed of rank {rank}")
         })?;
         starts.reals = fmu_controller::gain_starts(&config);
     }
@@ -313,7 +314,7 @@ fn fly(
     reference: &ReferenceSource,
     column: Column,
     rank: usize,
-) -> Result<Run, String> {
+) -> anyhow::Result<Run> {
     let (plant_fmu, controller) = fmus;
     let plant_starts = StartValues {
         integers: vec![("model".into(), plant.model())],
@@ -372,15 +373,15 @@ pub struct Options {
     pub jobs: usize,
 }
 
-fn write_run_csv(dir: &Path, slug: &str, run: &Run) -> Result<(), String> {
+fn write_run_csv(dir: &Path, slug: &str, run: &Run) -> anyhow::Result<()> {
     let path = dir.join(format!(
         "{}_{slug}_{}.csv",
         run.plant.name(),
         run.column.slug()
     ));
     let mut w = csv::Writer::from_path(&path)
-        .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
-    let fail = |e: csv::Error| format!("cannot write {}: {e}", path.display());
+        .map_err(|e| anyhow!("cannot write {}: {e}", path.display()))?;
+    let fail = |e: csv::Error| anyhow!("cannot write {}: {e}", path.display());
     w.write_record([
         "t",
         "reference",
@@ -398,7 +399,7 @@ fn write_run_csv(dir: &Path, slug: &str, run: &Run) -> Result<(), String> {
             .map_err(fail)?;
     }
     w.flush()
-        .map_err(|e| format!("cannot write {}: {e}", path.display()))
+        .map_err(|e| anyhow!("cannot write {}: {e}", path.display()))
 }
 
 /// Runs `jobs` on `threads` workers, each with its own loaded FMUs; results in job order.
@@ -406,16 +407,16 @@ fn fly_all(
     setup: &Setup,
     jobs: &[(PlantKind, &ReferenceSource, Column, usize)],
     threads: usize,
-) -> Result<Vec<Result<Run, String>>, String> {
+) -> anyhow::Result<Vec<anyhow::Result<Run>>> {
     let next = std::sync::atomic::AtomicUsize::new(0);
     let plant_path = setup.dist.join("FWMAVPlant.fmu");
     let controller_path = setup.dist.join("FWMAVController.fmu");
-    let mut results: Vec<Option<Result<Run, String>>> = (0..jobs.len()).map(|_| None).collect();
+    let mut results: Vec<Option<anyhow::Result<Run>>> = (0..jobs.len()).map(|_| None).collect();
     let done = std::sync::Mutex::new(&mut results);
-    std::thread::scope(|scope| -> Result<(), String> {
+    std::thread::scope(|scope| -> anyhow::Result<()> {
         let workers: Vec<_> = (0..threads.clamp(1, jobs.len().max(1)))
             .map(|_| {
-                scope.spawn(|| -> Result<(), String> {
+                scope.spawn(|| -> anyhow::Result<()> {
                     let fmus = (Fmu::load(&plant_path)?, Fmu::load(&controller_path)?);
                     loop {
                         let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
@@ -435,7 +436,7 @@ fn fly_all(
     })?;
     Ok(results
         .into_iter()
-        .map(|r| r.unwrap_or_else(|| Err("not run".into())))
+        .map(|r| r.unwrap_or_else(|| Err(anyhow!("not run"))))
         .collect())
 }
 
@@ -469,10 +470,10 @@ const CLAIMS: [(Plumbing, Law, Law); 4] = [
     (Plumbing::Plain, Law::PaperFuzzy, Law::Pid),
 ];
 
-pub fn run(setup: &Setup, opts: &Options) -> Result<(), String> {
+pub fn run(setup: &Setup, opts: &Options) -> anyhow::Result<()> {
     let runs_dir = opts.out.join("runs");
     std::fs::create_dir_all(&runs_dir)
-        .map_err(|e| format!("cannot create {}: {e}", runs_dir.display()))?;
+        .map_err(|e| anyhow!("cannot create {}: {e}", runs_dir.display()))?;
     let started = std::time::Instant::now();
     let mut jobs = Vec::new();
     for &plant in &opts.plants {
@@ -504,7 +505,7 @@ pub fn run(setup: &Setup, opts: &Options) -> Result<(), String> {
                 }
             }
             Err(e) => failures.push(format!(
-                "{} plant, {}, {} (seed rank {rank}): {e}",
+                "{} plant, {}, {} (seed rank {rank}): {e:#}",
                 plant.name(),
                 reference.name(),
                 column.label()
@@ -534,8 +535,8 @@ pub fn run(setup: &Setup, opts: &Options) -> Result<(), String> {
 
     let path = opts.out.join("rmse.csv");
     let mut csv = csv::Writer::from_path(&path)
-        .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
-    let fail = |e: csv::Error| format!("cannot write {}: {e}", path.display());
+        .map_err(|e| anyhow!("cannot write {}: {e}", path.display()))?;
+    let fail = |e: csv::Error| anyhow!("cannot write {}: {e}", path.display());
     csv.write_record([
         "reference",
         "plant",
@@ -615,7 +616,7 @@ pub fn run(setup: &Setup, opts: &Options) -> Result<(), String> {
         }
     }
     csv.flush()
-        .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        .map_err(|e| anyhow!("cannot write {}: {e}", path.display()))?;
     for (plumbing, law, other) in CLAIMS {
         let (a, b) = (Column::new(law, plumbing), Column::new(other, plumbing));
         for &plant in &opts.plants {
@@ -674,7 +675,7 @@ pub fn run(setup: &Setup, opts: &Options) -> Result<(), String> {
     if failures.is_empty() {
         Ok(())
     } else {
-        Err(format!(
+        Err(anyhow!(
             "{} run(s) failed:\n  {}",
             failures.len(),
             failures.join("\n  ")
@@ -687,7 +688,7 @@ fn plot_runs(
     plant: PlantKind,
     reference: &ReferenceSource,
     runs: &[&Run],
-) -> Result<(), String> {
+) -> anyhow::Result<()> {
     let reference_line: Vec<(f64, f64)> = runs[0].rows.iter().map(|r| (r[0], r[1])).collect();
     let traces: Vec<(String, Vec<(f64, f64)>)> = runs
         .iter()

@@ -1,5 +1,6 @@
 //! Line plots as PNG (plotters), for the experiment's figures.
 
+use anyhow::anyhow;
 use plotters::prelude::*;
 use plotters::style::{register_font, FontStyle};
 use std::path::Path;
@@ -10,17 +11,18 @@ const FONT_PATHS: &[&str] = &[
     "/usr/share/fonts/TTF/DejaVuSans.ttf",
 ];
 
-fn font() -> Result<(), String> {
-    static FONT: OnceLock<Result<(), String>> = OnceLock::new();
-    FONT.get_or_init(|| {
+fn font() -> anyhow::Result<()> {
+    // Registered once per process; the outcome is kept as text, which every later call repeats.
+    static FONT: OnceLock<Result<(), &str>> = OnceLock::new();
+    let outcome = FONT.get_or_init(|| {
         let bytes = FONT_PATHS
             .iter()
             .find_map(|p| std::fs::read(p).ok())
             .ok_or("no DejaVu Sans font found for plot labels: install the Debian package fonts-dejavu-core")?;
         register_font("sans-serif", FontStyle::Normal, Box::leak(bytes.into_boxed_slice()))
-            .map_err(|_| "the DejaVu Sans font file is not a usable TrueType font".to_string())
-    })
-    .clone()
+            .map_err(|_| "the DejaVu Sans font file is not a usable TrueType font")
+    });
+    outcome.map_err(anyhow::Error::msg)
 }
 
 pub struct Series<'a> {
@@ -44,9 +46,9 @@ pub fn lines(
     x_label: &str,
     y_label: &str,
     series: &[Series],
-) -> Result<(), String> {
+) -> anyhow::Result<()> {
     font()?;
-    let fail = |e: &dyn std::fmt::Display| format!("cannot draw {}: {e}", path.display());
+    let fail = |e: &dyn std::fmt::Display| anyhow!("cannot draw {}: {e}", path.display());
     let (mut x0, mut x1, mut y0, mut y1) = (
         f64::INFINITY,
         f64::NEG_INFINITY,
@@ -118,9 +120,9 @@ pub fn boxes(
     title: &str,
     y_label: &str,
     groups: &[(String, Vec<f64>)],
-) -> Result<(), String> {
+) -> anyhow::Result<()> {
     font()?;
-    let fail = |e: &dyn std::fmt::Display| format!("cannot draw {}: {e}", path.display());
+    let fail = |e: &dyn std::fmt::Display| anyhow!("cannot draw {}: {e}", path.display());
     let stats: Vec<Option<[f64; 5]>> = groups
         .iter()
         .map(|(_, v)| {

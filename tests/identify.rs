@@ -104,15 +104,19 @@ fn the_model_shipped_in_the_plant_fmu_is_what_identify_produces() {
 fn impossible_settings_are_refused_with_the_key() {
     let mut c = Config::default();
     c.model.clusters = 1;
-    assert!(c.validate().unwrap_err().contains("model.clusters"));
+    assert!(c
+        .validate()
+        .unwrap_err()
+        .to_string()
+        .contains("model.clusters"));
     let mut c = Config::default();
     c.model.m = 1.0;
-    assert!(c.validate().unwrap_err().contains("model.m"));
+    assert!(c.validate().unwrap_err().to_string().contains("model.m"));
     let c = Config {
         duration: 1.0,
         ..Config::default()
     };
-    assert!(c.validate().unwrap_err().contains("duration"));
+    assert!(c.validate().unwrap_err().to_string().contains("duration"));
 }
 
 fn fwmav(args: &[&str]) -> (bool, String) {

@@ -62,7 +62,8 @@ fn a_binary_for_another_platform_is_refused() {
     for (built_for, bytes) in &all {
         for other in Platform::ALL.into_iter().filter(|p| p != built_for) {
             let e = binary_check::check(other, bytes)
-                .expect_err(&format!("{built_for} binary passed as {other}"));
+                .expect_err(&format!("{built_for} binary passed as {other}"))
+                .to_string();
             assert!(e.contains("not"), "{built_for} as {other}: {e}");
         }
     }
@@ -82,7 +83,9 @@ fn one_macos_architecture_alone_is_refused() {
     assert_eq!(arches.len(), 2);
     for arch in arches {
         let thin = arch.data(&*fat).unwrap();
-        let e = binary_check::check(Platform::Darwin64, thin).expect_err("one architecture");
+        let e = binary_check::check(Platform::Darwin64, thin)
+            .expect_err("one architecture")
+            .to_string();
         assert!(e.contains(" code (holds ["), "{e}");
     }
 }
@@ -115,7 +118,9 @@ fn a_slice_that_needs_a_newer_macos_is_refused() {
     let mut newer = arm.clone();
     let at = find_load_command(&newer, 0x32).expect("an LC_BUILD_VERSION command");
     newer[at + 12..at + 16].copy_from_slice(&0x000f_0000u32.to_le_bytes());
-    let e = binary_check::check(Platform::Darwin64, &newer).unwrap_err();
+    let e = binary_check::check(Platform::Darwin64, &newer)
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("needs macOS 15.0"), "{e}");
 }
 
@@ -123,13 +128,17 @@ fn a_slice_that_needs_a_newer_macos_is_refused() {
 fn an_unsigned_arm64_slice_is_refused() {
     let arm = &arm64_slice()[..];
     assert!(binary_check::inspect(arm).unwrap()[0].code_signature);
-    let alone = binary_check::check(Platform::Darwin64, arm).unwrap_err();
+    let alone = binary_check::check(Platform::Darwin64, arm)
+        .unwrap_err()
+        .to_string();
     assert!(!alone.contains("code signature"), "{alone}");
     // Renaming the load command (LC_CODE_SIGNATURE = 0x1d, little-endian) unsigns the slice.
     let mut unsigned = arm.to_vec();
     let at = find_load_command(&unsigned, 0x1d).expect("an LC_CODE_SIGNATURE command");
     unsigned[at..at + 4].copy_from_slice(&0x7fff_fffeu32.to_le_bytes());
-    let e = binary_check::check(Platform::Darwin64, &unsigned).unwrap_err();
+    let e = binary_check::check(Platform::Darwin64, &unsigned)
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("no code signature"), "{e}");
 }
 

@@ -4,6 +4,7 @@ use fwmav::sweep::spec::Spec;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+/// The spec, or its error as the command prints it.
 fn parse(text: &str) -> Result<Spec, String> {
     let shipped = fwmav::fmus::shipped();
     Spec::parse(
@@ -12,6 +13,7 @@ fn parse(text: &str) -> Result<Spec, String> {
         &shipped[0].description,
         &shipped[1].description,
     )
+    .map_err(|e| format!("{e:#}"))
 }
 
 #[test]

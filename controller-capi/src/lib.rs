@@ -212,22 +212,34 @@ unsafe fn write_err(err: *mut c_char, err_len: usize, msg: &str) {
     *err.add(n) = 0;
 }
 
+/// Why a controller could not be created; its message is what `err` receives.
+#[derive(Debug, thiserror::Error)]
+pub enum CapiError {
+    #[error("configuration is not valid UTF-8: {0}")]
+    Utf8(#[from] std::str::Utf8Error),
+    #[error(transparent)]
+    Config(#[from] mc::ConfigError),
+    /// A Rust panic, caught at the C boundary.
+    #[error("internal error: {0}")]
+    Internal(String),
+}
+
 /// Parses a configuration: a JSON object with any subset of `ControllerConfig`'s fields,
 /// over the shipped gains of its `law` and `plumbing` (names or integer codes).
-pub fn parse_config(json: &str) -> Result<mc::ControllerConfig, String> {
-    mc::ControllerConfig::from_json(json).map_err(|e| e.to_string())
+pub fn parse_config(json: &str) -> Result<mc::ControllerConfig, CapiError> {
+    Ok(mc::ControllerConfig::from_json(json)?)
 }
 
 fn into_handle(
-    result: std::thread::Result<Result<mc::AltitudeController, String>>,
-) -> Result<*mut Controller, String> {
+    result: std::thread::Result<Result<mc::AltitudeController, CapiError>>,
+) -> Result<*mut Controller, CapiError> {
     match result {
         Ok(Ok(inner)) => Ok(Box::into_raw(Box::new(Controller {
             inner,
             poisoned: false,
         }))),
-        Ok(Err(msg)) => Err(msg),
-        Err(payload) => Err(format!("internal error: {}", panic_message(&*payload))),
+        Ok(Err(e)) => Err(e),
+        Err(payload) => Err(CapiError::Internal(panic_message(&*payload))),
     }
 }
 
@@ -259,19 +271,17 @@ pub unsafe extern "C" fn fwmav_controller_new(
         let text = if config_json.is_null() {
             ""
         } else {
-            CStr::from_ptr(config_json)
-                .to_str()
-                .map_err(|e| format!("configuration is not valid UTF-8: {e}"))?
+            CStr::from_ptr(config_json).to_str()?
         };
-        mc::AltitudeController::new(parse_config(text)?).map_err(|e| e.to_string())
+        Ok(mc::AltitudeController::new(parse_config(text)?)?)
     });
     match into_handle(result) {
         Ok(handle) => {
             write_err(err, err_len, "");
             handle
         }
-        Err(msg) => {
-            write_err(err, err_len, &msg);
+        Err(e) => {
+            write_err(err, err_len, &e.to_string());
             ptr::null_mut()
         }
     }
@@ -283,10 +293,11 @@ pub unsafe extern "C" fn fwmav_controller_new(
 #[no_mangle]
 pub extern "C" fn fwmav_controller_new_default(law: c_int, plumbing: c_int) -> *mut Controller {
     let result = catch_unwind(|| {
-        let law = mc::Law::from_code(law).map_err(|e| e.to_string())?;
-        let plumbing = mc::Plumbing::from_code(plumbing).map_err(|e| e.to_string())?;
-        mc::AltitudeController::new(mc::ControllerConfig::tuned(law, plumbing))
-            .map_err(|e| e.to_string())
+        let law = mc::Law::from_code(law)?;
+        let plumbing = mc::Plumbing::from_code(plumbing)?;
+        Ok(mc::AltitudeController::new(mc::ControllerConfig::tuned(
+            law, plumbing,
+        ))?)
     });
     into_handle(result).unwrap_or(ptr::null_mut())
 }

@@ -185,7 +185,12 @@ impl Model for PlantFmu {
             payload: io.real(vr::PAYLOAD),
         };
         let clamped = match running {
-            Running::Physics(plant) => plant.step(&inputs, h).map_err(StepError::Error)?.clamped,
+            Running::Physics(plant) => {
+                plant
+                    .step(&inputs, h)
+                    .map_err(|e| StepError::Error(e.to_string()))?
+                    .clamped
+            }
             Running::Identified(vehicle) => {
                 let limit = mav_physics::AMPLITUDE_LIMIT_DEG;
                 let amps = inputs.amp_deg.map(|a| a.clamp(-limit, limit));

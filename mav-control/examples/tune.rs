@@ -186,6 +186,7 @@ fn write_table(table: &mut TunedTable, args: &Args) {
     let text = serde_json::to_string_pretty(&table).expect("a table serialises") + "\n";
     let path = &args.table;
     if let Err(e) = TunedTable::parse(&text)
+        .map_err(|e| e.to_string())
         .and_then(|_| std::fs::write(path, text).map_err(|e| format!("cannot write {path}: {e}")))
     {
         eprintln!("tune: {e}");

@@ -5,6 +5,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::error::ConfigError;
 use crate::signals::Measurement;
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -41,7 +42,7 @@ impl Default for AttitudeConfig {
 }
 
 impl AttitudeConfig {
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), ConfigError> {
         for (name, v) in [
             ("attitude.kp_roll", self.kp_roll),
             ("attitude.kd_roll", self.kd_roll),
@@ -51,7 +52,9 @@ impl AttitudeConfig {
             ("attitude.limit_deg", self.limit_deg),
         ] {
             if !(v.is_finite() && v >= 0.0) {
-                return Err(format!("{name} must be finite and >= 0, got {v}"));
+                return Err(ConfigError::Inconsistent(format!(
+                    "{name} must be finite and >= 0, got {v}"
+                )));
             }
         }
         Ok(())

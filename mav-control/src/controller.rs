@@ -189,7 +189,7 @@ impl ControllerConfig {
         }
         self.fuzzy.check_consistency()?;
         self.paper.check_consistency()?;
-        self.attitude.validate().map_err(ConfigError::Inconsistent)
+        self.attitude.validate()
     }
 
     /// Sets the knob at `path` (`"pid.kp"`), checking its range.

@@ -1,59 +1,55 @@
-//! The crate's error type: what is wrong with a configuration, named so a user can fix it.
+//! The crate's error type: what is wrong with a configuration or the tuned-gains table, named
+//! so a user can fix it.
 
-use std::fmt;
-
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum ConfigError {
     /// A knob outside its range (`range` as text, e.g. "(0, 1000]").
+    #[error("{knob} = {value} is outside {range}")]
     OutOfRange {
         knob: String,
         value: f64,
         range: String,
     },
     /// An integer code that names no value of an enumeration.
+    #[error("{what} = {code} is not one of {allowed}")]
     UnknownCode {
         what: &'static str,
         code: i32,
         allowed: String,
     },
     /// A name that names no value of an enumeration.
+    #[error("{what} {name:?} is not one of {allowed}")]
     UnknownName {
         what: &'static str,
         name: String,
         allowed: String,
     },
     /// A knob name that no table declares.
+    #[error("unknown setting {name:?}; known: {known}")]
     UnknownKnob { name: String, known: String },
     /// A rule between knobs that does not hold.
+    #[error("{0}")]
     Inconsistent(String),
+    /// A tuned-gains table that is not JSON of its schema.
+    #[error("{0}")]
+    TableSyntax(String),
+    /// A tuned-gains table of another format or version.
+    #[error("format {found_format:?} version {found_version} is not {format:?} version {version}", format = crate::tuned::FORMAT, version = crate::tuned::VERSION)]
+    TableFormat {
+        found_format: String,
+        found_version: u32,
+    },
+    /// A tuned run whose configuration does not validate.
+    #[error("{law}/{plumbing}: {error}")]
+    TunedRun {
+        law: crate::Law,
+        plumbing: crate::Plumbing,
+        error: Box<ConfigError>,
+    },
 }
 
-impl fmt::Display for ConfigError {
-    fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
-        match self {
-            ConfigError::OutOfRange { knob, value, range } => {
-                write!(f, "{knob} = {value} is outside {range}")
-            }
-            ConfigError::UnknownCode {
-                what,
-                code,
-                allowed,
-            } => write!(f, "{what} = {code} is not one of {allowed}"),
-            ConfigError::UnknownName {
-                what,
-                name,
-                allowed,
-            } => write!(f, "{what} {name:?} is not one of {allowed}"),
-            ConfigError::UnknownKnob { name, known } => {
-                write!(f, "unknown setting {name:?}; known: {known}")
-            }
-            ConfigError::Inconsistent(why) => f.write_str(why),
-        }
-    }
-}
-
-impl std::error::Error for ConfigError {}
-
+/// For callers whose own errors are still text (the FMU adapters, the examples' argument
+/// parsing), so that `?` keeps working there.
 impl From<ConfigError> for String {
     fn from(e: ConfigError) -> String {
         e.to_string()

@@ -49,21 +49,24 @@ pub struct TunedRun {
 }
 
 impl TunedTable {
-    pub fn parse(text: &str) -> Result<TunedTable, String> {
-        let t: TunedTable = serde_json::from_str(text).map_err(|e| e.to_string())?;
+    pub fn parse(text: &str) -> Result<TunedTable, ConfigError> {
+        let t: TunedTable =
+            serde_json::from_str(text).map_err(|e| ConfigError::TableSyntax(e.to_string()))?;
         if t.format != FORMAT || t.version != VERSION {
-            return Err(format!(
-                "format {:?} version {} is not {FORMAT:?} version {VERSION}",
-                t.format, t.version
-            ));
+            return Err(ConfigError::TableFormat {
+                found_format: t.format,
+                found_version: t.version,
+            });
         }
         for c in &t.combinations {
             for r in &c.runs {
                 let mut config = ControllerConfig::untuned(c.law, c.plumbing);
-                r.apply(&mut config).map_err(|e| e.to_string())?;
-                config
-                    .validate()
-                    .map_err(|e| format!("{}/{}: {e}", c.law, c.plumbing))?;
+                r.apply(&mut config)?;
+                config.validate().map_err(|e| ConfigError::TunedRun {
+                    law: c.law,
+                    plumbing: c.plumbing,
+                    error: Box::new(e),
+                })?;
             }
         }
         Ok(t)
@@ -90,13 +93,13 @@ impl TunedRun {
     }
 }
 
-static SHIPPED: LazyLock<Result<TunedTable, String>> =
+static SHIPPED: LazyLock<Result<TunedTable, ConfigError>> =
     LazyLock::new(|| TunedTable::parse(include_str!("../tuned.json")));
 
 /// The table compiled into the crate. A test keeps it parseable and complete; were it not,
 /// every configuration would fall back to the untuned starting point.
-pub fn shipped() -> Result<&'static TunedTable, &'static str> {
-    SHIPPED.as_ref().map_err(String::as_str)
+pub fn shipped() -> Result<&'static TunedTable, &'static ConfigError> {
+    SHIPPED.as_ref()
 }
 
 /// The control step the shipped gains were tuned at, s.

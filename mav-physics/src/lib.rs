@@ -40,6 +40,7 @@
 
 pub mod aero;
 pub mod coefficients;
+pub mod error;
 pub mod kinematics;
 pub mod params;
 pub mod plant;
@@ -48,6 +49,7 @@ pub mod rigid_body;
 
 pub use aero::{AeroModel, PhaseFactors, Wrench};
 pub use coefficients::{Aerofoil, CoefficientSet};
+pub use error::PhysicsError;
 pub use params::{ParamSpec, PlantParams, PARAMS};
 pub use plant::{
     hover_amplitude_cycle_averaged, AeroMode, Plant, PlantInputs, PlantOutputs, StepReport,

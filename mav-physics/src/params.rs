@@ -3,6 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::coefficients::{Aerofoil, CoefficientSet};
+use crate::error::PhysicsError;
 
 /// Every parameter of the plant. Angles are in degrees here (they face people and the FMU);
 /// the model converts to rad internally. Switches are f64 so that one table ([`PARAMS`])
@@ -405,43 +406,51 @@ pub const PARAMS: &[ParamSpec] = &[
 impl PlantParams {
     /// Checks every field against its [`PARAMS`] range, the switches for integer codes,
     /// and cross-field constraints; the message names the offending parameter.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), PhysicsError> {
         for s in PARAMS {
             let v = (s.get)(self);
             if !v.is_finite() {
-                return Err(format!("parameter `{}` is not finite ({v})", s.name));
+                return Err(PhysicsError::NonFiniteParameter {
+                    name: s.name,
+                    value: v,
+                });
             }
             if v < s.min || v > s.max {
-                return Err(format!(
-                    "parameter `{}` = {v} {} is outside [{}, {}]",
-                    s.name, s.unit, s.min, s.max
-                ));
+                return Err(PhysicsError::ParameterOutOfRange {
+                    name: s.name,
+                    value: v,
+                    unit: s.unit,
+                    min: s.min,
+                    max: s.max,
+                });
             }
         }
         if CoefficientSet::from_code(self.aero_coefficients).is_none() {
-            return Err(format!(
-                "parameter `aero_coefficients` = {} must be 0, 1 or 2",
-                self.aero_coefficients
-            ));
+            return Err(PhysicsError::UnknownCode {
+                name: "aero_coefficients",
+                value: self.aero_coefficients,
+                allowed: "0, 1 or 2",
+            });
         }
         if self.ground_contact != 0.0 && self.ground_contact != 1.0 {
-            return Err(format!(
-                "parameter `ground_contact` = {} must be 0 or 1",
-                self.ground_contact
-            ));
+            return Err(PhysicsError::UnknownCode {
+                name: "ground_contact",
+                value: self.ground_contact,
+                allowed: "0 or 1",
+            });
         }
         // Cauchy-Schwarz: (int c r dr)^2 <= S int c r^2 dr for any chord distribution.
         if self.r1_hat > self.r2_hat {
-            return Err(format!(
+            return Err(PhysicsError::Inconsistent(format!(
                 "parameter `r1_hat` = {} exceeds `r2_hat` = {}: no wing shape has r1 > r2",
                 self.r1_hat, self.r2_hat
-            ));
+            )));
         }
         if self.ground_contact == 1.0 && self.altitude_0 < self.ground_altitude {
-            return Err(format!(
+            return Err(PhysicsError::Inconsistent(format!(
                 "parameter `altitude_0` = {} is below `ground_altitude` = {} with ground contact on",
                 self.altitude_0, self.ground_altitude
-            ));
+            )));
         }
         Ok(())
     }
@@ -510,21 +519,29 @@ mod tests {
             mass: -1.0,
             ..PlantParams::default()
         };
-        assert!(p.validate().unwrap_err().contains("`mass`"));
+        assert!(p.validate().unwrap_err().to_string().contains("`mass`"));
         let p = PlantParams {
             flap_frequency: f64::NAN,
             ..PlantParams::default()
         };
-        assert!(p.validate().unwrap_err().contains("`flap_frequency`"));
+        assert!(p
+            .validate()
+            .unwrap_err()
+            .to_string()
+            .contains("`flap_frequency`"));
         let p = PlantParams {
             aero_coefficients: 1.5,
             ..PlantParams::default()
         };
-        assert!(p.validate().unwrap_err().contains("`aero_coefficients`"));
+        assert!(p
+            .validate()
+            .unwrap_err()
+            .to_string()
+            .contains("`aero_coefficients`"));
         let p = PlantParams {
             r1_hat: 0.7,
             ..PlantParams::default()
         };
-        assert!(p.validate().unwrap_err().contains("`r1_hat`"));
+        assert!(p.validate().unwrap_err().to_string().contains("`r1_hat`"));
     }
 }

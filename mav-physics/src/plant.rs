@@ -4,6 +4,7 @@ use nalgebra::{UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
 
 use crate::aero::{AeroModel, PhaseFactors, Wrench};
+use crate::error::PhysicsError;
 use crate::params::PlantParams;
 use crate::pose::Pose;
 use crate::rigid_body::{
@@ -87,7 +88,7 @@ pub struct Plant {
 impl Plant {
     /// Validates `params` and starts at rest, level, heading `yaw_0`, at
     /// (`x_0`, `y_0`, `altitude_0`), with every amplitude state at `amplitude_0`; t = 0.
-    pub fn new(params: PlantParams, mode: AeroMode) -> Result<Plant, String> {
+    pub fn new(params: PlantParams, mode: AeroMode) -> Result<Plant, PhysicsError> {
         params.validate()?;
         let p = &params;
         let amp0 = p.amplitude_0.to_radians();
@@ -110,9 +111,9 @@ impl Plant {
     /// Advances by `h` seconds (h >= 0) with `inputs` held constant, in
     /// ceil(h / h_max) equal RK4 sub-steps. Non-finite inputs or `h` are an error and leave
     /// the state untouched; so does a state that would become non-finite.
-    pub fn step(&mut self, inputs: &PlantInputs, h: f64) -> Result<StepReport, String> {
+    pub fn step(&mut self, inputs: &PlantInputs, h: f64) -> Result<StepReport, PhysicsError> {
         if !h.is_finite() || h < 0.0 {
-            return Err(format!("step size h = {h} must be finite and >= 0"));
+            return Err(PhysicsError::InvalidStep { h });
         }
         check_finite("amp_deg", &inputs.amp_deg)?;
         check_finite("wind", &inputs.wind)?;
@@ -141,9 +142,11 @@ impl Plant {
         // Shave rounding so that h = 20 h_max gives 20 sub-steps, not 21.
         let n = (ratio * (1.0 - 1e-9)).ceil().max(1.0);
         if n > MAX_SUBSTEPS {
-            return Err(format!(
-                "step size h = {h} s needs {n} sub-steps of {h_max} s; use smaller steps"
-            ));
+            return Err(PhysicsError::TooManySubsteps {
+                h,
+                substeps: n,
+                h_max,
+            });
         }
         let n = n as u32;
         let h_int = h / f64::from(n);
@@ -191,9 +194,7 @@ impl Plant {
             }
         }
         if x.iter().any(|v| !v.is_finite()) {
-            return Err(format!(
-                "state became non-finite during the step from t = {t0} s; state kept"
-            ));
+            return Err(PhysicsError::Diverged { t: t0 });
         }
         self.state = BodyState::from_vec(&x);
         self.t = t0 + h;
@@ -251,12 +252,13 @@ impl Plant {
     }
 }
 
-fn check_finite(name: &str, values: &[f64]) -> Result<(), String> {
+fn check_finite(name: &'static str, values: &[f64]) -> Result<(), PhysicsError> {
     match values.iter().position(|v| !v.is_finite()) {
-        Some(i) => Err(format!(
-            "input `{name}`[{i}] = {} is not finite; state kept",
-            values[i]
-        )),
+        Some(index) => Err(PhysicsError::NonFiniteInput {
+            name,
+            index,
+            value: values[index],
+        }),
         None => Ok(()),
     }
 }

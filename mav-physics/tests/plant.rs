@@ -352,7 +352,7 @@ fn non_finite_input_is_rejected_and_state_kept() {
             },
         ];
         for u in &bad {
-            let e = p.step(u, H).unwrap_err();
+            let e = p.step(u, H).unwrap_err().to_string();
             assert!(e.contains("not finite"), "{e}");
             assert_eq!(p, before);
         }
@@ -511,7 +511,7 @@ fn invalid_params_are_rejected() {
         ..PlantParams::default()
     };
     let e = Plant::new(params, AeroMode::CycleAveraged).unwrap_err();
-    assert!(e.contains("flap_frequency"), "{e}");
+    assert!(e.to_string().contains("flap_frequency"), "{e}");
 }
 
 #[test]

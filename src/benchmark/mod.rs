@@ -17,6 +17,7 @@
 pub mod scenarios;
 pub mod stats;
 
+use anyhow::anyhow;
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -53,24 +54,24 @@ pub struct Record {
     pub command_tv: Option<f64>,
 }
 
-fn plant_name(model: &str) -> Result<String, String> {
+fn plant_name(model: &str) -> anyhow::Result<String> {
     PLANTS
         .iter()
         .find(|p| p.1.to_string() == model || format!("{}", p.1 as f64) == model)
         .map(|p| p.0.to_string())
-        .ok_or_else(|| format!("runs.csv: plant.model {model:?} is not a benchmark plant"))
+        .ok_or_else(|| anyhow!("runs.csv: plant.model {model:?} is not a benchmark plant"))
 }
 
 /// The runs of a benchmark's runs.csv.
-pub fn read_runs(path: &Path) -> Result<Vec<Record>, String> {
+pub fn read_runs(path: &Path) -> anyhow::Result<Vec<Record>> {
     let mut r =
-        csv::Reader::from_path(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
-    let headers = r.headers().map_err(|e| e.to_string())?.clone();
+        csv::Reader::from_path(path).map_err(|e| anyhow!("cannot read {}: {e}", path.display()))?;
+    let headers = r.headers()?.clone();
     let col = |name: &str| {
         headers
             .iter()
             .position(|h| h == name)
-            .ok_or_else(|| format!("{} has no column {name:?}", path.display()))
+            .ok_or_else(|| anyhow!("{} has no column {name:?}", path.display()))
     };
     let (scenario, model, plumbing, law, rank) = (
         col("scenario")?,
@@ -88,20 +89,20 @@ pub fn read_runs(path: &Path) -> Result<Vec<Record>, String> {
     );
     let mut out = Vec::new();
     for row in r.records() {
-        let row = row.map_err(|e| format!("{}: {e}", path.display()))?;
+        let row = row.map_err(|e| anyhow!("{}: {e}", path.display()))?;
         let num = |i: usize| row[i].parse::<f64>().ok().filter(|x| x.is_finite());
         let int = |i: usize| {
             row[i]
                 .parse::<f64>()
                 .map(|x| x as usize)
-                .map_err(|e| format!("{}: {:?}: {e}", path.display(), &row[i]))
+                .map_err(|e| anyhow!("{}: {:?}: {e}", path.display(), &row[i]))
         };
         let ok = &row[status] == "ok";
         out.push(Record {
             scenario: int(scenario)?,
             plant: plant_name(&row[model])?,
-            plumbing: Plumbing::from_slug(&row[plumbing]).map_err(|e| e.to_string())?,
-            law: Law::from_slug(&row[law]).map_err(|e| e.to_string())?,
+            plumbing: Plumbing::from_slug(&row[plumbing])?,
+            law: Law::from_slug(&row[law])?,
             rank: int(rank)?,
             rmse: num(rmse).filter(|_| ok),
             overshoot: num(overshoot).filter(|_| ok),
@@ -261,16 +262,16 @@ fn field(x: Option<f64>) -> String {
     x.map_or(String::new(), |v| format!("{v}"))
 }
 
-fn write_csv(path: &Path, header: &[&str], rows: &[Vec<String>]) -> Result<(), String> {
+fn write_csv(path: &Path, header: &[&str], rows: &[Vec<String>]) -> anyhow::Result<()> {
     let mut w = csv::Writer::from_path(path)
-        .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
-    let fail = |e: csv::Error| format!("cannot write {}: {e}", path.display());
+        .map_err(|e| anyhow!("cannot write {}: {e}", path.display()))?;
+    let fail = |e: csv::Error| anyhow!("cannot write {}: {e}", path.display());
     w.write_record(header).map_err(fail)?;
     for r in rows {
         w.write_record(r).map_err(fail)?;
     }
     w.flush()
-        .map_err(|e| format!("cannot write {}: {e}", path.display()))
+        .map_err(|e| anyhow!("cannot write {}: {e}", path.display()))
 }
 
 pub const SUMMARY_COLUMNS: [&str; 11] = [
@@ -298,7 +299,7 @@ pub const PAIR_COLUMNS: [&str; 8] = [
     "wilcoxon_p",
 ];
 
-fn write_scenarios(path: &Path, scenarios: &[Scenario]) -> Result<(), String> {
+fn write_scenarios(path: &Path, scenarios: &[Scenario]) -> anyhow::Result<()> {
     let header = [
         "scenario",
         "mass",
@@ -368,7 +369,7 @@ fn write_scenarios(path: &Path, scenarios: &[Scenario]) -> Result<(), String> {
     write_csv(path, &header, &rows)
 }
 
-fn load_spec(path: &Path) -> Result<crate::sweep::spec::Spec, String> {
+fn load_spec(path: &Path) -> anyhow::Result<crate::sweep::spec::Spec> {
     let shipped = crate::fmus::shipped();
     crate::sweep::spec::Spec::load(path, &shipped[0].description, &shipped[1].description)
 }
@@ -406,7 +407,7 @@ pub const STEP_REFERENCES: [(&str, &str); 2] = [
     ("sine", "sine 0.5 m, 0.2 Hz"),
 ];
 
-fn run_steps(dist: &Path, opts: &Options) -> Result<String, String> {
+fn run_steps(dist: &Path, opts: &Options) -> anyhow::Result<String> {
     let mut rows = Vec::new();
     for (plant, model) in PLANTS {
         // The identified model runs at its 0.01 s sample time: only whole multiples of it.
@@ -417,16 +418,16 @@ fn run_steps(dist: &Path, opts: &Options) -> Result<String, String> {
             .collect();
         let dir = opts.out.join("steps").join(plant);
         std::fs::create_dir_all(&dir)
-            .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+            .map_err(|e| anyhow!("cannot create {}: {e}", dir.display()))?;
         let spec_path = dir.join("spec.toml");
         let text = step_spec(model, &steps);
         claim(&dir, &text, dist)?;
         std::fs::write(&spec_path, &text)
-            .map_err(|e| format!("cannot write {}: {e}", spec_path.display()))?;
+            .map_err(|e| anyhow!("cannot write {}: {e}", spec_path.display()))?;
         let spec = load_spec(&spec_path)?;
         crate::sweep::run(&spec, dist, &sweep_options(&dir, opts))?;
-        let mut r = csv::Reader::from_path(dir.join("runs.csv")).map_err(|e| e.to_string())?;
-        let headers = r.headers().map_err(|e| e.to_string())?.clone();
+        let mut r = csv::Reader::from_path(dir.join("runs.csv"))?;
+        let headers = r.headers()?.clone();
         let col = |n: &str| headers.iter().position(|h| h == n).unwrap_or(usize::MAX);
         let (c_law, c_plumbing, c_step, c_shape, c_rmse, c_status) = (
             col("law"),
@@ -437,7 +438,7 @@ fn run_steps(dist: &Path, opts: &Options) -> Result<String, String> {
             col("status"),
         );
         for row in r.records() {
-            let row = row.map_err(|e| e.to_string())?;
+            let row = row?;
             let get = |i: usize| row.get(i).unwrap_or("").to_string();
             let rmse = if get(c_status) == "ok" {
                 get(c_rmse)
@@ -517,12 +518,12 @@ fn fingerprint(parts: &[&[u8]]) -> u64 {
 
 /// Resuming reuses the runs already in `dir`: only when they come from the same spec and the
 /// same FMU files. `dir/made_from` records that; another spec or a rebuilt FMU is refused.
-fn claim(dir: &Path, spec: &str, dist: &Path) -> Result<(), String> {
+fn claim(dir: &Path, spec: &str, dist: &Path) -> anyhow::Result<()> {
     let mut files = Vec::new();
     for name in ["FWMAVPlant.fmu", "FWMAVController.fmu"] {
         let path = dist.join(name);
         files.push(
-            std::fs::read(&path).map_err(|e| format!("cannot read {}: {e}", path.display()))?,
+            std::fs::read(&path).map_err(|e| anyhow!("cannot read {}: {e}", path.display()))?,
         );
     }
     let mut parts: Vec<&[u8]> = vec![spec.as_bytes()];
@@ -531,12 +532,12 @@ fn claim(dir: &Path, spec: &str, dist: &Path) -> Result<(), String> {
     let path = dir.join("made_from");
     match std::fs::read_to_string(&path) {
         Ok(old) if old == stamp => Ok(()),
-        Ok(_) if dir.join("runs.csv").exists() => Err(format!(
+        Ok(_) if dir.join("runs.csv").exists() => Err(anyhow!(
             "{} holds runs of another benchmark (other scenarios, gains or FMUs): remove it or use another --out",
             dir.display()
         )),
         _ => std::fs::write(&path, stamp)
-            .map_err(|e| format!("cannot write {}: {e}", path.display())),
+            .map_err(|e| anyhow!("cannot write {}: {e}", path.display())),
     }
 }
 
@@ -551,10 +552,10 @@ fn sweep_options(out: &Path, opts: &Options) -> crate::sweep::Options {
     }
 }
 
-pub fn run(dist: &Path, opts: &Options) -> Result<(), String> {
+pub fn run(dist: &Path, opts: &Options) -> anyhow::Result<()> {
     let started = std::time::Instant::now();
     std::fs::create_dir_all(&opts.out)
-        .map_err(|e| format!("cannot create {}: {e}", opts.out.display()))?;
+        .map_err(|e| anyhow!("cannot create {}: {e}", opts.out.display()))?;
     let nominal = scenarios::limits(&mav_physics::PlantParams::default())?;
     let scenarios = scenarios::generate(opts.scenarios, opts.seed)?;
     let (climb, accel): (Vec<f64>, Vec<f64>) = scenarios
@@ -583,7 +584,7 @@ pub fn run(dist: &Path, opts: &Options) -> Result<(), String> {
     let text = scenarios::spec(&scenarios, ranks);
     claim(&opts.out, &text, dist)?;
     std::fs::write(&spec_path, &text)
-        .map_err(|e| format!("cannot write {}: {e}", spec_path.display()))?;
+        .map_err(|e| anyhow!("cannot write {}: {e}", spec_path.display()))?;
     let spec = load_spec(&spec_path)?;
     crate::sweep::run(&spec, dist, &sweep_options(&opts.out, opts))?;
     let records = read_runs(&opts.out.join("runs.csv"))?;

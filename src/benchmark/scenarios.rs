@@ -2,6 +2,7 @@
 //! noise and a reference it can follow, and the sweep spec that flies every law and plumbing
 //! on each of them.
 
+use anyhow::anyhow;
 use std::fmt::Write as _;
 
 use fuzzy::SplitMix64;
@@ -39,11 +40,11 @@ pub struct Limits {
 }
 
 /// The limits of a vehicle (with its payload in `mass`), on the cycle-averaged physics.
-pub fn limits(params: &PlantParams) -> Result<Limits, String> {
+pub fn limits(params: &PlantParams) -> anyhow::Result<Limits> {
     let hover = hover_amplitude_cycle_averaged(params);
     let full = mav_physics::AMPLITUDE_LIMIT_DEG;
     if !(hover.is_finite() && hover < full) {
-        return Err(format!(
+        return Err(anyhow!(
             "a scenario vehicle cannot hover within {full} deg (needs {hover:.1} deg)"
         ));
     }
@@ -187,7 +188,7 @@ fn reference(rng: &mut SplitMix64, lim: &Limits) -> ShapedReference {
 }
 
 /// `n` scenarios from `seed`, the same whatever else changes.
-pub fn generate(n: usize, seed: u64) -> Result<Vec<Scenario>, String> {
+pub fn generate(n: usize, seed: u64) -> anyhow::Result<Vec<Scenario>> {
     let nominal = PlantParams::default();
     (0..n)
         .map(|index| {

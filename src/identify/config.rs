@@ -1,5 +1,6 @@
 //! Settings of `fwmav identify`, from defaults or a TOML file (unknown keys are refused).
 
+use anyhow::anyhow;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -102,65 +103,67 @@ impl Default for ModelSettings {
 }
 
 impl Config {
-    pub fn load(path: &Path) -> Result<Config, String> {
+    pub fn load(path: &Path) -> anyhow::Result<Config> {
         let text = std::fs::read_to_string(path)
-            .map_err(|e| format!("cannot read config {}: {e}", path.display()))?;
+            .map_err(|e| anyhow!("cannot read config {}: {e}", path.display()))?;
         let c: Config =
-            toml::from_str(&text).map_err(|e| format!("config {}: {e}", path.display()))?;
+            toml::from_str(&text).map_err(|e| anyhow!("config {}: {e}", path.display()))?;
         c.validate()
-            .map_err(|e| format!("config {}: {e}", path.display()))?;
+            .map_err(|e| anyhow!("config {}: {e}", path.display()))?;
         Ok(c)
     }
 
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> anyhow::Result<()> {
         let m = &self.model;
         if m.clusters < 2 {
-            return Err(format!(
+            return Err(anyhow!(
                 "model.clusters = {} must be at least 2",
                 m.clusters
             ));
         }
         if !(m.m.is_finite() && m.m > 1.0) {
-            return Err(format!(
+            return Err(anyhow!(
                 "model.m = {} must be > 1 (FCM weighting exponent)",
                 m.m
             ));
         }
         if m.restarts == 0 || m.max_iterations == 0 {
-            return Err("model.restarts and model.max_iterations must be at least 1".into());
+            return Err(anyhow!(
+                "model.restarts and model.max_iterations must be at least 1"
+            ));
         }
         if !(m.tolerance.is_finite() && m.tolerance > 0.0) {
-            return Err(format!("model.tolerance = {} must be > 0", m.tolerance));
+            return Err(anyhow!("model.tolerance = {} must be > 0", m.tolerance));
         }
         if m.output_lags == 0 {
-            return Err(
-                "model.output_lags must be at least 1 (a NARX model feeds back y(k))".into(),
-            );
+            return Err(anyhow!(
+                "model.output_lags must be at least 1 (a NARX model feeds back y(k))",
+            ));
         }
         if m.input_lags == 0 {
-            return Err("model.input_lags must be at least 1".into());
+            return Err(anyhow!("model.input_lags must be at least 1"));
         }
         if m.cluster_space != "product" && m.cluster_space != "input" {
-            return Err(format!(
+            return Err(anyhow!(
                 "model.cluster_space = {:?}: use \"product\" or \"input\"",
                 m.cluster_space
             ));
         }
         if m.least_squares != "local" && m.least_squares != "global" {
-            return Err(format!(
+            return Err(anyhow!(
                 "model.least_squares = {:?}: use \"local\" or \"global\"",
                 m.least_squares
             ));
         }
         if !(m.ridge.is_finite() && m.ridge >= 0.0) {
-            return Err(format!("model.ridge = {} must be >= 0", m.ridge));
+            return Err(anyhow!("model.ridge = {} must be >= 0", m.ridge));
         }
         if !(self.step.is_finite() && self.step > 0.0) {
-            return Err(format!("step = {} must be > 0", self.step));
+            return Err(anyhow!("step = {} must be > 0", self.step));
         }
         let samples = self.duration / self.step;
         if !(samples.is_finite() && samples >= 100.0 * m.clusters as f64) {
-            return Err(format!(
+            return Err(anyhow!(
                 "duration = {} s gives {samples:.0} samples: need at least 100 per cluster",
                 self.duration
             ));
@@ -171,13 +174,15 @@ impl Config {
                 .iter()
                 .any(|f| !(f.is_finite() && *f > 0.0))
         {
-            return Err(
-                "excitation.collective_frequencies must be positive frequencies (Hz)".into(),
-            );
+            return Err(anyhow!(
+                "excitation.collective_frequencies must be positive frequencies (Hz)",
+            ));
         }
         if !(e.step_hold[0].is_finite() && e.step_hold[0] > 0.0 && e.step_hold[1] >= e.step_hold[0])
         {
-            return Err("excitation.step_hold = [min, max] with 0 < min <= max".into());
+            return Err(anyhow!(
+                "excitation.step_hold = [min, max] with 0 < min <= max"
+            ));
         }
         Ok(())
     }

@@ -82,7 +82,7 @@ fn random_steps(e: &Excitation, seed: u64, n: usize, h: f64) -> Schedule {
 
 /// Fly `duration` s at sample time `h` (cycle-averaged aerodynamics: the wingbeat is not
 /// resolved by a 0.01 s sample and would only alias into the data).
-pub fn fly(signal: Signal, duration: f64, h: f64) -> Result<Flight, String> {
+pub fn fly(signal: Signal, duration: f64, h: f64) -> anyhow::Result<Flight> {
     let n = (duration / h).round() as usize;
     let (schedule, e) = match signal {
         Signal::Sweep(e) => (sweep(e, n, h), e),

@@ -7,6 +7,7 @@ pub mod config;
 pub mod flight;
 
 use crate::plot::{self, Series, COLORS};
+use anyhow::anyhow;
 use config::Config;
 use flight::{fly, Flight, Signal, INPUTS, OUTPUTS};
 use fuzzy::{
@@ -91,7 +92,7 @@ fn describe_fcm(m: f64, f: &fuzzy::FcmResult, clusters: usize) -> String {
 /// The paper clusters one MIMO product space: all six outputs and four inputs at k, and the
 /// six outputs at k + 1 (16 dimensions). Report what FCM does there with the paper's m = 2
 /// and with the configured m, before the per-output models are fitted.
-fn paper_setting_check(config: &Config, train: &Flight) -> Result<Vec<String>, String> {
+fn paper_setting_check(config: &Config, train: &Flight) -> anyhow::Result<Vec<String>> {
     let structure = NarxStructure::uniform(OUTPUTS.len(), 1, INPUTS.len(), 1);
     let mut notes = Vec::new();
     let mut ms = vec![2.0];
@@ -107,8 +108,7 @@ fn paper_setting_check(config: &Config, train: &Flight) -> Result<Vec<String>, S
             NormKind::ZScore,
             &ts_options(config, m),
             None,
-        )
-        .map_err(|e| e.to_string())?;
+        )?;
         notes.push(format!(
             "paper's MIMO product space (16-D): {}",
             describe_fcm(m, &f, config.model.clusters)
@@ -121,7 +121,7 @@ fn column(m: &nalgebra::DMatrix<f64>, o: usize) -> nalgebra::DMatrix<f64> {
     nalgebra::DMatrix::from_column_slice(m.nrows(), 1, m.column(o).as_slice())
 }
 
-pub fn identify(config: &Config) -> Result<Identified, String> {
+pub fn identify(config: &Config) -> anyhow::Result<Identified> {
     config.validate()?;
     let e = &config.excitation;
     let train = fly(Signal::Sweep(e), config.duration, config.step)?;
@@ -132,7 +132,6 @@ pub fn identify(config: &Config) -> Result<Identified, String> {
     )?;
     let s = &config.model;
     let structure = NarxStructure::uniform(1, s.output_lags, INPUTS.len(), s.input_lags);
-    let err = |e: fuzzy::Error| e.to_string();
     let n = validation.y.nrows();
     let mut ts_free_run = nalgebra::DMatrix::zeros(n, OUTPUTS.len());
     let mut arx_free_run = nalgebra::DMatrix::zeros(n, OUTPUTS.len());
@@ -154,11 +153,10 @@ pub fn identify(config: &Config) -> Result<Identified, String> {
             NormKind::ZScore,
             &ts_options(config, s.m),
             steady,
-        )
-        .map_err(err)?;
+        )?;
         let note = format!("{name}: {}", describe_fcm(s.m, &f, s.clusters));
         if f.collapse.status != Collapse::None {
-            return Err(format!(
+            return Err(anyhow!(
                 "{note}: lower model.m (1.2-1.5 works on this data) or change model.clusters"
             ));
         }
@@ -171,16 +169,13 @@ pub fn identify(config: &Config) -> Result<Identified, String> {
             NormKind::ZScore,
             s.ridge,
             steady,
-        )
-        .map_err(err)?;
+        )?;
         for (label, model, free) in [
             ("ts", &mut ts, &mut ts_free_run),
             ("arx", &mut arx, &mut arx_free_run),
         ] {
             for (split, flight) in [("training", &train), ("validation", &validation)] {
-                let ev = model
-                    .evaluate(&flight.u, &column(&flight.y, o))
-                    .map_err(err)?;
+                let ev = model.evaluate(&flight.u, &column(&flight.y, o))?;
                 for (mode, m) in [("one-step", &ev.one_step), ("free-run", &ev.free_run)] {
                     rows.push((
                         name.to_string(),
@@ -219,10 +214,10 @@ fn fmt(x: Option<f64>, digits: usize) -> String {
     x.map_or("undefined".into(), |v| format!("{v:.digits$}"))
 }
 
-pub fn run(config: &Config, out: &Path, install: bool, plots: bool) -> Result<(), String> {
+pub fn run(config: &Config, out: &Path, install: bool, plots: bool) -> anyhow::Result<()> {
     let started = std::time::Instant::now();
     let id = identify(config)?;
-    std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+    std::fs::create_dir_all(out).map_err(|e| anyhow!("cannot create {}: {e}", out.display()))?;
     let mut csv = String::from("output,model,split,mode,rmse,nrmse,vaf\n");
     for (o, model, split, mode, rmse, nrmse, vaf) in &id.rows {
         let f = |x: &Option<f64>| x.map_or(String::new(), |v| format!("{v}"));
@@ -236,12 +231,13 @@ pub fn run(config: &Config, out: &Path, install: bool, plots: bool) -> Result<()
     }
     let write = |name: &str, text: &str| {
         let p = out.join(name);
-        std::fs::write(&p, text).map_err(|e| format!("cannot write {}: {e}", p.display()))
+        std::fs::write(&p, text).map_err(|e| anyhow!("cannot write {}: {e}", p.display()))
     };
     write("metrics.csv", &csv)?;
-    let ts_json = fmu_plant::identified::bundle(&id.ts, config.step)?;
+    let ts_json = fmu_plant::identified::bundle(&id.ts, config.step).map_err(anyhow::Error::msg)?;
     write("ts_model.json", &ts_json)?;
-    let arx_json = fmu_plant::identified::bundle(&id.arx, config.step)?;
+    let arx_json =
+        fmu_plant::identified::bundle(&id.arx, config.step).map_err(anyhow::Error::msg)?;
     write("arx_model.json", &arx_json)?;
     let trims = hover_trims(&id, config.step)?;
     let mut trim_csv = String::from("model,hover_amplitude_deg\n");
@@ -256,7 +252,7 @@ pub fn run(config: &Config, out: &Path, install: bool, plots: bool) -> Result<()
     if install {
         let path = installed_model_path();
         std::fs::write(&path, &ts_json)
-            .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+            .map_err(|e| anyhow!("cannot write {}: {e}", path.display()))?;
         println!("installed the TS model as {}", path.display());
     }
     if plots {
@@ -296,7 +292,7 @@ pub fn run(config: &Config, out: &Path, install: bool, plots: bool) -> Result<()
 }
 
 /// The hover trim of the physics plant the data came from and of both identified models.
-pub fn hover_trims(id: &Identified, step: f64) -> Result<Vec<(&'static str, Option<f64>)>, String> {
+pub fn hover_trims(id: &Identified, step: f64) -> anyhow::Result<Vec<(&'static str, Option<f64>)>> {
     let physics = mav_physics::hover_amplitude_cycle_averaged(&mav_physics::PlantParams::default());
     let mut out = vec![("physics", Some(physics))];
     for (name, models) in [("ts", &id.ts), ("arx", &id.arx)] {
@@ -304,14 +300,19 @@ pub fn hover_trims(id: &Identified, step: f64) -> Result<Vec<(&'static str, Opti
             sample_time: step,
             models: models.clone(),
         };
-        out.push((name, model.hover_amplitude(0.0, 90.0)?));
+        out.push((
+            name,
+            model
+                .hover_amplitude(0.0, 90.0)
+                .map_err(anyhow::Error::msg)?,
+        ));
     }
     Ok(out)
 }
 
 /// Like the paper's Figs. 3-4: each output on the validation run, simulated by the plant and
 /// predicted in free run by both models.
-fn plot_outputs(out: &Path, id: &Identified, h: f64) -> Result<(), String> {
+fn plot_outputs(out: &Path, id: &Identified, h: f64) -> anyhow::Result<()> {
     for (o, name) in OUTPUTS.iter().enumerate() {
         let series = |m: &nalgebra::DMatrix<f64>| -> Vec<(f64, f64)> {
             (0..m.nrows()).map(|k| (k as f64 * h, m[(k, o)])).collect()

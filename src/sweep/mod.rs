@@ -16,6 +16,7 @@ pub mod spec;
 use crate::master::{Drive, Fmu, Probe, StartValues};
 use crate::paper::{self, LoopSpec, ReferenceSource, Row};
 use crate::plot::{self, Series, COLORS};
+use anyhow::anyhow;
 use fuzzy::SplitMix64;
 use mav_control::{Law, Plumbing};
 use metrics::{measure, Measures};
@@ -99,7 +100,7 @@ fn simulate(
     controller: &Fmu,
     spec: &Spec,
     run: &BTreeMap<String, Value>,
-) -> Result<Vec<Row>, String> {
+) -> anyhow::Result<Vec<Row>> {
     let mut p = StartValues {
         reals: vec![("amplitude_0".into(), paper::hover_trim(controller)?)],
         ..Default::default()
@@ -226,7 +227,7 @@ fn row_start(spec: &Spec, run: &BTreeMap<String, Value>) -> Vec<String> {
 fn row_text(
     spec: &Spec,
     run: &BTreeMap<String, Value>,
-    result: &Result<Measures, String>,
+    result: &anyhow::Result<Measures>,
 ) -> String {
     let mut fields = row_start(spec, run);
     match result {
@@ -242,7 +243,7 @@ fn row_text(
         Err(e) => {
             fields.extend(std::iter::repeat_n(String::new(), MEASURES.len() - 1));
             // One line per run, so that runs.csv can be read (and resumed) line by line.
-            let one_line = e.lines().collect::<Vec<_>>().join(" | ");
+            let one_line = format!("{e:#}").lines().collect::<Vec<_>>().join(" | ");
             fields.push(csv_field(&format!("error: {one_line}")));
         }
     }
@@ -290,11 +291,11 @@ struct Done {
 /// Make `path` ready to take more runs of `spec` (checked to be from a sweep with the same
 /// columns): a line cut off by an interruption and the runs that failed are removed, so that
 /// they are done again; the header is written to a new file.
-fn prepare(path: &Path, spec: &Spec) -> Result<Done, String> {
+fn prepare(path: &Path, spec: &Spec) -> anyhow::Result<Done> {
     let text = match std::fs::read_to_string(path) {
         Ok(text) => text,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => String::new(),
-        Err(e) => return Err(format!("cannot read {}: {e}", path.display())),
+        Err(e) => return Err(anyhow!("cannot read {}: {e}", path.display())),
     };
     let head = header(spec);
     // A last line without its newline was cut off mid-write.
@@ -304,7 +305,7 @@ fn prepare(path: &Path, spec: &Spec) -> Result<Done, String> {
         None => {}
         Some(h) if h == head => {}
         Some(_) => {
-            return Err(format!(
+            return Err(anyhow!(
                 "{} holds runs of another sweep (its columns differ): use another --out directory",
                 path.display()
             ))
@@ -327,22 +328,22 @@ fn prepare(path: &Path, spec: &Spec) -> Result<Done, String> {
         let tmp = path.with_extension("csv.tmp");
         std::fs::write(&tmp, &kept)
             .and_then(|()| std::fs::rename(&tmp, path))
-            .map_err(|e| format!("cannot rewrite {}: {e}", path.display()))?;
+            .map_err(|e| anyhow!("cannot rewrite {}: {e}", path.display()))?;
     }
     Ok(Done { ok, dropped })
 }
 
 /// Parse `--runs`: positions in the spec's expansion order (from 0), as `0-9,20` (ranges
 /// inclusive), each checked against the number of runs `n`; sorted, without repeats.
-pub fn parse_runs(text: &str, n: usize) -> Result<Vec<usize>, String> {
+pub fn parse_runs(text: &str, n: usize) -> anyhow::Result<Vec<usize>> {
     let last = n.checked_sub(1);
-    let position = |s: &str| -> Result<usize, String> {
+    let position = |s: &str| -> anyhow::Result<usize> {
         let i: usize = s.trim().parse().map_err(|_| {
-            format!("--runs {text:?}: {s:?} is not a run position (use e.g. 0-9,20)")
+            anyhow!("--runs {text:?}: {s:?} is not a run position (use e.g. 0-9,20)")
         })?;
         match last {
             Some(last) if i <= last => Ok(i),
-            _ => Err(format!(
+            _ => Err(anyhow!(
                 "--runs {text:?}: run {i} is not in the spec, which has {n} runs (0-{})",
                 n.saturating_sub(1)
             )),
@@ -354,7 +355,7 @@ pub fn parse_runs(text: &str, n: usize) -> Result<Vec<usize>, String> {
             Some((a, b)) => {
                 let (a, b) = (position(a)?, position(b)?);
                 if a > b {
-                    return Err(format!("--runs {text:?}: the range {part:?} is empty"));
+                    return Err(anyhow!("--runs {text:?}: the range {part:?} is empty"));
                 }
                 runs.extend(a..=b);
             }
@@ -379,8 +380,8 @@ pub struct Options {
 }
 
 /// The positions of the spec's runs still to do in `out`, after [`prepare`].
-fn to_do(spec: &Spec, out: &Path) -> Result<(Vec<usize>, Done), String> {
-    std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+fn to_do(spec: &Spec, out: &Path) -> anyhow::Result<(Vec<usize>, Done)> {
+    std::fs::create_dir_all(out).map_err(|e| anyhow!("cannot create {}: {e}", out.display()))?;
     let done = prepare(&out.join("runs.csv"), spec)?;
     let todo = (0..spec.runs.len())
         .filter(|&i| !done.ok.contains(&run_id(&spec.runs[i])))
@@ -399,7 +400,7 @@ fn value_json(v: &Value) -> serde_json::Value {
 /// the sweep (runs, done, header, duration, step, and the files the runs name relative to the
 /// spec, which a remote worker needs beside it), then one line per run to do (its position,
 /// the start of its runs.csv row, its settings). Nothing runs.
-pub fn plan(spec: &Spec, out: &Path) -> Result<(), String> {
+pub fn plan(spec: &Spec, out: &Path) -> anyhow::Result<()> {
     let (todo, done) = to_do(spec, out)?;
     let mut files: Vec<&str> = spec
         .runs
@@ -437,10 +438,10 @@ pub fn plan(spec: &Spec, out: &Path) -> Result<(), String> {
     }
     std::io::stdout()
         .write_all(text.as_bytes())
-        .map_err(|e| format!("cannot write the plan: {e}"))
+        .map_err(|e| anyhow!("cannot write the plan: {e}"))
 }
 
-pub fn run(spec: &Spec, dist: &Path, opts: &Options) -> Result<(), String> {
+pub fn run(spec: &Spec, dist: &Path, opts: &Options) -> anyhow::Result<()> {
     let runs_path = opts.out.join("runs.csv");
     let (mut todo_all, done) = to_do(spec, &opts.out)?;
     if let Some(selected) = &opts.runs {
@@ -450,7 +451,7 @@ pub fn run(spec: &Spec, dist: &Path, opts: &Options) -> Result<(), String> {
     let mut file = std::fs::OpenOptions::new()
         .append(true)
         .open(&runs_path)
-        .map_err(|e| format!("cannot open {}: {e}", runs_path.display()))?;
+        .map_err(|e| anyhow!("cannot open {}: {e}", runs_path.display()))?;
     let redo = match done.dropped {
         0 => String::new(),
         n => format!(" ({n} failed runs dropped from it, to do again)"),
@@ -480,11 +481,11 @@ pub fn run(spec: &Spec, dist: &Path, opts: &Options) -> Result<(), String> {
         bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
     }
     let next = AtomicUsize::new(0);
-    let (tx, rx) = mpsc::channel::<(usize, Result<Measures, String>)>();
+    let (tx, rx) = mpsc::channel::<(usize, anyhow::Result<Measures>)>();
     let plant_path = dist.join("FWMAVPlant.fmu");
     let controller_path = dist.join("FWMAVController.fmu");
     let mut failures = 0;
-    std::thread::scope(|scope| -> Result<(), String> {
+    std::thread::scope(|scope| -> anyhow::Result<()> {
         for _ in 0..opts.jobs.max(1) {
             let tx = tx.clone();
             let (todo, next) = (&todo, &next);
@@ -500,7 +501,7 @@ pub fn run(spec: &Spec, dist: &Path, opts: &Options) -> Result<(), String> {
                     let result = match &fmus {
                         Ok((p, c)) => simulate(p, c, spec, todo[i])
                             .map(|rows| measure(&rows, step_of(spec, todo[i]))),
-                        Err(e) => Err(e.clone()),
+                        Err(e) => Err(anyhow!("{e:#}")),
                     };
                     if tx.send((i, result)).is_err() {
                         break;
@@ -511,8 +512,8 @@ pub fn run(spec: &Spec, dist: &Path, opts: &Options) -> Result<(), String> {
         drop(tx);
         for (i, result) in rx {
             failures += usize::from(result.is_err());
-            writeln!(file, "{}", row_text(spec, todo[i], &result)).map_err(|e| e.to_string())?;
-            file.flush().map_err(|e| e.to_string())?;
+            writeln!(file, "{}", row_text(spec, todo[i], &result))?;
+            file.flush()?;
             bar.inc(1);
         }
         Ok(())
@@ -539,7 +540,7 @@ pub fn run(spec: &Spec, dist: &Path, opts: &Options) -> Result<(), String> {
     );
     match failures {
         0 => Ok(()),
-        n => Err(format!(
+        n => Err(anyhow!(
             "{n} of {} runs failed; their status in {} says why",
             todo.len(),
             runs_path.display()
@@ -551,10 +552,10 @@ pub fn run(spec: &Spec, dist: &Path, opts: &Options) -> Result<(), String> {
 /// run of the spec is in runs.csv and at least one succeeded; fail, saying how many, when runs
 /// failed or are missing. A summary of failures alone, or of a part of the spec, is not
 /// written (and an old one, which no longer describes runs.csv, is removed).
-pub fn finish(spec: &Spec, out: &Path, plots: bool) -> Result<(), String> {
+pub fn finish(spec: &Spec, out: &Path, plots: bool) -> anyhow::Result<()> {
     let runs_path = out.join("runs.csv");
     let text = std::fs::read_to_string(&runs_path)
-        .map_err(|e| format!("cannot read {}: {e}", runs_path.display()))?;
+        .map_err(|e| anyhow!("cannot read {}: {e}", runs_path.display()))?;
     let status = status_col(spec);
     let statuses: BTreeMap<String, String> = text
         .lines()
@@ -580,7 +581,7 @@ pub fn finish(spec: &Spec, out: &Path, plots: bool) -> Result<(), String> {
     let first = first_error.map_or(String::new(), |e| format!("; the first says: {e}"));
     if missing > 0 {
         let _ = std::fs::remove_file(&summary);
-        return Err(format!(
+        return Err(anyhow!(
             "{missing} of {n} runs of the spec are not in {} yet: summary.csv not written \
              (run the sweep again to do them)",
             runs_path.display()
@@ -588,7 +589,7 @@ pub fn finish(spec: &Spec, out: &Path, plots: bool) -> Result<(), String> {
     }
     if failed == n {
         let _ = std::fs::remove_file(&summary);
-        return Err(format!(
+        return Err(anyhow!(
             "all {n} runs failed, so there is no result: summary.csv not written \
              (the status column of {} says why{first})",
             runs_path.display()
@@ -597,7 +598,7 @@ pub fn finish(spec: &Spec, out: &Path, plots: bool) -> Result<(), String> {
     summarize(spec, out, plots)?;
     match failed {
         0 => Ok(()),
-        k => Err(format!(
+        k => Err(anyhow!(
             "{k} of {n} runs failed (summary.csv counts them in its `failed` column; the \
              status column of {} says why{first}); run the same command again to redo them",
             runs_path.display()
@@ -607,8 +608,8 @@ pub fn finish(spec: &Spec, out: &Path, plots: bool) -> Result<(), String> {
 
 /// Mean measures per value of each axis and controller (law/plumbing), from everything in
 /// runs.csv.
-fn summarize(spec: &Spec, out: &Path, plots: bool) -> Result<(), String> {
-    let text = std::fs::read_to_string(out.join("runs.csv")).map_err(|e| e.to_string())?;
+fn summarize(spec: &Spec, out: &Path, plots: bool) -> anyhow::Result<()> {
+    let text = std::fs::read_to_string(out.join("runs.csv"))?;
     let rows: Vec<Vec<String>> = text
         .lines()
         .skip(1)
@@ -714,7 +715,7 @@ fn summarize(spec: &Spec, out: &Path, plots: bool) -> Result<(), String> {
             )?;
         }
     }
-    std::fs::write(out.join("summary.csv"), csv).map_err(|e| e.to_string())?;
+    std::fs::write(out.join("summary.csv"), csv)?;
     print!("{table}");
     println!("wrote {}", out.join("summary.csv").display());
     Ok(())

@@ -27,6 +27,7 @@
 //! standard deviation of Gaussian noise on the altitude the controller sees) with
 //! `noise.seed`; `master.step` (s, the communication step, default the spec's `step`).
 
+use anyhow::anyhow;
 use fmi2_export::{Causality, Description, VarType};
 use serde::Deserialize;
 use std::collections::BTreeMap;
@@ -125,12 +126,12 @@ const NUMBERS: [&str; 6] = [
 /// The reference shapes `reference.shape` takes.
 pub const SHAPES: [&str; 4] = ["step", "ramp", "sine", "square"];
 
-fn convert(key: &str, v: &toml::Value) -> Result<Value, String> {
+fn convert(key: &str, v: &toml::Value) -> anyhow::Result<Value> {
     match v {
         toml::Value::Integer(i) => Ok(Value::Number(*i as f64)),
         toml::Value::Float(x) if x.is_finite() => Ok(Value::Number(*x)),
         toml::Value::String(s) => Ok(Value::Text(s.clone())),
-        other => Err(format!("{key}: {other} is not a number or a string")),
+        other => Err(anyhow!("{key}: {other} is not a number or a string")),
     }
 }
 
@@ -140,17 +141,17 @@ fn check(
     value: &Value,
     plant: &Description,
     controller: &Description,
-) -> Result<(), String> {
+) -> anyhow::Result<()> {
     let num = |v: &Value| match v {
         Value::Number(x) => Ok(*x),
-        Value::Text(s) => Err(format!("{key} = {s:?}: expected a number")),
+        Value::Text(s) => Err(anyhow!("{key} = {s:?}: expected a number")),
     };
     match key {
         "law" => match value {
             Value::Text(s) => mav_control::Law::from_slug(s)
                 .map(|_| ())
-                .map_err(|e| e.to_string()),
-            _ => Err(format!(
+                .map_err(Into::into),
+            _ => Err(anyhow!(
                 "law = {value}: use a name ({})",
                 mav_control::Law::allowed()
             )),
@@ -158,8 +159,8 @@ fn check(
         "plumbing" => match value {
             Value::Text(s) => mav_control::Plumbing::from_slug(s)
                 .map(|_| ())
-                .map_err(|e| e.to_string()),
-            _ => Err(format!(
+                .map_err(Into::into),
+            _ => Err(anyhow!(
                 "plumbing = {value}: use a name ({})",
                 mav_control::Plumbing::allowed()
             )),
@@ -168,17 +169,17 @@ fn check(
             let x = num(value)?;
             (x >= 0.0 && x.fract() == 0.0)
                 .then_some(())
-                .ok_or_else(|| format!("scenario = {x}: a label, a non-negative integer"))
+                .ok_or_else(|| anyhow!("scenario = {x}: a label, a non-negative integer"))
         }
         "gains_rank" => {
             let x = num(value)?;
             (x >= 0.0 && x.fract() == 0.0)
                 .then_some(())
-                .ok_or_else(|| format!("gains_rank = {x}: 0 (shipped) or a seed's rank 1, 2, ..."))
+                .ok_or_else(|| anyhow!("gains_rank = {x}: 0 (shipped) or a seed's rank 1, 2, ..."))
         }
         "reference.shape" => match value {
             Value::Text(s) if SHAPES.contains(&s.as_str()) => Ok(()),
-            _ => Err(format!(
+            _ => Err(anyhow!(
                 "reference.shape = {value}: use one of {}",
                 SHAPES.join(", ")
             )),
@@ -186,13 +187,13 @@ fn check(
         "reference" => match value {
             Value::Number(x) if (1.0..=6.0).contains(x) && x.fract() == 0.0 => Ok(()),
             Value::Text(_) => Ok(()),
-            _ => Err(format!(
+            _ => Err(anyhow!(
                 "reference = {value}: use 1..6 (the paper's) or a CSV file path"
             )),
         },
         "disturbance.gust_axis" => match value {
             Value::Text(a) if ["x", "y", "z"].contains(&a.as_str()) => Ok(()),
-            _ => Err(format!(
+            _ => Err(anyhow!(
                 "disturbance.gust_axis = {value}: use \"x\", \"y\" or \"z\" (world NED axes)"
             )),
         },
@@ -200,13 +201,13 @@ fn check(
             let x = num(value)?;
             (x >= 0.0 && x.fract() == 0.0)
                 .then_some(())
-                .ok_or_else(|| format!("noise.seed = {x}: a non-negative integer"))
+                .ok_or_else(|| anyhow!("noise.seed = {x}: a non-negative integer"))
         }
         k if NON_NEGATIVE.contains(&k) => {
             let x = num(value)?;
             (x >= 0.0)
                 .then_some(())
-                .ok_or_else(|| format!("{k} = {x} must be >= 0"))
+                .ok_or_else(|| anyhow!("{k} = {x} must be >= 0"))
         }
         k if NUMBERS.contains(&k) => num(value).map(|_| ()),
         k if NAMED.contains(&k) => unreachable!("{k} is matched by name above"),
@@ -214,23 +215,23 @@ fn check(
             let known = "law, plumbing, gains_rank, reference, reference.*, plant.NAME, controller.NAME, disturbance.*, noise.* or master.step";
             let (fmu, name) = key
                 .split_once('.')
-                .ok_or_else(|| format!("unknown key {key:?}: use {known}"))?;
+                .ok_or_else(|| anyhow!("unknown key {key:?}: use {known}"))?;
             let d = match fmu {
                 "plant" => plant,
                 "controller" => controller,
-                _ => return Err(format!("unknown key {key:?}: use {known}")),
+                _ => return Err(anyhow!("unknown key {key:?}: use {known}")),
             };
             let v = d
                 .variable_by_name(name)
                 .filter(|v| v.causality == Causality::Parameter)
                 .ok_or_else(|| {
-                    format!(
+                    anyhow!(
                         "unknown key {key:?}: {} has no parameter {name:?}",
                         d.model_identifier()
                     )
                 })?;
             if fmu == "controller" && ["law", "plumbing", "reference"].contains(&name) {
-                return Err(format!("{key}: use the key {name:?} instead"));
+                return Err(anyhow!("{key}: use the key {name:?} instead"));
             }
             match (v.var_type, value) {
                 (VarType::String, Value::Text(_)) => Ok(()),
@@ -238,7 +239,7 @@ fn check(
                 (VarType::Integer, Value::Number(x)) if x.fract() == 0.0 => {
                     in_range(key, *x, v.min, v.max)
                 }
-                _ => Err(format!(
+                _ => Err(anyhow!(
                     "{key} = {value}: expected a {}",
                     v.var_type.xml_name()
                 )),
@@ -247,9 +248,9 @@ fn check(
     }
 }
 
-fn in_range(key: &str, x: f64, min: Option<f64>, max: Option<f64>) -> Result<(), String> {
+fn in_range(key: &str, x: f64, min: Option<f64>, max: Option<f64>) -> anyhow::Result<()> {
     if min.is_some_and(|lo| x < lo) || max.is_some_and(|hi| x > hi) {
-        return Err(format!(
+        return Err(anyhow!(
             "{key} = {x} is outside [{}, {}]",
             min.unwrap_or(f64::NEG_INFINITY),
             max.unwrap_or(f64::INFINITY)
@@ -258,12 +259,12 @@ fn in_range(key: &str, x: f64, min: Option<f64>, max: Option<f64>) -> Result<(),
     Ok(())
 }
 
-fn list(key: &str, v: &toml::Value) -> Result<Vec<Value>, String> {
+fn list(key: &str, v: &toml::Value) -> anyhow::Result<Vec<Value>> {
     let items = v
         .as_array()
-        .ok_or_else(|| format!("{key}: expected a list of values"))?;
+        .ok_or_else(|| anyhow!("{key}: expected a list of values"))?;
     if items.is_empty() {
-        return Err(format!("{key}: the list is empty"));
+        return Err(anyhow!("{key}: the list is empty"));
     }
     items.iter().map(|x| convert(key, x)).collect()
 }
@@ -273,12 +274,12 @@ impl Spec {
         path: &Path,
         plant: &Description,
         controller: &Description,
-    ) -> Result<Spec, String> {
+    ) -> anyhow::Result<Spec> {
         let text = std::fs::read_to_string(path)
-            .map_err(|e| format!("cannot read spec {}: {e}", path.display()))?;
+            .map_err(|e| anyhow!("cannot read spec {}: {e}", path.display()))?;
         let base = path.parent().map(Path::to_path_buf).unwrap_or_default();
         Spec::parse(&text, base, plant, controller)
-            .map_err(|e| format!("spec {}: {e}", path.display()))
+            .map_err(|e| anyhow!("spec {}: {e}", path.display()))
     }
 
     pub fn parse(
@@ -286,13 +287,13 @@ impl Spec {
         base: PathBuf,
         plant: &Description,
         controller: &Description,
-    ) -> Result<Spec, String> {
-        let raw: RawSpec = toml::from_str(text).map_err(|e| e.to_string())?;
+    ) -> anyhow::Result<Spec> {
+        let raw: RawSpec = toml::from_str(text)?;
         if !(raw.duration.is_finite() && raw.duration > 0.0) {
-            return Err(format!("duration = {} must be > 0", raw.duration));
+            return Err(anyhow!("duration = {} must be > 0", raw.duration));
         }
         if !(raw.step.is_finite() && raw.step > 0.0 && raw.step <= raw.duration) {
-            return Err(format!(
+            return Err(anyhow!(
                 "step = {} must be > 0 and at most the duration",
                 raw.step
             ));
@@ -320,14 +321,14 @@ impl Spec {
             }
             if let Some((k0, v0)) = zip.first() {
                 if v0.len() != values.len() {
-                    return Err(format!("zip.{k} has {} values but zip.{k0} has {}: zipped lists must be equally long", values.len(), v0.len()));
+                    return Err(anyhow!("zip.{k} has {} values but zip.{k0} has {}: zipped lists must be equally long", values.len(), v0.len()));
                 }
             }
             zip.push((k.clone(), values));
         }
         for (k, _) in grid.iter().chain(&zip) {
             if fixed.contains_key(k) || axes.contains(k) {
-                return Err(format!(
+                return Err(anyhow!(
                     "{k} is given more than once (in fixed, grid or zip)"
                 ));
             }
@@ -338,7 +339,7 @@ impl Spec {
             .iter()
             .try_fold(zip_len, |n, (_, v)| n.checked_mul(v.len()))
             .filter(|n| *n <= MAX_RUNS)
-            .ok_or_else(|| format!("the grid asks for more than {MAX_RUNS} runs"))?;
+            .ok_or_else(|| anyhow!("the grid asks for more than {MAX_RUNS} runs"))?;
         let mut runs = Vec::with_capacity(total);
         for index in 0..total {
             let mut run = fixed.clone();
@@ -365,7 +366,7 @@ impl Spec {
 
     /// Every reference file must exist and parse, and every shaped reference make sense,
     /// before anything runs.
-    fn check_references(&self) -> Result<(), String> {
+    fn check_references(&self) -> anyhow::Result<()> {
         let mut seen = Vec::new();
         for run in &self.runs {
             shaped_reference(run)?;
@@ -390,16 +391,18 @@ fn number(run: &BTreeMap<String, Value>, key: &str) -> Option<f64> {
 /// The reference a run's `reference.*` keys shape, if it has `reference.shape`.
 pub fn shaped_reference(
     run: &BTreeMap<String, Value>,
-) -> Result<Option<mav_control::Reference>, String> {
+) -> anyhow::Result<Option<mav_control::Reference>> {
     use mav_control::Reference;
     let Some(Value::Text(shape)) = run.get("reference.shape") else {
         if let Some(k) = run.keys().find(|k| k.starts_with("reference.")) {
-            return Err(format!("{k} is given without reference.shape"));
+            return Err(anyhow!("{k} is given without reference.shape"));
         }
         return Ok(None);
     };
     if run.contains_key("reference") {
-        return Err("a run has both reference and reference.shape: give one".into());
+        return Err(anyhow!(
+            "a run has both reference and reference.shape: give one"
+        ));
     }
     let get = |k: &str| number(run, &format!("reference.{k}")).unwrap_or(0.0);
     let (amplitude, frequency, offset) = (get("amplitude"), get("frequency"), get("offset"));
@@ -412,7 +415,7 @@ pub fn shaped_reference(
         "ramp" => {
             let (t0, length) = (get("time"), get("duration"));
             if length <= 0.0 {
-                return Err(format!(
+                return Err(anyhow!(
                     "reference.duration = {length}: a ramp needs a duration > 0"
                 ));
             }
@@ -424,7 +427,7 @@ pub fn shaped_reference(
             }
         }
         "sine" | "square" if frequency <= 0.0 => {
-            return Err(format!(
+            return Err(anyhow!(
                 "reference.frequency = {frequency}: a {shape} needs a frequency > 0"
             ))
         }
@@ -439,7 +442,7 @@ pub fn shaped_reference(
             offset,
         },
         other => {
-            return Err(format!(
+            return Err(anyhow!(
                 "reference.shape {other:?} is not one of {}",
                 SHAPES.join(", ")
             ))
