@@ -4,6 +4,7 @@
 pub mod benchmark;
 pub mod binary_check;
 pub mod cross;
+pub mod csv_file;
 pub mod describe;
 pub mod dist;
 pub mod fmus;

@@ -379,27 +379,23 @@ fn write_run_csv(dir: &Path, slug: &str, run: &Run) -> anyhow::Result<()> {
         run.plant.name(),
         run.column.slug()
     ));
-    let mut w = csv::Writer::from_path(&path)
-        .map_err(|e| anyhow!("cannot write {}: {e}", path.display()))?;
-    let fail = |e: csv::Error| anyhow!("cannot write {}: {e}", path.display());
-    w.write_record([
-        "t",
-        "reference",
-        "altitude",
-        "amp_1",
-        "amp_2",
-        "amp_3",
-        "amp_4",
-        "roll",
-        "pitch",
-    ])
-    .map_err(fail)?;
-    for r in &run.rows {
-        w.write_record(r.iter().map(|x| format!("{x}")))
-            .map_err(fail)?;
-    }
-    w.flush()
-        .map_err(|e| anyhow!("cannot write {}: {e}", path.display()))
+    crate::csv_file::write(
+        &path,
+        &[
+            "t",
+            "reference",
+            "altitude",
+            "amp_1",
+            "amp_2",
+            "amp_3",
+            "amp_4",
+            "roll",
+            "pitch",
+        ],
+        run.rows
+            .iter()
+            .map(|r| r.iter().map(|x| format!("{x}")).collect::<Vec<_>>()),
+    )
 }
 
 /// Runs `jobs` on `threads` workers, each with its own loaded FMUs; results in job order.
@@ -533,21 +529,7 @@ pub fn run(setup: &Setup, opts: &Options) -> anyhow::Result<()> {
         })
     };
 
-    let path = opts.out.join("rmse.csv");
-    let mut csv = csv::Writer::from_path(&path)
-        .map_err(|e| anyhow!("cannot write {}: {e}", path.display()))?;
-    let fail = |e: csv::Error| anyhow!("cannot write {}: {e}", path.display());
-    csv.write_record([
-        "reference",
-        "plant",
-        "plumbing",
-        "law",
-        "rmse",
-        "seed_spread",
-        "seeds",
-        "paper_rmse",
-    ])
-    .map_err(fail)?;
+    let mut rmse_rows: Vec<[String; 8]> = Vec::new();
     let mut table = String::new();
     let fmt = |c: Option<Cell>| {
         c.map_or(String::new(), |c| {
@@ -595,7 +577,7 @@ pub fn run(setup: &Setup, opts: &Options) -> anyhow::Result<()> {
                         let paper_rmse = paper
                             .and_then(|p| column.paper_value(p))
                             .map_or(String::new(), |x| format!("{x}"));
-                        csv.write_record([
+                        rmse_rows.push([
                             name.clone(),
                             plant.name().into(),
                             plumbing.slug().into(),
@@ -604,8 +586,7 @@ pub fn run(setup: &Setup, opts: &Options) -> anyhow::Result<()> {
                             format!("{}", c.spread),
                             format!("{}", c.seeds),
                             paper_rmse,
-                        ])
-                        .map_err(fail)?;
+                        ]);
                     }
                 }
                 if let (Some(p), Plumbing::Plain) = (paper, plumbing) {
@@ -615,8 +596,21 @@ pub fn run(setup: &Setup, opts: &Options) -> anyhow::Result<()> {
             }
         }
     }
-    csv.flush()
-        .map_err(|e| anyhow!("cannot write {}: {e}", path.display()))?;
+    let path = opts.out.join("rmse.csv");
+    crate::csv_file::write(
+        &path,
+        &[
+            "reference",
+            "plant",
+            "plumbing",
+            "law",
+            "rmse",
+            "seed_spread",
+            "seeds",
+            "paper_rmse",
+        ],
+        &rmse_rows,
+    )?;
     for (plumbing, law, other) in CLAIMS {
         let (a, b) = (Column::new(law, plumbing), Column::new(other, plumbing));
         for &plant in &opts.plants {

@@ -262,18 +262,6 @@ fn field(x: Option<f64>) -> String {
     x.map_or(String::new(), |v| format!("{v}"))
 }
 
-fn write_csv(path: &Path, header: &[&str], rows: &[Vec<String>]) -> anyhow::Result<()> {
-    let mut w = csv::Writer::from_path(path)
-        .map_err(|e| anyhow!("cannot write {}: {e}", path.display()))?;
-    let fail = |e: csv::Error| anyhow!("cannot write {}: {e}", path.display());
-    w.write_record(header).map_err(fail)?;
-    for r in rows {
-        w.write_record(r).map_err(fail)?;
-    }
-    w.flush()
-        .map_err(|e| anyhow!("cannot write {}: {e}", path.display()))
-}
-
 pub const SUMMARY_COLUMNS: [&str; 11] = [
     "plant",
     "plumbing",
@@ -366,7 +354,7 @@ fn write_scenarios(path: &Path, scenarios: &[Scenario]) -> anyhow::Result<()> {
             v
         })
         .collect();
-    write_csv(path, &header, &rows)
+    crate::csv_file::write(path, &header, &rows)
 }
 
 fn load_spec(path: &Path) -> anyhow::Result<crate::sweep::spec::Spec> {
@@ -456,7 +444,7 @@ fn run_steps(dist: &Path, opts: &Options) -> anyhow::Result<String> {
         }
     }
     rows.sort();
-    write_csv(
+    crate::csv_file::write(
         &opts.out.join("steps.csv"),
         &["plant", "plumbing", "law", "reference", "step", "rmse"],
         &rows,
@@ -607,7 +595,7 @@ pub fn run(dist: &Path, opts: &Options) -> anyhow::Result<()> {
             ]
         })
         .collect();
-    write_csv(
+    crate::csv_file::write(
         &opts.out.join("summary.csv"),
         &SUMMARY_COLUMNS,
         &summary_rows,
@@ -627,7 +615,7 @@ pub fn run(dist: &Path, opts: &Options) -> anyhow::Result<()> {
             ]
         })
         .collect();
-    write_csv(&opts.out.join("pairs.csv"), &PAIR_COLUMNS, &pair_rows)?;
+    crate::csv_file::write(&opts.out.join("pairs.csv"), &PAIR_COLUMNS, &pair_rows)?;
     print!("{}", report(&summary, &pairs, ranks));
     if opts.plots {
         for (plant, _) in PLANTS {

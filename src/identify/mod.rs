@@ -14,7 +14,6 @@ use fuzzy::{
     Collapse, FcmOptions, LsMethod, LsOptions, NarxModel, NarxStructure, NormKind, SignalNames,
     TsFitOptions,
 };
-use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 /// Where `--install` puts the model that the plant FMU ships as its default `model = 1`.
@@ -218,37 +217,41 @@ pub fn run(config: &Config, out: &Path, install: bool, plots: bool) -> anyhow::R
     let started = std::time::Instant::now();
     let id = identify(config)?;
     std::fs::create_dir_all(out).map_err(|e| anyhow!("cannot create {}: {e}", out.display()))?;
-    let mut csv = String::from("output,model,split,mode,rmse,nrmse,vaf\n");
-    for (o, model, split, mode, rmse, nrmse, vaf) in &id.rows {
-        let f = |x: &Option<f64>| x.map_or(String::new(), |v| format!("{v}"));
-        let _ = writeln!(
-            csv,
-            "{o},{model},{split},{mode},{},{},{}",
-            f(rmse),
-            f(nrmse),
-            f(vaf)
-        );
-    }
+    let number = |x: &Option<f64>| x.map_or(String::new(), |v| format!("{v}"));
+    crate::csv_file::write(
+        &out.join("metrics.csv"),
+        &["output", "model", "split", "mode", "rmse", "nrmse", "vaf"],
+        id.rows
+            .iter()
+            .map(|(o, model, split, mode, rmse, nrmse, vaf)| {
+                [
+                    o.clone(),
+                    model.to_string(),
+                    split.to_string(),
+                    mode.to_string(),
+                    number(rmse),
+                    number(nrmse),
+                    number(vaf),
+                ]
+            }),
+    )?;
     let write = |name: &str, text: &str| {
         let p = out.join(name);
         std::fs::write(&p, text).map_err(|e| anyhow!("cannot write {}: {e}", p.display()))
     };
-    write("metrics.csv", &csv)?;
     let ts_json = fmu_plant::identified::bundle(&id.ts, config.step).map_err(anyhow::Error::msg)?;
     write("ts_model.json", &ts_json)?;
     let arx_json =
         fmu_plant::identified::bundle(&id.arx, config.step).map_err(anyhow::Error::msg)?;
     write("arx_model.json", &arx_json)?;
     let trims = hover_trims(&id, config.step)?;
-    let mut trim_csv = String::from("model,hover_amplitude_deg\n");
-    for (model, a) in &trims {
-        let _ = writeln!(
-            trim_csv,
-            "{model},{}",
-            a.map_or(String::new(), |v| v.to_string())
-        );
-    }
-    write("trim.csv", &trim_csv)?;
+    crate::csv_file::write(
+        &out.join("trim.csv"),
+        &["model", "hover_amplitude_deg"],
+        trims
+            .iter()
+            .map(|(model, a)| [model.to_string(), number(a)]),
+    )?;
     if install {
         let path = installed_model_path();
         std::fs::write(&path, &ts_json)

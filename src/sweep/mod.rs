@@ -207,28 +207,20 @@ fn simulate(
     )
 }
 
-fn csv_field(s: &str) -> String {
-    if s.contains([',', '"', '\n']) {
-        format!("\"{}\"", s.replace('"', "\"\""))
-    } else {
-        s.to_owned()
-    }
-}
-
 /// The fields of a run's row before its measures: its id and its value of each axis.
 fn row_start(spec: &Spec, run: &BTreeMap<String, Value>) -> Vec<String> {
-    let mut fields = vec![csv_field(&run_id(run))];
-    for axis in &spec.axes {
-        fields.push(csv_field(&run[axis].to_string()));
-    }
+    let mut fields = vec![run_id(run)];
+    fields.extend(spec.axes.iter().map(|axis| run[axis].to_string()));
     fields
 }
 
-fn row_text(
+/// A run's row of runs.csv: [`row_start`], then its measures and `ok`, or no measures and
+/// the error.
+fn row(
     spec: &Spec,
     run: &BTreeMap<String, Value>,
     result: &anyhow::Result<Measures>,
-) -> String {
+) -> Vec<String> {
     let mut fields = row_start(spec, run);
     match result {
         Ok(m) => {
@@ -244,40 +236,33 @@ fn row_text(
             fields.extend(std::iter::repeat_n(String::new(), MEASURES.len() - 1));
             // One line per run, so that runs.csv can be read (and resumed) line by line.
             let one_line = format!("{e:#}").lines().collect::<Vec<_>>().join(" | ");
-            fields.push(csv_field(&format!("error: {one_line}")));
+            fields.push(format!("error: {one_line}"));
         }
     }
-    fields.join(",")
-}
-
-fn header(spec: &Spec) -> String {
-    let mut cols = vec!["run_id".to_string()];
-    cols.extend(spec.axes.iter().cloned());
-    cols.extend(MEASURES.iter().map(|s| s.to_string()));
-    cols.join(",")
-}
-
-/// Split one CSV line (quotes as written by [`csv_field`]).
-fn split_csv(line: &str) -> Vec<String> {
-    let (mut fields, mut cur, mut quoted) = (Vec::new(), String::new(), false);
-    let mut chars = line.chars().peekable();
-    while let Some(c) = chars.next() {
-        match (c, quoted) {
-            ('"', true) if chars.peek() == Some(&'"') => {
-                cur.push('"');
-                chars.next();
-            }
-            ('"', _) => quoted = !quoted,
-            (',', false) => fields.push(std::mem::take(&mut cur)),
-            _ => cur.push(c),
-        }
-    }
-    fields.push(cur);
     fields
 }
 
-fn status_col(spec: &Spec) -> usize {
-    1 + spec.axes.len() + MEASURES.len() - 1
+/// The columns of runs.csv: the run's id, its axes, its measures and its status.
+fn header(spec: &Spec) -> Vec<String> {
+    let mut cols = vec![RUN_ID.to_string()];
+    cols.extend(spec.axes.iter().cloned());
+    cols.extend(MEASURES.iter().map(|s| s.to_string()));
+    cols
+}
+
+const RUN_ID: &str = "run_id";
+const STATUS: &str = "status";
+
+/// The records of a runs.csv text, the header first; rows of any length are read (a row of
+/// the wrong length is a run to do again, not a reason to stop).
+fn records(text: &str, path: &Path) -> anyhow::Result<Vec<csv::StringRecord>> {
+    csv::ReaderBuilder::new()
+        .has_headers(false)
+        .flexible(true)
+        .from_reader(text.as_bytes())
+        .into_records()
+        .collect::<Result<_, _>>()
+        .map_err(|e| anyhow!("cannot read {}: {e}", path.display()))
 }
 
 /// What runs.csv already holds.
@@ -300,35 +285,36 @@ fn prepare(path: &Path, spec: &Spec) -> anyhow::Result<Done> {
     let head = header(spec);
     // A last line without its newline was cut off mid-write.
     let complete = &text[..text.rfind('\n').map_or(0, |i| i + 1)];
-    let mut lines = complete.lines();
-    match lines.next() {
-        None => {}
-        Some(h) if h == head => {}
-        Some(_) => {
-            return Err(anyhow!(
-                "{} holds runs of another sweep (its columns differ): use another --out directory",
-                path.display()
-            ))
-        }
+    let mut rows = records(complete, path)?.into_iter();
+    if rows
+        .next()
+        .is_some_and(|h| !h.iter().eq(head.iter().map(String::as_str)))
+    {
+        return Err(anyhow!(
+            "{} holds runs of another sweep (its columns differ): use another --out directory",
+            path.display()
+        ));
     }
-    let status = status_col(spec);
-    let (mut ok, mut kept, mut dropped) = (HashSet::new(), format!("{head}\n"), 0);
-    for line in lines.filter(|l| !l.is_empty()) {
-        let fields = split_csv(line);
-        if fields.get(status).is_some_and(|s| s == "ok") {
-            ok.insert(fields[0].clone());
-            kept.push_str(line);
-            kept.push('\n');
+    let status = head.len() - 1;
+    let mut kept = csv::Writer::from_writer(Vec::new());
+    let fail = |e: &dyn std::fmt::Display| anyhow!("cannot rewrite {}: {e}", path.display());
+    kept.write_record(&head).map_err(|e| fail(&e))?;
+    let (mut ok, mut dropped) = (HashSet::new(), 0);
+    for row in rows {
+        if row.len() == head.len() && &row[status] == "ok" {
+            ok.insert(row[0].to_owned());
+            kept.write_record(&row).map_err(|e| fail(&e))?;
         } else {
             dropped += 1;
         }
     }
-    if kept != text {
+    let kept = kept.into_inner().map_err(|e| fail(&e))?;
+    if kept != text.as_bytes() {
         // Beside the file and renamed over it, so that an interruption loses nothing.
         let tmp = path.with_extension("csv.tmp");
         std::fs::write(&tmp, &kept)
             .and_then(|()| std::fs::rename(&tmp, path))
-            .map_err(|e| anyhow!("cannot rewrite {}: {e}", path.display()))?;
+            .map_err(|e| fail(&e))?;
     }
     Ok(Done { ok, dropped })
 }
@@ -419,7 +405,7 @@ pub fn plan(spec: &Spec, out: &Path) -> anyhow::Result<()> {
         "runs": spec.runs.len(),
         "done": done.ok.len(),
         "redo": done.dropped,
-        "header": header(spec),
+        "header": crate::csv_file::line(header(spec)),
         "duration": spec.duration,
         "step": spec.step,
         "files": files,
@@ -432,7 +418,7 @@ pub fn plan(spec: &Spec, out: &Path) -> anyhow::Result<()> {
             .iter()
             .map(|(k, v)| (k.clone(), value_json(v)))
             .collect();
-        let prefix = row_start(spec, run).join(",");
+        let prefix = crate::csv_file::line(row_start(spec, run));
         let line = serde_json::json!({"index": i, "prefix": prefix, "settings": settings});
         let _ = writeln!(text, "{line}");
     }
@@ -448,10 +434,13 @@ pub fn run(spec: &Spec, dist: &Path, opts: &Options) -> anyhow::Result<()> {
         todo_all.retain(|i| selected.binary_search(i).is_ok());
     }
     let todo: Vec<&BTreeMap<String, Value>> = todo_all.iter().map(|&i| &spec.runs[i]).collect();
-    let mut file = std::fs::OpenOptions::new()
+    let file = std::fs::OpenOptions::new()
         .append(true)
         .open(&runs_path)
         .map_err(|e| anyhow!("cannot open {}: {e}", runs_path.display()))?;
+    let mut file = csv::Writer::from_writer(file);
+    let cannot_write =
+        |e: &dyn std::fmt::Display| anyhow!("cannot write {}: {e}", runs_path.display());
     let redo = match done.dropped {
         0 => String::new(),
         n => format!(" ({n} failed runs dropped from it, to do again)"),
@@ -512,8 +501,10 @@ pub fn run(spec: &Spec, dist: &Path, opts: &Options) -> anyhow::Result<()> {
         drop(tx);
         for (i, result) in rx {
             failures += usize::from(result.is_err());
-            writeln!(file, "{}", row_text(spec, todo[i], &result))?;
-            file.flush()?;
+            // Written and flushed one run at a time, so that an interruption loses no run.
+            file.write_record(row(spec, todo[i], &result))
+                .map_err(|e| cannot_write(&e))?;
+            file.flush().map_err(|e| cannot_write(&e))?;
             bar.inc(1);
         }
         Ok(())
@@ -554,22 +545,17 @@ pub fn run(spec: &Spec, dist: &Path, opts: &Options) -> anyhow::Result<()> {
 /// written (and an old one, which no longer describes runs.csv, is removed).
 pub fn finish(spec: &Spec, out: &Path, plots: bool) -> anyhow::Result<()> {
     let runs_path = out.join("runs.csv");
-    let text = std::fs::read_to_string(&runs_path)
-        .map_err(|e| anyhow!("cannot read {}: {e}", runs_path.display()))?;
-    let status = status_col(spec);
-    let statuses: BTreeMap<String, String> = text
-        .lines()
-        .skip(1)
-        .filter(|l| !l.is_empty())
-        .map(split_csv)
-        .filter(|f| f.len() > status)
-        .map(|mut f| (std::mem::take(&mut f[0]), std::mem::take(&mut f[status])))
+    let runs = Runs::read(&runs_path)?;
+    let statuses: BTreeMap<&str, &str> = runs
+        .rows
+        .iter()
+        .filter_map(|r| Some((runs.field(r, RUN_ID), runs.get(r, STATUS)?)))
         .collect();
     let (mut missing, mut failed, mut first_error) = (0, 0, None);
     for run in &spec.runs {
-        match statuses.get(&run_id(run)) {
+        match statuses.get(run_id(run).as_str()).copied() {
             None => missing += 1,
-            Some(s) if s == "ok" => {}
+            Some("ok") => {}
             Some(s) => {
                 failed += 1;
                 first_error.get_or_insert(s.strip_prefix("error: ").unwrap_or(s));
@@ -609,28 +595,12 @@ pub fn finish(spec: &Spec, out: &Path, plots: bool) -> anyhow::Result<()> {
 /// Mean measures per value of each axis and controller (law/plumbing), from everything in
 /// runs.csv.
 fn summarize(spec: &Spec, out: &Path, plots: bool) -> anyhow::Result<()> {
-    let text = std::fs::read_to_string(out.join("runs.csv"))?;
-    let rows: Vec<Vec<String>> = text
-        .lines()
-        .skip(1)
-        .filter(|l| !l.is_empty())
-        .map(split_csv)
-        .collect();
-    let col = |name: &str| {
-        1 + spec
-            .axes
-            .iter()
-            .position(|a| a == name)
-            .unwrap_or(usize::MAX - 1)
-    };
-    let measure_col =
-        |m: &str| 1 + spec.axes.len() + MEASURES.iter().position(|x| *x == m).expect("a measure");
+    let runs = Runs::read(&out.join("runs.csv"))?;
     // A key's value in a row: its column if it is an axis, else the spec's fixed value.
-    let value_of = |r: &Vec<String>, key: &str, default: &str| -> String {
+    let value_of = |r: &csv::StringRecord, key: &str, default: &str| -> String {
         spec.axes
-            .iter()
-            .position(|a| a == key)
-            .map(|i| r[1 + i].clone())
+            .contains(&key.to_string())
+            .then(|| runs.field(r, key).to_owned())
             .or_else(|| {
                 spec.runs
                     .first()
@@ -639,22 +609,20 @@ fn summarize(spec: &Spec, out: &Path, plots: bool) -> anyhow::Result<()> {
             })
             .unwrap_or_else(|| default.into())
     };
-    let algorithm_of = |r: &Vec<String>| -> String {
+    let algorithm_of = |r: &csv::StringRecord| -> String {
         format!(
             "{}/{}",
             value_of(r, "law", Law::default().slug()),
             value_of(r, "plumbing", Plumbing::default().slug())
         )
     };
-    let mut csv = String::from(
-        "axis,value,controller,runs,failed,mean_rmse,mean_iae,mean_max_error,mean_overshoot\n",
-    );
+    let mut summary: Vec<[String; 9]> = Vec::new();
     let mut table = String::new();
     for axis in spec.axes.iter().filter(|a| *a != "law" && *a != "plumbing") {
-        let mut groups: BTreeMap<(String, String), Vec<&Vec<String>>> = BTreeMap::new();
-        for r in &rows {
+        let mut groups: BTreeMap<(String, String), Vec<&csv::StringRecord>> = BTreeMap::new();
+        for r in &runs.rows {
             groups
-                .entry((r[col(axis)].clone(), algorithm_of(r)))
+                .entry((runs.field(r, axis).to_owned(), algorithm_of(r)))
                 .or_default()
                 .push(r);
         }
@@ -662,12 +630,12 @@ fn summarize(spec: &Spec, out: &Path, plots: bool) -> anyhow::Result<()> {
         for ((value, algorithm), group) in &groups {
             let ok: Vec<_> = group
                 .iter()
-                .filter(|r| r[measure_col("status")] == "ok")
+                .filter(|r| runs.field(r, STATUS) == "ok")
                 .collect();
             let mean = |m: &str| {
                 let xs: Vec<f64> = ok
                     .iter()
-                    .filter_map(|r| r[measure_col(m)].parse().ok())
+                    .filter_map(|r| runs.field(r, m).parse().ok())
                     .collect();
                 if xs.is_empty() {
                     f64::NAN
@@ -676,16 +644,17 @@ fn summarize(spec: &Spec, out: &Path, plots: bool) -> anyhow::Result<()> {
                 }
             };
             let rmse = mean("rmse");
-            let _ = writeln!(
-                csv,
-                "{axis},{},{algorithm},{},{},{rmse},{},{},{}",
-                csv_field(value),
-                group.len(),
-                group.len() - ok.len(),
-                mean("iae"),
-                mean("max_error"),
-                mean("overshoot")
-            );
+            summary.push([
+                axis.clone(),
+                value.clone(),
+                algorithm.clone(),
+                group.len().to_string(),
+                (group.len() - ok.len()).to_string(),
+                format!("{rmse}"),
+                format!("{}", mean("iae")),
+                format!("{}", mean("max_error")),
+                format!("{}", mean("overshoot")),
+            ]);
             let _ = writeln!(
                 table,
                 "{axis:<28} {value:<16} {algorithm:<22} runs {:>4}  mean RMSE {rmse:.4}",
@@ -715,8 +684,63 @@ fn summarize(spec: &Spec, out: &Path, plots: bool) -> anyhow::Result<()> {
             )?;
         }
     }
-    std::fs::write(out.join("summary.csv"), csv)?;
+    let path = out.join("summary.csv");
+    crate::csv_file::write(&path, &SUMMARY_COLUMNS, &summary)?;
     print!("{table}");
-    println!("wrote {}", out.join("summary.csv").display());
+    println!("wrote {}", path.display());
     Ok(())
+}
+
+/// The columns of summary.csv: per axis value and controller, the runs, the failed ones and
+/// the mean measures of the others.
+pub const SUMMARY_COLUMNS: [&str; 9] = [
+    "axis",
+    "value",
+    "controller",
+    "runs",
+    "failed",
+    "mean_rmse",
+    "mean_iae",
+    "mean_max_error",
+    "mean_overshoot",
+];
+
+/// runs.csv as read back, its fields looked up by column name.
+struct Runs {
+    columns: std::collections::HashMap<String, usize>,
+    rows: Vec<csv::StringRecord>,
+}
+
+impl Runs {
+    fn read(path: &Path) -> anyhow::Result<Runs> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| anyhow!("cannot read {}: {e}", path.display()))?;
+        let mut rows = records(&text, path)?.into_iter();
+        let header = rows.next().unwrap_or_default();
+        let columns: std::collections::HashMap<String, usize> = header
+            .iter()
+            .enumerate()
+            .map(|(i, h)| (h.to_owned(), i))
+            .collect();
+        if let Some(name) = [RUN_ID, STATUS]
+            .into_iter()
+            .find(|n| !columns.contains_key(*n))
+        {
+            return Err(anyhow!("{} has no column {name:?}", path.display()));
+        }
+        Ok(Runs {
+            columns,
+            rows: rows.collect(),
+        })
+    }
+
+    /// The field of `row` in the column `name`, if the row reaches it.
+    fn get<'r>(&self, row: &'r csv::StringRecord, name: &str) -> Option<&'r str> {
+        self.columns.get(name).and_then(|&i| row.get(i))
+    }
+
+    /// [`Runs::get`], empty when the row is short of the column.
+    fn field<'r>(&self, row: &'r csv::StringRecord, name: &str) -> &'r str {
+        self.get(row, name).unwrap_or("")
+    }
 }
