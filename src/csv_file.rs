@@ -21,6 +21,28 @@ where
     w.flush().map_err(|e| fail(&e))
 }
 
+/// A column of a table of `T`: its name and how a row's field is read off a `T`.
+pub type Column<T> = (&'static str, fn(&T) -> String);
+
+/// Writes one row per item of `items`, with the fields `columns` read off it.
+pub fn write_table<'a, T: 'a>(
+    path: &Path,
+    columns: &[Column<T>],
+    items: impl IntoIterator<Item = &'a T>,
+) -> anyhow::Result<()> {
+    let header: Vec<&str> = columns.iter().map(|(name, _)| *name).collect();
+    write(
+        path,
+        &header,
+        items.into_iter().map(|item| {
+            columns
+                .iter()
+                .map(|(_, field)| field(item))
+                .collect::<Vec<_>>()
+        }),
+    )
+}
+
 /// One record as the csv crate writes it, without its line end: for a file that grows a line
 /// at a time, and for the start of a row that another program completes.
 pub fn line<I, F>(fields: I) -> String

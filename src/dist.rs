@@ -127,8 +127,8 @@ fn platform_list(binaries: &Binaries) -> String {
 }
 
 fn write_ssp(out: &Path) -> anyhow::Result<()> {
-    let shipped = fmus::shipped();
-    let path = crate::ssp::package(out, &shipped[0].description, &shipped[1].description)
+    let fmus::Shipped { plant, controller } = fmus::plant_and_controller();
+    let path = crate::ssp::package(out, &plant.description, &controller.description)
         .map_err(anyhow::Error::msg)?;
     println!("wrote {}", path.display());
     Ok(())

@@ -37,18 +37,29 @@ fn spec<M: Model>(cargo_args: &'static [&'static str], example: bool) -> FmuSpec
     }
 }
 
-/// The shipped FMUs.
-pub fn shipped() -> Vec<FmuSpec> {
-    vec![
-        FmuSpec {
+/// The shipped FMUs by their part in the loop.
+pub struct Shipped {
+    pub plant: FmuSpec,
+    pub controller: FmuSpec,
+}
+
+pub fn plant_and_controller() -> Shipped {
+    Shipped {
+        plant: FmuSpec {
             resources: vec![(
                 fmu_plant::DEFAULT_MODEL_FILE,
                 crate::identify::installed_model_path(),
             )],
             ..spec::<fmu_plant::PlantFmu>(&["-p", "fmu-plant-binary"], false)
         },
-        spec::<fmu_controller::ControllerFmu>(&["-p", "fmu-controller-binary"], false),
-    ]
+        controller: spec::<fmu_controller::ControllerFmu>(&["-p", "fmu-controller-binary"], false),
+    }
+}
+
+/// The shipped FMUs, the plant first.
+pub fn shipped() -> Vec<FmuSpec> {
+    let Shipped { plant, controller } = plant_and_controller();
+    vec![plant, controller]
 }
 
 /// The layer's test FMU (not shipped).

@@ -3,6 +3,7 @@
 
 pub mod benchmark;
 pub mod binary_check;
+pub mod closed_loop;
 pub mod cross;
 pub mod csv_file;
 pub mod describe;

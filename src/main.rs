@@ -237,11 +237,11 @@ fn main() -> ExitCode {
             plan,
             summarize,
         } => (|| {
-            let shipped = fwmav::fmus::shipped();
+            let shipped = fwmav::fmus::plant_and_controller();
             let spec = fwmav::sweep::spec::Spec::load(
                 &spec,
-                &shipped[0].description,
-                &shipped[1].description,
+                &shipped.plant.description,
+                &shipped.controller.description,
             )?;
             if plan {
                 return fwmav::sweep::plan(&spec, &out);

@@ -265,14 +265,68 @@ fn instantiate(
     Ok(inst)
 }
 
-/// One closed loop of two FMUs, every same-named output/input pair connected both ways.
+/// Which FMU of a [`Loop`] a signal belongs to.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Side {
+    Plant,
+    Controller,
+}
+
+impl Side {
+    pub const BOTH: [Side; 2] = [Side::Plant, Side::Controller];
+
+    pub fn other(self) -> Side {
+        match self {
+            Side::Plant => Side::Controller,
+            Side::Controller => Side::Plant,
+        }
+    }
+}
+
+/// One FMU of a loop and its instance.
+struct Member<'a> {
+    fmu: &'a Fmu,
+    inst: InstanceCS,
+    /// The instance name: `<id>_0` for the plant, `<id>_1` for the controller.
+    name: String,
+}
+
+impl Member<'_> {
+    /// A failed call of this instance.
+    fn fail(&self, what: &str, e: &dyn std::fmt::Display) -> anyhow::Error {
+        failure(&self.fmu.id, &self.name, what, e)
+    }
+
+    fn get(&mut self, vr: u32) -> anyhow::Result<f64> {
+        let mut x = [0.0];
+        match self.inst.get_real(&[vr], &mut x) {
+            Ok(_) => Ok(x[0]),
+            Err(e) => Err(self.fail("fmi2GetReal", &e)),
+        }
+    }
+
+    fn set(&mut self, vr: u32, x: f64) -> anyhow::Result<()> {
+        match self.inst.set_real(&[vr], &[x]) {
+            Ok(_) => Ok(()),
+            Err(e) => Err(self.fail("fmi2SetReal", &e)),
+        }
+    }
+}
+
+/// A connection: an output of one side to the same-named input of the other.
+struct Link {
+    from: Side,
+    name: String,
+    source: u32,
+    target: u32,
+}
+
+/// One closed loop of a plant and a controller FMU, every same-named output/input pair
+/// connected both ways.
 pub struct Loop<'a> {
-    fmus: [&'a Fmu; 2],
-    insts: [InstanceCS; 2],
-    names: [String; 2],
-    /// (source FMU, source vr, target vr), the target being the other FMU.
-    links: Vec<(usize, u32, u32)>,
-    link_names: Vec<String>,
+    plant: Member<'a>,
+    controller: Member<'a>,
+    links: Vec<Link>,
     buffer: Vec<f64>,
 }
 
@@ -292,45 +346,67 @@ pub struct NoDrive;
 
 impl Drive for NoDrive {}
 
-/// A recorded signal: which FMU and which variable.
+/// A Real variable of one side of a loop, by value reference.
 #[derive(Clone, Copy, Debug)]
 pub struct Probe {
-    pub fmu: usize,
+    pub side: Side,
     pub vr: u32,
+}
+
+impl Probe {
+    /// The variable `name` of `fmu`, which the loop runs as `side`.
+    pub fn of(side: Side, fmu: &Fmu, name: &str) -> anyhow::Result<Probe> {
+        Ok(Probe {
+            side,
+            vr: fmu.vr(name)?,
+        })
+    }
 }
 
 impl<'a> Loop<'a> {
     pub fn new(
-        a: &'a Fmu,
-        a_starts: &StartValues,
-        b: &'a Fmu,
-        b_starts: &StartValues,
+        plant: &'a Fmu,
+        plant_starts: &StartValues,
+        controller: &'a Fmu,
+        controller_starts: &StartValues,
         stop: f64,
     ) -> anyhow::Result<Loop<'a>> {
         let _held = HoldScope::begin();
-        let fmus = [a, b];
-        let (mut links, mut link_names) = (Vec::new(), Vec::new());
-        for (src, dst) in [(0, 1), (1, 0)] {
-            let inputs = fmus[dst].names_with(Causality::Input);
-            for name in fmus[src].names_with(Causality::Output) {
+        let fmu = |side| match side {
+            Side::Plant => plant,
+            Side::Controller => controller,
+        };
+        let mut links = Vec::new();
+        for from in Side::BOTH {
+            let (source, target) = (fmu(from), fmu(from.other()));
+            let inputs = target.names_with(Causality::Input);
+            for name in source.names_with(Causality::Output) {
                 if inputs.contains(&name) {
-                    links.push((src, fmus[src].vr(name)?, fmus[dst].vr(name)?));
-                    link_names.push(name.to_owned());
+                    links.push(Link {
+                        from,
+                        name: name.to_owned(),
+                        source: source.vr(name)?,
+                        target: target.vr(name)?,
+                    });
                 }
             }
         }
-        let names = [format!("{}_0", a.id), format!("{}_1", b.id)];
-        let insts = [
-            instantiate(a, &names[0], a_starts, stop)?,
-            instantiate(b, &names[1], b_starts, stop)?,
-        ];
+        let member = |fmu: &'a Fmu, name: String, starts| -> anyhow::Result<Member<'a>> {
+            Ok(Member {
+                inst: instantiate(fmu, &name, starts, stop)?,
+                fmu,
+                name,
+            })
+        };
         Ok(Loop {
+            plant: member(plant, format!("{}_0", plant.id), plant_starts)?,
+            controller: member(
+                controller,
+                format!("{}_1", controller.id),
+                controller_starts,
+            )?,
             buffer: vec![0.0; links.len()],
-            fmus,
-            insts,
-            names,
             links,
-            link_names,
         })
     }
 
@@ -338,83 +414,74 @@ impl<'a> Loop<'a> {
         self.links.len()
     }
 
-    pub fn probe(&self, fmu: usize, name: &str) -> anyhow::Result<Probe> {
-        Ok(Probe {
-            fmu,
-            vr: self.fmus[fmu].vr(name)?,
-        })
+    /// The Real variable `name` of `side`.
+    pub fn probe(&self, side: Side, name: &str) -> anyhow::Result<Probe> {
+        Probe::of(side, self.side(side).fmu, name)
     }
 
-    /// A failed call of instance `i`.
-    fn fail(&self, i: usize, what: &str, e: &dyn std::fmt::Display) -> anyhow::Error {
-        failure(&self.fmus[i].id, &self.names[i], what, e)
+    fn side(&self, side: Side) -> &Member<'a> {
+        match side {
+            Side::Plant => &self.plant,
+            Side::Controller => &self.controller,
+        }
+    }
+
+    fn side_mut(&mut self, side: Side) -> &mut Member<'a> {
+        match side {
+            Side::Plant => &mut self.plant,
+            Side::Controller => &mut self.controller,
+        }
+    }
+
+    /// The current value of `probe`.
+    pub fn read(&mut self, probe: Probe) -> anyhow::Result<f64> {
+        self.side_mut(probe.side).get(probe.vr)
     }
 
     /// Copy every connected output (all read before any is written: Jacobi).
     fn exchange(&mut self, drive: &mut dyn Drive) -> anyhow::Result<()> {
-        for (k, &(src, vr, _)) in self.links.iter().enumerate() {
-            let mut x = [0.0];
-            if let Err(e) = self.insts[src].get_real(&[vr], &mut x) {
-                return Err(self.fail(src, "fmi2GetReal", &e));
-            }
-            self.buffer[k] = drive.transfer(&self.link_names[k], x[0]);
+        for k in 0..self.links.len() {
+            let (from, vr) = (self.links[k].from, self.links[k].source);
+            let x = self.side_mut(from).get(vr)?;
+            self.buffer[k] = drive.transfer(&self.links[k].name, x);
         }
-        for (k, &(src, _, vr)) in self.links.iter().enumerate() {
-            let dst = 1 - src;
-            if let Err(e) = self.insts[dst].set_real(&[vr], &[self.buffer[k]]) {
-                return Err(self.fail(dst, "fmi2SetReal", &e));
-            }
+        for k in 0..self.links.len() {
+            let (to, vr) = (self.links[k].from.other(), self.links[k].target);
+            let x = self.buffer[k];
+            self.side_mut(to).set(vr, x)?;
         }
         Ok(())
     }
 
-    /// Read every probe into a new row.
-    fn record(&mut self, probes: &[Probe]) -> anyhow::Result<Vec<f64>> {
-        let mut row = Vec::with_capacity(probes.len());
-        for p in probes {
-            let mut x = [0.0];
-            if let Err(e) = self.insts[p.fmu].get_real(&[p.vr], &mut x) {
-                return Err(self.fail(p.fmu, "fmi2GetReal", &e));
-            }
-            row.push(x[0]);
-        }
-        Ok(row)
-    }
-
-    /// Run `steps` steps of `h` from t = 0, recording `probes` at every communication point
-    /// (including t = 0): row k holds the values at t = k h.
-    pub fn run(&mut self, h: f64, steps: usize, probes: &[Probe]) -> anyhow::Result<Vec<Vec<f64>>> {
-        self.run_with(h, steps, probes, &mut NoDrive)
-    }
-
-    /// [`Loop::run`] with inputs and connections the master drives from outside ([`Drive`]).
-    pub fn run_with(
+    /// Run `steps` steps of `h` from t = 0 with inputs and connections the master drives from
+    /// outside ([`Drive`]); `record` reads what it needs at every communication point
+    /// (including t = 0), and entry k of the result is its record at t = k h.
+    pub fn run_with<T>(
         &mut self,
         h: f64,
         steps: usize,
-        probes: &[Probe],
         drive: &mut dyn Drive,
-    ) -> anyhow::Result<Vec<Vec<f64>>> {
+        mut record: impl FnMut(&mut Self) -> anyhow::Result<T>,
+    ) -> anyhow::Result<Vec<T>> {
         let _held = HoldScope::begin();
         let mut driven = Vec::new();
         let mut rows = Vec::with_capacity(steps + 1);
-        rows.push(self.record(probes)?);
+        rows.push(record(self)?);
         for k in 0..steps {
             let t = k as f64 * h;
             self.exchange(drive)?;
             driven.clear();
             drive.inputs(t, &mut driven);
-            for (p, x) in &driven {
-                if let Err(e) = self.insts[p.fmu].set_real(&[p.vr], &[*x]) {
-                    return Err(self.fail(p.fmu, "fmi2SetReal", &e));
+            for &(p, x) in &driven {
+                self.side_mut(p.side).set(p.vr, x)?;
+            }
+            for side in Side::BOTH {
+                let member = self.side_mut(side);
+                if let Err(e) = member.inst.do_step(t, h, true) {
+                    return Err(member.fail(&format!("fmi2DoStep at t = {t}"), &e));
                 }
             }
-            for i in 0..2 {
-                if let Err(e) = self.insts[i].do_step(t, h, true) {
-                    return Err(self.fail(i, &format!("fmi2DoStep at t = {t}"), &e));
-                }
-            }
-            rows.push(self.record(probes)?);
+            rows.push(record(self)?);
         }
         Ok(rows)
     }

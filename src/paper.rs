@@ -11,23 +11,40 @@
 //! seed's tune ([`mav_control::tuned`]); the spread of those RMSEs is the seed spread, and a
 //! difference within it is reported as a tie.
 
-use crate::master::{Drive, Fmu, Loop, Probe, StartValues};
+use crate::closed_loop::{closed_loop, controller_starts, hover_trim, rmse, Fmus, LoopSpec, Row};
+use crate::master::{Drive, Probe, Side, StartValues};
 use crate::plot::{self, Series, COLORS};
 use anyhow::anyhow;
-use mav_control::{ControllerConfig, Law, Plumbing};
+use mav_control::{Law, Plumbing};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 pub const STEP: f64 = 0.01;
 
-/// The paper's Table 2: (name, PID RMSE, adaptive fuzzy RMSE).
-pub const PAPER: [(&str, f64, f64); 6] = [
-    ("constant 10 m", 0.6630, 0.5693),
-    ("sine 1 m, 1 Hz", 0.2096, 0.0737),
-    ("square 1 m, 0.1 Hz", 0.2493, 0.2039),
-    ("step 10u(t-20)", 0.4000, 0.4023),
-    ("step 5u(t)+5u(t-20)", 0.6701, 0.6266),
-    ("step -5u(t)+10u(t-20)", 0.6695, 0.7188),
+/// One line of the paper's Table 2: a reference and the RMSE (m) the paper prints for it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PaperLine {
+    pub reference: &'static str,
+    pub pid: f64,
+    pub adaptive_fuzzy: f64,
+}
+
+const fn line(reference: &'static str, pid: f64, adaptive_fuzzy: f64) -> PaperLine {
+    PaperLine {
+        reference,
+        pid,
+        adaptive_fuzzy,
+    }
+}
+
+/// The paper's Table 2, in the order of the controller's built-in references 1..=6.
+pub const PAPER: [PaperLine; 6] = [
+    line("constant 10 m", 0.6630, 0.5693),
+    line("sine 1 m, 1 Hz", 0.2096, 0.0737),
+    line("square 1 m, 0.1 Hz", 0.2493, 0.2039),
+    line("step 10u(t-20)", 0.4000, 0.4023),
+    line("step 5u(t)+5u(t-20)", 0.6701, 0.6266),
+    line("step -5u(t)+10u(t-20)", 0.6695, 0.7188),
 ];
 
 /// A column of the paper table: a law on a plumbing.
@@ -63,10 +80,10 @@ impl Column {
 
     /// The paper's printed RMSE this column is compared with, if any: its PID for a PID,
     /// its adaptive law for the two adaptive fuzzy laws.
-    fn paper_value(self, paper: (&str, f64, f64)) -> Option<f64> {
+    fn paper_value(self, paper: PaperLine) -> Option<f64> {
         match self.law {
-            Law::Pid => Some(paper.1),
-            Law::AdaptiveFuzzy | Law::PaperFuzzy => Some(paper.2),
+            Law::Pid => Some(paper.pid),
+            Law::AdaptiveFuzzy | Law::PaperFuzzy => Some(paper.adaptive_fuzzy),
             Law::FixedFuzzy | Law::Adrc => None,
         }
     }
@@ -111,7 +128,7 @@ pub enum ReferenceSource {
 impl ReferenceSource {
     pub fn name(&self) -> String {
         match self {
-            ReferenceSource::Paper(k) => PAPER[k - 1].0.to_owned(),
+            ReferenceSource::Paper(k) => PAPER[k - 1].reference.to_owned(),
             ReferenceSource::Table { name, .. } => name.clone(),
         }
     }
@@ -200,8 +217,7 @@ pub struct Run {
     pub column: Column,
     /// 0 for the shipped gains, k for the k-th next seed's tune.
     pub rank: usize,
-    /// Row per communication point: t, reference, altitude, amp_1..4, roll, pitch.
-    pub rows: Vec<[f64; 9]>,
+    pub rows: Vec<Row>,
     pub rmse: f64,
 }
 
@@ -211,111 +227,25 @@ pub struct Setup {
     pub duration: f64,
 }
 
-/// One row per communication point t = 0, h, ..., T - h: t, reference, altitude, amp_1..4,
-/// roll, pitch.
-pub type Row = [f64; 9];
-
-/// Probes of a [`Row`], in order (the reference and the amplitudes come from the controller).
-const ROW_SIGNALS: [(usize, &str); 8] = [
-    (1, "reference_value"),
-    (0, "altitude"),
-    (1, "amp_1"),
-    (1, "amp_2"),
-    (1, "amp_3"),
-    (1, "amp_4"),
-    (0, "roll"),
-    (0, "pitch"),
-];
-
-/// Everything of one closed-loop run but the FMUs: start values, length, communication step
-/// and what the master drives from outside.
-pub struct LoopSpec<'a> {
-    pub plant: StartValues,
-    pub controller: StartValues,
-    pub duration: f64,
-    pub step: f64,
-    pub drive: &'a mut dyn Drive,
-}
-
-/// Run the controller FMU against the plant FMU and return the realigned rows.
-pub fn closed_loop(plant: &Fmu, controller: &Fmu, spec: LoopSpec) -> anyhow::Result<Vec<Row>> {
-    let mut lp = Loop::new(
-        plant,
-        &spec.plant,
-        controller,
-        &spec.controller,
-        spec.duration,
-    )?;
-    let probes = ROW_SIGNALS
-        .iter()
-        .map(|&(f, n)| lp.probe(f, n))
-        .collect::<Result<Vec<_>, _>>()?;
-    let h = spec.step;
-    let steps = (spec.duration / h).round() as usize;
-    let raw = lp.run_with(h, steps, &probes, spec.drive)?;
-    // reference_value after the step from t holds r(t): realign it with z(t).
-    let rows: Vec<Row> = (0..steps)
-        .map(|k| {
-            let (now, next) = (&raw[k], &raw[k + 1]);
-            [
-                k as f64 * h,
-                next[0],
-                now[1],
-                now[2],
-                now[3],
-                now[4],
-                now[5],
-                now[6],
-                now[7],
-            ]
-        })
-        .collect();
-    if rows.iter().any(|r| !r[2].is_finite()) {
-        return Err(anyhow!("the closed loop diverged (non-finite altitude)"));
-    }
-    Ok(rows)
-}
-
-pub fn rmse(rows: &[Row]) -> f64 {
-    (rows.iter().map(|r| (r[1] - r[2]).powi(2)).sum::<f64>() / rows.len().max(1) as f64).sqrt()
-}
-
-/// The plant starts in hover trim: its actuators at the controller's `hover_amplitude`.
-pub fn hover_trim(controller: &Fmu) -> anyhow::Result<f64> {
-    controller
-        .real_start("hover_amplitude")
-        .ok_or_else(|| anyhow!("FWMAVController declares no hover_amplitude start value"))
-}
-
-/// The controller's start values for a law on a plumbing with the gains of the `rank`-th
-/// seeded tune (0 = shipped, the FMU's own defaults).
-pub fn controller_starts(law: Law, plumbing: Plumbing, rank: usize) -> anyhow::Result<StartValues> {
-    let mut starts = StartValues {
-        integers: vec![
-            ("law".into(), law.code()),
-            ("plumbing".into(), plumbing.code()),
-        ],
-        ..Default::default()
-    };
-    if rank > 0 {
-        let config = ControllerConfig::tuned_rank(law, plumbing, rank).ok_or_else(|| {
-            anyhow!("the shipped tune of {law} on {plumbing} has no seed of rank {rank}")
-        })?;
-        starts.reals = fmu_controller::gain_starts(&config);
-    }
-    Ok(starts)
-}
-
-/// One run of the experiment through the FMUs `fmus` (plant, controller).
-fn fly(
-    fmus: &(Fmu, Fmu),
-    duration: f64,
+/// One run the experiment asks for.
+#[derive(Clone, Copy)]
+struct Job<'a> {
     plant: PlantKind,
-    reference: &ReferenceSource,
+    reference: &'a ReferenceSource,
     column: Column,
+    /// 0 for the shipped gains, k for the k-th next seed's tune.
     rank: usize,
-) -> anyhow::Result<Run> {
-    let (plant_fmu, controller) = fmus;
+}
+
+/// One run of the experiment through the loaded FMUs.
+fn fly(fmus: &Fmus, duration: f64, job: Job) -> anyhow::Result<Run> {
+    let Job {
+        plant,
+        reference,
+        column,
+        rank,
+    } = job;
+    let controller = &fmus.controller;
     let plant_starts = StartValues {
         integers: vec![("model".into(), plant.model())],
         reals: vec![("amplitude_0".into(), hover_trim(controller)?)],
@@ -335,10 +265,7 @@ fn fly(
         ReferenceSource::Paper(_) => &mut none,
         ReferenceSource::Table { samples, .. } => {
             table = TableReference {
-                input: Probe {
-                    fmu: 1,
-                    vr: controller.vr("altitude_ref")?,
-                },
+                input: Probe::of(Side::Controller, controller, "altitude_ref")?,
                 samples,
             };
             &mut table
@@ -351,7 +278,7 @@ fn fly(
         step: STEP,
         drive,
     };
-    let rows = closed_loop(plant_fmu, controller, spec)?;
+    let rows = closed_loop(&fmus.plant, controller, spec)?;
     Ok(Run {
         plant,
         reference: reference.name(),
@@ -381,45 +308,31 @@ fn write_run_csv(dir: &Path, slug: &str, run: &Run) -> anyhow::Result<()> {
     ));
     crate::csv_file::write(
         &path,
-        &[
-            "t",
-            "reference",
-            "altitude",
-            "amp_1",
-            "amp_2",
-            "amp_3",
-            "amp_4",
-            "roll",
-            "pitch",
-        ],
-        run.rows
-            .iter()
-            .map(|r| r.iter().map(|x| format!("{x}")).collect::<Vec<_>>()),
+        &Row::COLUMNS,
+        run.rows.iter().map(|r| r.values().map(|x| format!("{x}"))),
     )
 }
 
 /// Runs `jobs` on `threads` workers, each with its own loaded FMUs; results in job order.
 fn fly_all(
     setup: &Setup,
-    jobs: &[(PlantKind, &ReferenceSource, Column, usize)],
+    jobs: &[Job],
     threads: usize,
 ) -> anyhow::Result<Vec<anyhow::Result<Run>>> {
     let next = std::sync::atomic::AtomicUsize::new(0);
-    let plant_path = setup.dist.join("FWMAVPlant.fmu");
-    let controller_path = setup.dist.join("FWMAVController.fmu");
     let mut results: Vec<Option<anyhow::Result<Run>>> = (0..jobs.len()).map(|_| None).collect();
     let done = std::sync::Mutex::new(&mut results);
     std::thread::scope(|scope| -> anyhow::Result<()> {
         let workers: Vec<_> = (0..threads.clamp(1, jobs.len().max(1)))
             .map(|_| {
                 scope.spawn(|| -> anyhow::Result<()> {
-                    let fmus = (Fmu::load(&plant_path)?, Fmu::load(&controller_path)?);
+                    let fmus = Fmus::load(&setup.dist)?;
                     loop {
                         let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-                        let Some(&(plant, reference, column, rank)) = jobs.get(i) else {
+                        let Some(&job) = jobs.get(i) else {
                             return Ok(());
                         };
-                        let r = fly(&fmus, setup.duration, plant, reference, column, rank);
+                        let r = fly(&fmus, setup.duration, job);
                         done.lock().unwrap_or_else(|e| e.into_inner())[i] = Some(r);
                     }
                 })
@@ -458,12 +371,72 @@ fn verdict(a: Cell, b: Cell) -> std::cmp::Ordering {
     }
 }
 
-/// The comparisons the summary states: (plumbing, law, against).
-const CLAIMS: [(Plumbing, Law, Law); 4] = [
-    (Plumbing::Shared, Law::AdaptiveFuzzy, Law::Pid),
-    (Plumbing::Shared, Law::AdaptiveFuzzy, Law::FixedFuzzy),
-    (Plumbing::Shared, Law::AdaptiveFuzzy, Law::Adrc),
-    (Plumbing::Plain, Law::PaperFuzzy, Law::Pid),
+/// A comparison the summary states: `law` against `against` on `plumbing`.
+struct Claim {
+    plumbing: Plumbing,
+    law: Law,
+    against: Law,
+}
+
+const CLAIMS: [Claim; 4] = [
+    Claim {
+        plumbing: Plumbing::Shared,
+        law: Law::AdaptiveFuzzy,
+        against: Law::Pid,
+    },
+    Claim {
+        plumbing: Plumbing::Shared,
+        law: Law::AdaptiveFuzzy,
+        against: Law::FixedFuzzy,
+    },
+    Claim {
+        plumbing: Plumbing::Shared,
+        law: Law::AdaptiveFuzzy,
+        against: Law::Adrc,
+    },
+    Claim {
+        plumbing: Plumbing::Plain,
+        law: Law::PaperFuzzy,
+        against: Law::Pid,
+    },
+];
+
+/// On how many references a claim's law is below, tied with or above the other.
+#[derive(Default)]
+struct Tally {
+    below: usize,
+    tied: usize,
+    above: usize,
+}
+
+impl Tally {
+    fn add(&mut self, verdict: std::cmp::Ordering) {
+        match verdict {
+            std::cmp::Ordering::Less => self.below += 1,
+            std::cmp::Ordering::Equal => self.tied += 1,
+            std::cmp::Ordering::Greater => self.above += 1,
+        }
+    }
+}
+
+/// A run's RMSE, for the seed spread of its cell.
+struct Scored {
+    plant: PlantKind,
+    reference: String,
+    column: Column,
+    rmse: f64,
+}
+
+/// The columns of rmse.csv.
+pub const RMSE_COLUMNS: [&str; 8] = [
+    "reference",
+    "plant",
+    "plumbing",
+    "law",
+    "rmse",
+    "seed_spread",
+    "seeds",
+    "paper_rmse",
 ];
 
 pub fn run(setup: &Setup, opts: &Options) -> anyhow::Result<()> {
@@ -480,7 +453,12 @@ pub fn run(setup: &Setup, opts: &Options) -> anyhow::Result<()> {
                     .and_then(|t| t.combination(column.law, column.plumbing))
                     .map_or(1, |c| c.runs.len().max(1));
                 for rank in 0..opts.ranks.min(seeds).max(1) {
-                    jobs.push((plant, reference, column, rank));
+                    jobs.push(Job {
+                        plant,
+                        reference,
+                        column,
+                        rank,
+                    });
                 }
             }
         }
@@ -489,22 +467,29 @@ pub fn run(setup: &Setup, opts: &Options) -> anyhow::Result<()> {
     let mut failures = Vec::new();
     let mut simulated = 0usize;
     let mut shipped: Vec<Run> = Vec::new();
-    let mut ranked: Vec<(PlantKind, String, Column, f64)> = Vec::new();
-    for ((plant, reference, column, rank), result) in jobs.iter().zip(results) {
+    // Every run's RMSE, without its rows: the seed spreads.
+    let mut ranked: Vec<Scored> = Vec::new();
+    for (job, result) in jobs.iter().zip(results) {
         match result {
             Ok(r) => {
                 simulated += r.rows.len();
-                ranked.push((r.plant, r.reference.clone(), r.column, r.rmse));
-                if *rank == 0 {
-                    write_run_csv(&runs_dir, &reference.slug(), &r)?;
+                ranked.push(Scored {
+                    plant: r.plant,
+                    reference: r.reference.clone(),
+                    column: r.column,
+                    rmse: r.rmse,
+                });
+                if job.rank == 0 {
+                    write_run_csv(&runs_dir, &job.reference.slug(), &r)?;
                     shipped.push(r);
                 }
             }
             Err(e) => failures.push(format!(
-                "{} plant, {}, {} (seed rank {rank}): {e:#}",
-                plant.name(),
-                reference.name(),
-                column.label()
+                "{} plant, {}, {} (seed rank {}): {e:#}",
+                job.plant.name(),
+                job.reference.name(),
+                job.column.label(),
+                job.rank
             )),
         }
     }
@@ -514,8 +499,8 @@ pub fn run(setup: &Setup, opts: &Options) -> anyhow::Result<()> {
             .find(|r| r.plant == plant && r.reference == reference && r.column == column)?;
         let all: Vec<f64> = ranked
             .iter()
-            .filter(|(p, rf, c, _)| *p == plant && rf == reference && *c == column)
-            .map(|r| r.3)
+            .filter(|r| r.plant == plant && r.reference == reference && r.column == column)
+            .map(|r| r.rmse)
             .collect();
         let (lo, hi) = all
             .iter()
@@ -590,52 +575,39 @@ pub fn run(setup: &Setup, opts: &Options) -> anyhow::Result<()> {
                     }
                 }
                 if let (Some(p), Plumbing::Plain) = (paper, plumbing) {
-                    line += &format!(" | {:>9.4}  {:>11.4}", p.1, p.2);
+                    line += &format!(" | {:>9.4}  {:>11.4}", p.pid, p.adaptive_fuzzy);
                 }
                 let _ = writeln!(table, "{}", line.trim_end());
             }
         }
     }
     let path = opts.out.join("rmse.csv");
-    crate::csv_file::write(
-        &path,
-        &[
-            "reference",
-            "plant",
-            "plumbing",
-            "law",
-            "rmse",
-            "seed_spread",
-            "seeds",
-            "paper_rmse",
-        ],
-        &rmse_rows,
-    )?;
-    for (plumbing, law, other) in CLAIMS {
-        let (a, b) = (Column::new(law, plumbing), Column::new(other, plumbing));
+    crate::csv_file::write(&path, &RMSE_COLUMNS, &rmse_rows)?;
+    for claim in CLAIMS {
+        let (a, b) = (
+            Column::new(claim.law, claim.plumbing),
+            Column::new(claim.against, claim.plumbing),
+        );
         for &plant in &opts.plants {
-            let mut counts = [0usize; 3];
+            let mut tally = Tally::default();
             for reference in &opts.references {
                 let name = reference.name();
                 if let (Some(x), Some(y)) = (cell(plant, &name, a), cell(plant, &name, b)) {
-                    counts[match verdict(x, y) {
-                        std::cmp::Ordering::Less => 0,
-                        std::cmp::Ordering::Equal => 1,
-                        std::cmp::Ordering::Greater => 2,
-                    }] += 1;
+                    tally.add(verdict(x, y));
                 }
             }
-            let n: usize = counts.iter().sum();
+            let n = tally.below + tally.tied + tally.above;
             if n > 0 {
                 let _ = writeln!(
                     summary,
-                    "{plumbing} plumbing, {} plant: {} below {} on {}/{n} by more than the seed spread, tied on {}, above on {}",
+                    "{} plumbing, {} plant: {} below {} on {}/{n} by more than the seed spread, tied on {}, above on {}",
+                    claim.plumbing,
                     plant.name(),
-                    law.label(),
-                    other.label(),
-                    counts[0],
-                    counts[1],
-                    counts[2]
+                    claim.law.label(),
+                    claim.against.label(),
+                    tally.below,
+                    tally.tied,
+                    tally.above
                 );
             }
         }
@@ -683,12 +655,12 @@ fn plot_runs(
     reference: &ReferenceSource,
     runs: &[&Run],
 ) -> anyhow::Result<()> {
-    let reference_line: Vec<(f64, f64)> = runs[0].rows.iter().map(|r| (r[0], r[1])).collect();
+    let reference_line: Vec<(f64, f64)> = runs[0].rows.iter().map(|r| (r.t, r.reference)).collect();
     let traces: Vec<(String, Vec<(f64, f64)>)> = runs
         .iter()
         .map(|r| {
             let label = format!("{} (RMSE {:.3} m)", r.column.label(), r.rmse);
-            (label, r.rows.iter().map(|x| (x[0], x[2])).collect())
+            (label, r.rows.iter().map(|x| (x.t, x.altitude)).collect())
         })
         .collect();
     let mut series = vec![Series {

@@ -1,6 +1,6 @@
 //! The packaged controller closes the loop on the packaged plant in the built-in master.
 
-use fwmav::master::{Fmu, Loop, StartValues};
+use fwmav::master::{Fmu, Loop, NoDrive, Side, StartValues};
 
 fn dist(id: &str) -> Fmu {
     let path = fwmav::dist::workspace_root()
@@ -35,19 +35,24 @@ fn every_law_on_every_plumbing_holds_3_m_on_the_physics_plant() {
             4 + 6,
             "amp_1..4 one way; altitude, roll, pitch, w_b* back"
         );
-        let probes = [
-            lp.probe(0, "altitude").unwrap(),
-            lp.probe(0, "roll").unwrap(),
-        ];
-        let rows = lp.run(0.01, 3000, &probes).unwrap();
+        let altitude = lp.probe(Side::Plant, "altitude").unwrap();
+        let roll = lp.probe(Side::Plant, "roll").unwrap();
+        let rows = lp
+            .run_with(0.01, 3000, &mut NoDrive, |lp| {
+                Ok((lp.read(altitude)?, lp.read(roll)?))
+            })
+            .unwrap();
         let tail = &rows[2000..];
-        let worst = tail.iter().map(|r| (r[0] - 3.0).abs()).fold(0.0, f64::max);
+        let worst = tail
+            .iter()
+            .map(|(z, _)| (z - 3.0).abs())
+            .fold(0.0, f64::max);
         assert!(
             worst < 0.2,
             "{name}: |altitude - 3| up to {worst} m over the last 10 s"
         );
         assert!(
-            tail.iter().all(|r| r[1].abs() < 0.05),
+            tail.iter().all(|(_, roll)| roll.abs() < 0.05),
             "{name}: level flight"
         );
     }

@@ -6,8 +6,13 @@ use std::process::Command;
 fn vaf(id: &identify::Identified, output: &str, model: &str) -> f64 {
     id.rows
         .iter()
-        .find(|r| r.0 == output && r.1 == model && r.2 == "validation" && r.3 == "free-run")
-        .and_then(|r| r.6)
+        .find(|r| {
+            r.output == output
+                && r.model == model
+                && r.split == "validation"
+                && r.mode == "free-run"
+        })
+        .and_then(|r| r.vaf)
         .unwrap_or(f64::NEG_INFINITY)
 }
 

@@ -6,26 +6,30 @@ use std::process::Command;
 
 /// The spec, or its error as the command prints it.
 fn parse(text: &str) -> Result<Spec, String> {
-    let shipped = fwmav::fmus::shipped();
+    let shipped = fwmav::fmus::plant_and_controller();
     Spec::parse(
         text,
         PathBuf::from("."),
-        &shipped[0].description,
-        &shipped[1].description,
+        &shipped.plant.description,
+        &shipped.controller.description,
     )
     .map_err(|e| format!("{e:#}"))
 }
 
 #[test]
 fn every_example_spec_passes_the_checks() {
-    let shipped = fwmav::fmus::shipped();
+    let shipped = fwmav::fmus::plant_and_controller();
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("examples");
     let mut n = 0;
     for entry in std::fs::read_dir(&dir).unwrap() {
         let path = entry.unwrap().path();
         if path.extension().is_some_and(|e| e == "toml") {
-            let spec = Spec::load(&path, &shipped[0].description, &shipped[1].description)
-                .unwrap_or_else(|e| panic!("{e}"));
+            let spec = Spec::load(
+                &path,
+                &shipped.plant.description,
+                &shipped.controller.description,
+            )
+            .unwrap_or_else(|e| panic!("{e}"));
             assert!(!spec.runs.is_empty(), "{} has no runs", path.display());
             n += 1;
         }

@@ -22,6 +22,7 @@ use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
+use crate::csv_file::{write_table, Column};
 use mav_control::{Law, Plumbing};
 use scenarios::{Scenario, PLANTS};
 
@@ -262,104 +263,74 @@ fn field(x: Option<f64>) -> String {
     x.map_or(String::new(), |v| format!("{v}"))
 }
 
-pub const SUMMARY_COLUMNS: [&str; 11] = [
-    "plant",
-    "plumbing",
-    "law",
-    "scenarios",
-    "mean_cost",
-    "ci95_low",
-    "ci95_high",
-    "failures",
-    "mean_overshoot",
-    "median_settling_time",
-    "median_command_tv",
+/// The columns of summary.csv.
+const SUMMARY_COLUMNS: [Column<SummaryRow>; 11] = [
+    ("plant", |r| r.plant.clone()),
+    ("plumbing", |r| r.plumbing.slug().into()),
+    ("law", |r| r.law.slug().into()),
+    ("scenarios", |r| r.scenarios.to_string()),
+    ("mean_cost", |r| field(r.mean_cost)),
+    ("ci95_low", |r| field(r.ci.map(|c| c.0))),
+    ("ci95_high", |r| field(r.ci.map(|c| c.1))),
+    ("failures", |r| r.failures.to_string()),
+    ("mean_overshoot", |r| field(r.mean_overshoot)),
+    ("median_settling_time", |r| field(r.median_settling_time)),
+    ("median_command_tv", |r| field(r.median_command_tv)),
 ];
 
-pub const PAIR_COLUMNS: [&str; 8] = [
-    "plant",
-    "plumbing",
-    "law_a",
-    "law_b",
-    "wins_a",
-    "wins_b",
-    "ties",
-    "wilcoxon_p",
+/// The columns of pairs.csv.
+const PAIR_COLUMNS: [Column<PairRow>; 8] = [
+    ("plant", |p| p.plant.clone()),
+    ("plumbing", |p| p.plumbing.slug().into()),
+    ("law_a", |p| p.law_a.slug().into()),
+    ("law_b", |p| p.law_b.slug().into()),
+    ("wins_a", |p| p.wins_a.to_string()),
+    ("wins_b", |p| p.wins_b.to_string()),
+    ("ties", |p| p.ties.to_string()),
+    ("wilcoxon_p", |p| field(p.wilcoxon_p)),
 ];
 
-fn write_scenarios(path: &Path, scenarios: &[Scenario]) -> anyhow::Result<()> {
-    let header = [
-        "scenario",
-        "mass",
-        "lift_scale",
-        "actuator_time_constant",
-        "flap_frequency",
-        "gust_peak",
-        "gust_axis",
-        "gust_time",
-        "gust_duration",
-        "noise",
-        "payload",
-        "payload_time",
-        "reference_shape",
-        "reference_end",
-        "reference_time",
-        "reference_duration",
-        "reference_amplitude",
-        "reference_frequency",
-        "climb_rate_limit",
-        "acceleration_limit",
-    ];
-    let rows: Vec<Vec<String>> = scenarios
-        .iter()
-        .map(|s| {
-            let r = &s.reference;
-            let mut v: Vec<String> = [
-                s.mass,
-                s.lift_scale,
-                s.actuator_time_constant,
-                s.flap_frequency,
-                s.gust_peak,
-            ]
-            .iter()
-            .map(|x| format!("{x}"))
-            .collect();
-            v.insert(0, s.index.to_string());
-            v.push(s.gust_axis.into());
-            v.extend(
-                [
-                    s.gust_time,
-                    s.gust_duration,
-                    s.noise,
-                    s.payload,
-                    s.payload_time,
-                ]
-                .iter()
-                .map(|x| format!("{x}")),
-            );
-            v.push(r.shape.name().into());
-            v.extend(
-                [
-                    r.end,
-                    r.time,
-                    r.duration,
-                    r.amplitude,
-                    r.frequency,
-                    s.limits.climb_rate,
-                    s.limits.acceleration,
-                ]
-                .iter()
-                .map(|x| format!("{x}")),
-            );
-            v
-        })
-        .collect();
-    crate::csv_file::write(path, &header, &rows)
-}
+/// The columns of scenarios.csv, each with how it is read off a scenario.
+const SCENARIO_COLUMNS: [Column<Scenario>; 20] = [
+    ("scenario", |s| s.index.to_string()),
+    ("mass", |s| format!("{}", s.mass)),
+    ("lift_scale", |s| format!("{}", s.lift_scale)),
+    ("actuator_time_constant", |s| {
+        format!("{}", s.actuator_time_constant)
+    }),
+    ("flap_frequency", |s| format!("{}", s.flap_frequency)),
+    ("gust_peak", |s| format!("{}", s.gust_peak)),
+    ("gust_axis", |s| s.gust_axis.into()),
+    ("gust_time", |s| format!("{}", s.gust_time)),
+    ("gust_duration", |s| format!("{}", s.gust_duration)),
+    ("noise", |s| format!("{}", s.noise)),
+    ("payload", |s| format!("{}", s.payload)),
+    ("payload_time", |s| format!("{}", s.payload_time)),
+    ("reference_shape", |s| s.reference.shape.name().into()),
+    ("reference_end", |s| format!("{}", s.reference.end)),
+    ("reference_time", |s| format!("{}", s.reference.time)),
+    ("reference_duration", |s| {
+        format!("{}", s.reference.duration)
+    }),
+    ("reference_amplitude", |s| {
+        format!("{}", s.reference.amplitude)
+    }),
+    ("reference_frequency", |s| {
+        format!("{}", s.reference.frequency)
+    }),
+    ("climb_rate_limit", |s| format!("{}", s.limits.climb_rate)),
+    ("acceleration_limit", |s| {
+        format!("{}", s.limits.acceleration)
+    }),
+];
 
 fn load_spec(path: &Path) -> anyhow::Result<crate::sweep::spec::Spec> {
-    let shipped = crate::fmus::shipped();
-    crate::sweep::spec::Spec::load(path, &shipped[0].description, &shipped[1].description)
+    let shipped = crate::fmus::plant_and_controller();
+    crate::sweep::spec::Spec::load(
+        path,
+        &shipped.plant.description,
+        &shipped.controller.description,
+    )
 }
 
 /// The sweep spec of the step table on one plant.
@@ -395,8 +366,37 @@ pub const STEP_REFERENCES: [(&str, &str); 2] = [
     ("sine", "sine 0.5 m, 0.2 Hz"),
 ];
 
+/// A row of steps.csv: one law's RMSE on one reference at one communication step, as the
+/// sweep wrote them (text), sorted in this order of fields.
+#[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord)]
+struct StepRow {
+    plant: String,
+    plumbing: String,
+    law: String,
+    /// The reference's `reference.shape`.
+    reference: String,
+    step: String,
+    /// Empty for a failed run.
+    rmse: String,
+}
+
+impl StepRow {
+    const COLUMNS: [&'static str; 6] = ["plant", "plumbing", "law", "reference", "step", "rmse"];
+
+    fn fields(&self) -> [&str; 6] {
+        [
+            &self.plant,
+            &self.plumbing,
+            &self.law,
+            &self.reference,
+            &self.step,
+            &self.rmse,
+        ]
+    }
+}
+
 fn run_steps(dist: &Path, opts: &Options) -> anyhow::Result<String> {
-    let mut rows = Vec::new();
+    let mut rows: Vec<StepRow> = Vec::new();
     for (plant, model) in PLANTS {
         // The identified model runs at its 0.01 s sample time: only whole multiples of it.
         let steps: Vec<f64> = STEPS
@@ -433,21 +433,21 @@ fn run_steps(dist: &Path, opts: &Options) -> anyhow::Result<String> {
             } else {
                 String::new()
             };
-            rows.push(vec![
-                plant.to_string(),
-                get(c_plumbing),
-                get(c_law),
-                get(c_shape),
-                get(c_step),
+            rows.push(StepRow {
+                plant: plant.to_string(),
+                plumbing: get(c_plumbing),
+                law: get(c_law),
+                reference: get(c_shape),
+                step: get(c_step),
                 rmse,
-            ]);
+            });
         }
     }
     rows.sort();
     crate::csv_file::write(
         &opts.out.join("steps.csv"),
-        &["plant", "plumbing", "law", "reference", "step", "rmse"],
-        &rows,
+        &StepRow::COLUMNS,
+        rows.iter().map(StepRow::fields),
     )?;
     let mut table = String::from(
         "\nRMSE (m) against the communication step h (s); ratio = RMSE(0.05) / RMSE(0.01)\n",
@@ -465,13 +465,13 @@ fn run_steps(dist: &Path, opts: &Options) -> anyhow::Result<String> {
                     let at = |h: f64| {
                         rows.iter()
                             .find(|r| {
-                                r[0] == plant
-                                    && r[1] == plumbing.slug()
-                                    && r[2] == law.slug()
-                                    && r[3] == shape
-                                    && r[4].parse::<f64>().ok() == Some(h)
+                                r.plant == plant
+                                    && r.plumbing == plumbing.slug()
+                                    && r.law == law.slug()
+                                    && r.reference == shape
+                                    && r.step.parse::<f64>().ok() == Some(h)
                             })
-                            .and_then(|r| r[5].parse::<f64>().ok())
+                            .and_then(|r| r.rmse.parse::<f64>().ok())
                     };
                     let cells: String = STEPS
                         .iter()
@@ -566,7 +566,11 @@ pub fn run(dist: &Path, opts: &Options) -> anyhow::Result<()> {
         range(&accel),
         100.0 * scenarios::FEASIBLE_FRACTION
     );
-    write_scenarios(&opts.out.join("scenarios.csv"), &scenarios)?;
+    write_table(
+        &opts.out.join("scenarios.csv"),
+        &SCENARIO_COLUMNS,
+        &scenarios,
+    )?;
     let ranks = scenarios::ranks();
     let spec_path = opts.out.join("spec.toml");
     let text = scenarios::spec(&scenarios, ranks);
@@ -577,45 +581,8 @@ pub fn run(dist: &Path, opts: &Options) -> anyhow::Result<()> {
     crate::sweep::run(&spec, dist, &sweep_options(&opts.out, opts))?;
     let records = read_runs(&opts.out.join("runs.csv"))?;
     let (summary, pairs) = summarize(&records);
-    let summary_rows: Vec<Vec<String>> = summary
-        .iter()
-        .map(|r| {
-            vec![
-                r.plant.clone(),
-                r.plumbing.slug().into(),
-                r.law.slug().into(),
-                r.scenarios.to_string(),
-                field(r.mean_cost),
-                field(r.ci.map(|c| c.0)),
-                field(r.ci.map(|c| c.1)),
-                r.failures.to_string(),
-                field(r.mean_overshoot),
-                field(r.median_settling_time),
-                field(r.median_command_tv),
-            ]
-        })
-        .collect();
-    crate::csv_file::write(
-        &opts.out.join("summary.csv"),
-        &SUMMARY_COLUMNS,
-        &summary_rows,
-    )?;
-    let pair_rows: Vec<Vec<String>> = pairs
-        .iter()
-        .map(|p| {
-            vec![
-                p.plant.clone(),
-                p.plumbing.slug().into(),
-                p.law_a.slug().into(),
-                p.law_b.slug().into(),
-                p.wins_a.to_string(),
-                p.wins_b.to_string(),
-                p.ties.to_string(),
-                field(p.wilcoxon_p),
-            ]
-        })
-        .collect();
-    crate::csv_file::write(&opts.out.join("pairs.csv"), &PAIR_COLUMNS, &pair_rows)?;
+    write_table(&opts.out.join("summary.csv"), &SUMMARY_COLUMNS, &summary)?;
+    write_table(&opts.out.join("pairs.csv"), &PAIR_COLUMNS, &pairs)?;
     print!("{}", report(&summary, &pairs, ranks));
     if opts.plots {
         for (plant, _) in PLANTS {

@@ -384,12 +384,12 @@ mod tests {
     fn the_spec_is_one_the_sweep_accepts() {
         let scenarios = generate(3, 1).unwrap();
         let text = spec(&scenarios, 2);
-        let shipped = crate::fmus::shipped();
+        let shipped = crate::fmus::plant_and_controller();
         let s = crate::sweep::spec::Spec::parse(
             &text,
             std::path::PathBuf::new(),
-            &shipped[0].description,
-            &shipped[1].description,
+            &shipped.plant.description,
+            &shipped.controller.description,
         )
         .unwrap();
         assert_eq!(s.runs.len(), 3 * 2 * 2 * 5 * 2);

@@ -29,22 +29,46 @@ pub struct Identified {
     pub arx: Vec<NarxModel>,
     /// One line per FCM setting tried, saying whether it collapsed.
     pub clustering_notes: Vec<String>,
-    /// output, model, split, mode, rmse, nrmse, vaf.
     pub rows: Vec<MetricRow>,
     pub validation: Flight,
     pub ts_free_run: nalgebra::DMatrix<f64>,
     pub arx_free_run: nalgebra::DMatrix<f64>,
 }
 
-pub type MetricRow = (
-    String,
-    &'static str,
-    &'static str,
-    &'static str,
-    Option<f64>,
-    Option<f64>,
-    Option<f64>,
-);
+/// How well one model predicts one output on one run (a row of metrics.csv).
+#[derive(Clone, Debug, PartialEq)]
+pub struct MetricRow {
+    pub output: String,
+    /// `ts` or `arx`.
+    pub model: &'static str,
+    /// `training` or `validation`.
+    pub split: &'static str,
+    /// `one-step` or `free-run`.
+    pub mode: &'static str,
+    /// None where the measure is undefined (a constant output).
+    pub rmse: Option<f64>,
+    pub nrmse: Option<f64>,
+    /// Variance accounted for, %.
+    pub vaf: Option<f64>,
+}
+
+impl MetricRow {
+    pub const COLUMNS: [&'static str; 7] =
+        ["output", "model", "split", "mode", "rmse", "nrmse", "vaf"];
+
+    fn fields(&self) -> [String; 7] {
+        let number = |x: Option<f64>| x.map_or(String::new(), |v| format!("{v}"));
+        [
+            self.output.clone(),
+            self.model.into(),
+            self.split.into(),
+            self.mode.into(),
+            number(self.rmse),
+            number(self.nrmse),
+            number(self.vaf),
+        ]
+    }
+}
 
 fn ts_options(config: &Config, m: f64) -> TsFitOptions {
     let s = &config.model;
@@ -176,15 +200,15 @@ pub fn identify(config: &Config) -> anyhow::Result<Identified> {
             for (split, flight) in [("training", &train), ("validation", &validation)] {
                 let ev = model.evaluate(&flight.u, &column(&flight.y, o))?;
                 for (mode, m) in [("one-step", &ev.one_step), ("free-run", &ev.free_run)] {
-                    rows.push((
-                        name.to_string(),
-                        label,
+                    rows.push(MetricRow {
+                        output: name.to_string(),
+                        model: label,
                         split,
                         mode,
-                        m.rmse[0],
-                        m.nrmse[0],
-                        m.vaf[0],
-                    ));
+                        rmse: m.rmse[0],
+                        nrmse: m.nrmse[0],
+                        vaf: m.vaf[0],
+                    });
                     model.metrics.insert(format!("{split}_{mode}"), m.clone());
                 }
                 if split == "validation" {
@@ -196,7 +220,7 @@ pub fn identify(config: &Config) -> anyhow::Result<Identified> {
         arx_models.push(arx);
     }
     // Rows grouped as the CSV reads best: by model, split, mode, then output.
-    let order = |r: &MetricRow| (r.1 != "ts", r.2 != "training", r.3 != "one-step");
+    let order = |r: &MetricRow| (r.model != "ts", r.split != "training", r.mode != "one-step");
     rows.sort_by_key(|r| order(r));
     Ok(Identified {
         ts: ts_models,
@@ -217,23 +241,10 @@ pub fn run(config: &Config, out: &Path, install: bool, plots: bool) -> anyhow::R
     let started = std::time::Instant::now();
     let id = identify(config)?;
     std::fs::create_dir_all(out).map_err(|e| anyhow!("cannot create {}: {e}", out.display()))?;
-    let number = |x: &Option<f64>| x.map_or(String::new(), |v| format!("{v}"));
     crate::csv_file::write(
         &out.join("metrics.csv"),
-        &["output", "model", "split", "mode", "rmse", "nrmse", "vaf"],
-        id.rows
-            .iter()
-            .map(|(o, model, split, mode, rmse, nrmse, vaf)| {
-                [
-                    o.clone(),
-                    model.to_string(),
-                    split.to_string(),
-                    mode.to_string(),
-                    number(rmse),
-                    number(nrmse),
-                    number(vaf),
-                ]
-            }),
+        &MetricRow::COLUMNS,
+        id.rows.iter().map(MetricRow::fields),
     )?;
     let write = |name: &str, text: &str| {
         let p = out.join(name);
@@ -248,9 +259,12 @@ pub fn run(config: &Config, out: &Path, install: bool, plots: bool) -> anyhow::R
     crate::csv_file::write(
         &out.join("trim.csv"),
         &["model", "hover_amplitude_deg"],
-        trims
-            .iter()
-            .map(|(model, a)| [model.to_string(), number(a)]),
+        trims.iter().map(|(model, a)| {
+            [
+                model.to_string(),
+                a.map_or(String::new(), |v| format!("{v}")),
+            ]
+        }),
     )?;
     if install {
         let path = installed_model_path();
@@ -269,12 +283,16 @@ pub fn run(config: &Config, out: &Path, install: bool, plots: bool) -> anyhow::R
         "\n{:<6} {:<4} {:<10} {:<8} {:>10} {:>8} {:>9}",
         "output", "model", "split", "mode", "rmse", "nrmse", "vaf %"
     );
-    for (o, model, split, mode, rmse, nrmse, vaf) in &id.rows {
+    for r in &id.rows {
         println!(
-            "{o:<6} {model:<5} {split:<10} {mode:<8} {:>10} {:>8} {:>9}",
-            fmt(*rmse, 5),
-            fmt(*nrmse, 4),
-            fmt(*vaf, 2)
+            "{:<6} {:<5} {:<10} {:<8} {:>10} {:>8} {:>9}",
+            r.output,
+            r.model,
+            r.split,
+            r.mode,
+            fmt(r.rmse, 5),
+            fmt(r.nrmse, 4),
+            fmt(r.vaf, 2)
         );
     }
     let shown: Vec<String> = trims

@@ -1,6 +1,6 @@
-//! Tracking measures of one run, from its rows (t, reference, altitude, amp_1..4, ...).
+//! Tracking measures of one run, from its rows.
 
-use crate::paper::Row;
+use crate::closed_loop::Row;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Measures {
@@ -25,36 +25,35 @@ pub const AMPLITUDE_LIMIT: f64 = 90.0;
 
 pub fn measure(rows: &[Row], h: f64) -> Measures {
     let n = rows.len().max(1) as f64;
-    let e = |r: &Row| r[1] - r[2];
-    let rmse = crate::paper::rmse(rows);
-    let iae = rows.iter().map(|r| e(r).abs()).sum::<f64>() * h;
-    let max_error = rows.iter().map(|r| e(r).abs()).fold(0.0, f64::max);
+    let rmse = crate::closed_loop::rmse(rows);
+    let iae = rows.iter().map(|r| r.error().abs()).sum::<f64>() * h;
+    let max_error = rows.iter().map(|r| r.error().abs()).fold(0.0, f64::max);
     let saturated = rows
         .iter()
-        .filter(|r| r[3..7].iter().any(|a| a.abs() >= AMPLITUDE_LIMIT - 1e-9))
+        .filter(|r| r.amp.iter().any(|a| a.abs() >= AMPLITUDE_LIMIT - 1e-9))
         .count();
     // The last sample where the reference moved, and the size of that move (from the
     // vehicle's initial altitude when the reference never moves).
     let last_change = (1..rows.len())
         .rev()
-        .find(|&k| (rows[k][1] - rows[k - 1][1]).abs() > 1e-9);
+        .find(|&k| (rows[k].reference - rows[k - 1].reference).abs() > 1e-9);
     let (start, before) = match last_change {
-        Some(k) => (k, rows[k - 1][1]),
-        None => (0, rows.first().map_or(0.0, |r| r[2])),
+        Some(k) => (k, rows[k - 1].reference),
+        None => (0, rows.first().map_or(0.0, |r| r.altitude)),
     };
     let (overshoot, settling_time) = match rows.last() {
         Some(last) if start + 1 < rows.len() => {
-            let target = last[1];
+            let target = last.reference;
             let step = target - before;
             let sign = if step >= 0.0 { 1.0 } else { -1.0 };
             let overshoot = rows[start..]
                 .iter()
-                .map(|r| sign * (r[2] - target))
+                .map(|r| sign * (r.altitude - target))
                 .fold(0.0, f64::max);
             let band = (0.02 * step.abs()).max(0.05);
             let settled_from = (start..rows.len())
                 .rev()
-                .find(|&k| e(&rows[k]).abs() > band)
+                .find(|&k| rows[k].error().abs() > band)
                 .map_or(start, |k| k + 1);
             let settling = (settled_from < rows.len()).then(|| (settled_from - start) as f64 * h);
             (overshoot, settling)
@@ -63,7 +62,12 @@ pub fn measure(rows: &[Row], h: f64) -> Measures {
     };
     let variation: f64 = rows
         .windows(2)
-        .map(|w| (3..7).map(|i| (w[1][i] - w[0][i]).abs()).sum::<f64>() / 4.0)
+        .map(|w| {
+            (0..4)
+                .map(|i| (w[1].amp[i] - w[0].amp[i]).abs())
+                .sum::<f64>()
+                / 4.0
+        })
         .sum();
     Measures {
         rmse,
@@ -84,17 +88,14 @@ mod tests {
         (0..1000)
             .map(|k| {
                 let t = k as f64 * 0.01;
-                [
+                Row {
                     t,
-                    reference(t),
-                    altitude(t),
-                    60.0,
-                    60.0,
-                    60.0,
-                    60.0,
-                    0.0,
-                    0.0,
-                ]
+                    reference: reference(t),
+                    altitude: altitude(t),
+                    amp: [60.0; 4],
+                    roll: 0.0,
+                    pitch: 0.0,
+                }
             })
             .collect()
     }
@@ -131,7 +132,7 @@ mod tests {
             .enumerate()
             .map(|(k, mut row)| {
                 if k % 4 == 0 {
-                    row[4] = 90.0;
+                    row.amp[1] = 90.0;
                 }
                 row
             })
@@ -149,7 +150,7 @@ mod tests {
             .into_iter()
             .enumerate()
             .map(|(k, mut row)| {
-                row[3] = if k % 2 == 0 { 60.0 } else { 62.0 };
+                row.amp[0] = if k % 2 == 0 { 60.0 } else { 62.0 };
                 row
             })
             .collect();

@@ -10,14 +10,16 @@
 //! so that parts done anywhere merge into the whole; `--plan` prints what is still to do, and
 //! `--summarize` writes the summary once every run is in (scripts/sweep.py on Dask uses them).
 
+mod drive;
 pub mod metrics;
 pub mod spec;
 
-use crate::master::{Drive, Fmu, Probe, StartValues};
-use crate::paper::{self, LoopSpec, ReferenceSource, Row};
+use crate::closed_loop::{self, Fmus, LoopSpec, Row};
+use crate::master::StartValues;
+use crate::paper::ReferenceSource;
 use crate::plot::{self, Series, COLORS};
 use anyhow::anyhow;
-use fuzzy::SplitMix64;
+use drive::{Disturbances, Fed};
 use mav_control::{Law, Plumbing};
 use metrics::{measure, Measures};
 use spec::{run_id, Spec, Value};
@@ -39,54 +41,12 @@ pub const MEASURES: [&str; 8] = [
     "status",
 ];
 
-/// What the master feeds `altitude_ref`: samples from a file or a shaped reference.
-enum Fed<'a> {
-    Table(&'a [(f64, f64)]),
-    Shape(mav_control::Reference),
-}
-
-/// Disturbances, sensor noise and a fed reference, applied by the master.
-struct Disturbances<'a> {
-    payload: Option<(Probe, f64, f64)>,
-    gust: Option<(Probe, f64, f64, f64)>,
-    noise: Option<(f64, SplitMix64)>,
-    reference: Option<(Probe, Fed<'a>)>,
-}
-
-impl Drive for Disturbances<'_> {
-    fn inputs(&mut self, t: f64, out: &mut Vec<(Probe, f64)>) {
-        if let Some((p, kg, at)) = self.payload {
-            out.push((p, if t >= at { kg } else { 0.0 }));
-        }
-        if let Some((p, peak, at, length)) = self.gust {
-            let phase = (t - at) / length;
-            let w = if (0.0..=1.0).contains(&phase) {
-                0.5 * peak * (1.0 - (std::f64::consts::TAU * phase).cos())
-            } else {
-                0.0
-            };
-            out.push((p, w));
-        }
-        match &self.reference {
-            Some((p, Fed::Table(samples))) => out.push((*p, paper::interpolate(samples, t))),
-            Some((p, Fed::Shape(r))) => out.push((*p, r.value(t))),
-            None => {}
-        }
-    }
-
-    fn transfer(&mut self, name: &str, value: f64) -> f64 {
-        match (&mut self.noise, name) {
-            (Some((sigma, rng)), "altitude") => value + *sigma * rng.normal(),
-            _ => value,
-        }
-    }
-}
-
 /// The communication step of a run: `master.step`, or the spec's `step`.
 fn step_of(spec: &Spec, run: &BTreeMap<String, Value>) -> f64 {
     number(run, "master.step", spec.step)
 }
 
+/// The run's number at `key`, or `default`.
 fn number(run: &BTreeMap<String, Value>, key: &str, default: f64) -> f64 {
     match run.get(key) {
         Some(Value::Number(x)) => *x,
@@ -95,14 +55,10 @@ fn number(run: &BTreeMap<String, Value>, key: &str, default: f64) -> f64 {
 }
 
 /// One run of the spec through the packaged FMUs.
-fn simulate(
-    plant: &Fmu,
-    controller: &Fmu,
-    spec: &Spec,
-    run: &BTreeMap<String, Value>,
-) -> anyhow::Result<Vec<Row>> {
+fn simulate(fmus: &Fmus, spec: &Spec, run: &BTreeMap<String, Value>) -> anyhow::Result<Vec<Row>> {
+    let Fmus { plant, controller } = fmus;
     let mut p = StartValues {
-        reals: vec![("amplitude_0".into(), paper::hover_trim(controller)?)],
+        reals: vec![("amplitude_0".into(), closed_loop::hover_trim(controller)?)],
         ..Default::default()
     };
     let text = |key: &str| match run.get(key) {
@@ -111,7 +67,8 @@ fn simulate(
     };
     let law = text("law").map_or(Ok(Law::default()), Law::from_slug)?;
     let plumbing = text("plumbing").map_or(Ok(Plumbing::default()), Plumbing::from_slug)?;
-    let mut c = paper::controller_starts(law, plumbing, number(run, "gains_rank", 0.0) as usize)?;
+    let mut c =
+        closed_loop::controller_starts(law, plumbing, number(run, "gains_rank", 0.0) as usize)?;
     let table = match run.get("reference") {
         Some(Value::Text(file)) => match ReferenceSource::from_csv(&spec.base.join(file))? {
             ReferenceSource::Table { samples, .. } => Some(samples),
@@ -152,49 +109,13 @@ fn simulate(
             Value::Text(s) => starts.strings.push((name.into(), s.clone())),
         }
     }
-    let probe = |fmu: &Fmu, index, name: &str| fmu.vr(name).map(|vr| Probe { fmu: index, vr });
-    let payload = number(run, "disturbance.payload", 0.0);
-    let gust = number(run, "disturbance.gust", 0.0);
-    let noise = number(run, "noise.altitude", 0.0);
-    let mut drive = Disturbances {
-        payload: (payload > 0.0)
-            .then(|| {
-                probe(plant, 0, "payload")
-                    .map(|p| (p, payload, number(run, "disturbance.payload_time", 0.0)))
-            })
-            .transpose()?,
-        gust: (gust > 0.0)
-            .then(|| {
-                let axis = match run.get("disturbance.gust_axis") {
-                    Some(Value::Text(a)) => a.clone(),
-                    _ => "x".to_string(),
-                };
-                probe(plant, 0, &format!("wind_{axis}")).map(|p| {
-                    (
-                        p,
-                        gust,
-                        number(run, "disturbance.gust_time", 10.0),
-                        number(run, "disturbance.gust_duration", 2.0).max(1e-3),
-                    )
-                })
-            })
-            .transpose()?,
-        noise: (noise > 0.0).then(|| {
-            (
-                noise,
-                SplitMix64::new(number(run, "noise.seed", 0.0) as u64),
-            )
-        }),
-        reference: match (&table, shaped) {
-            (Some(samples), _) => Some((
-                probe(controller, 1, "altitude_ref")?,
-                Fed::Table(samples.as_slice()),
-            )),
-            (None, Some(r)) => Some((probe(controller, 1, "altitude_ref")?, Fed::Shape(r))),
-            (None, None) => None,
-        },
+    let fed = match (&table, shaped) {
+        (Some(samples), _) => Some(Fed::Table(samples.as_slice())),
+        (None, Some(r)) => Some(Fed::Shape(r)),
+        (None, None) => None,
     };
-    paper::closed_loop(
+    let mut drive = Disturbances::of(run, fmus, fed)?;
+    closed_loop::closed_loop(
         plant,
         controller,
         LoopSpec {
@@ -471,24 +392,20 @@ pub fn run(spec: &Spec, dist: &Path, opts: &Options) -> anyhow::Result<()> {
     }
     let next = AtomicUsize::new(0);
     let (tx, rx) = mpsc::channel::<(usize, anyhow::Result<Measures>)>();
-    let plant_path = dist.join("FWMAVPlant.fmu");
-    let controller_path = dist.join("FWMAVController.fmu");
     let mut failures = 0;
     std::thread::scope(|scope| -> anyhow::Result<()> {
         for _ in 0..opts.jobs.max(1) {
             let tx = tx.clone();
             let (todo, next) = (&todo, &next);
-            let (plant_path, controller_path) = (&plant_path, &controller_path);
             scope.spawn(move || {
-                let fmus =
-                    Fmu::load(plant_path).and_then(|p| Fmu::load(controller_path).map(|c| (p, c)));
+                let fmus = Fmus::load(dist);
                 loop {
                     let i = next.fetch_add(1, Ordering::Relaxed);
                     if i >= todo.len() {
                         break;
                     }
                     let result = match &fmus {
-                        Ok((p, c)) => simulate(p, c, spec, todo[i])
+                        Ok(fmus) => simulate(fmus, spec, todo[i])
                             .map(|rows| measure(&rows, step_of(spec, todo[i]))),
                         Err(e) => Err(anyhow!("{e:#}")),
                     };
