@@ -134,7 +134,7 @@ fn main() {
                     cost,
                     knobs: params
                         .iter()
-                        .map(|p| (p.path().to_string(), (p.knob.get)(&config)))
+                        .map(|p| (p.path.to_string(), (p.get)(&config)))
                         .collect::<BTreeMap<_, _>>(),
                 })
                 .collect();

@@ -5,7 +5,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::error::ConfigError;
+use crate::knob::{knob, Knob};
 use crate::signals::Measurement;
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -41,25 +41,23 @@ impl Default for AttitudeConfig {
     }
 }
 
-impl AttitudeConfig {
-    pub fn validate(&self) -> Result<(), ConfigError> {
-        for (name, v) in [
-            ("attitude.kp_roll", self.kp_roll),
-            ("attitude.kd_roll", self.kd_roll),
-            ("attitude.kp_pitch", self.kp_pitch),
-            ("attitude.kd_pitch", self.kd_pitch),
-            ("attitude.kd_yaw", self.kd_yaw),
-            ("attitude.limit_deg", self.limit_deg),
-        ] {
-            if !(v.is_finite() && v >= 0.0) {
-                return Err(ConfigError::Inconsistent(format!(
-                    "{name} must be finite and >= 0, got {v}"
-                )));
-            }
-        }
-        Ok(())
-    }
-}
+/// The attitude hold's knobs: placed by hand (see [`AttitudeConfig::default`]), not tuned,
+/// and not FMU parameters; `attitude.*` in JSON configurations and `key=value` edits.
+#[rustfmt::skip]
+pub const ATTITUDE_KNOBS: &[Knob] = &[
+    knob!("kp_roll", attitude.kp_roll, "deg/rad", (0.0, 1e3), Fixed,
+        "Attitude hold: differential amplitude per rad of roll"),
+    knob!("kd_roll", attitude.kd_roll, "deg.s/rad", (0.0, 1e3), Fixed,
+        "Attitude hold: differential amplitude per rad/s of roll rate (w_bx)"),
+    knob!("kp_pitch", attitude.kp_pitch, "deg/rad", (0.0, 1e3), Fixed,
+        "Attitude hold: differential amplitude per rad of pitch"),
+    knob!("kd_pitch", attitude.kd_pitch, "deg.s/rad", (0.0, 1e3), Fixed,
+        "Attitude hold: differential amplitude per rad/s of pitch rate (w_by)"),
+    knob!("kd_yaw", attitude.kd_yaw, "deg.s/rad", (0.0, 1e3), Fixed,
+        "Attitude hold: differential amplitude per rad/s of yaw rate (w_bz)"),
+    knob!("limit", attitude.limit_deg, "deg", (0.0, 90.0), Fixed,
+        "Attitude hold: bound on each differential command"),
+];
 
 /// (roll, pitch, yaw) differential commands, deg.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]

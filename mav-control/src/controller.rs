@@ -188,8 +188,7 @@ impl ControllerConfig {
             )));
         }
         self.fuzzy.check_consistency()?;
-        self.paper.check_consistency()?;
-        self.attitude.validate()
+        self.paper.check_consistency()
     }
 
     /// Sets the knob at `path` (`"pid.kp"`), checking its range.

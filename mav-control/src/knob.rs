@@ -71,6 +71,48 @@ impl Knob {
     pub fn is_tuned(&self) -> bool {
         self.search != Search::Fixed
     }
+
+    /// The search variable: the value itself, or for a relative rate the ratio
+    /// rate / (closing gain x loop gain) (see [`Search::RelativeRate`]).
+    fn search_variable(&self, c: &ControllerConfig) -> f64 {
+        let v = (self.get)(c);
+        match self.search {
+            Search::RelativeRate(..) => v / (c.closing_gain() * c.loop_gain()),
+            _ => v,
+        }
+    }
+
+    /// Where the knob's value in `c` lies in its search interval, mapped to [0, 1] (0 for a
+    /// fixed knob).
+    pub fn search_point(&self, c: &ControllerConfig) -> f64 {
+        let v = self.search_variable(c);
+        let u = match self.search {
+            Search::Fixed => 0.0,
+            Search::Linear(lo, hi) => (v - lo) / (hi - lo),
+            Search::Log(lo, hi) | Search::RelativeRate(lo, hi) => {
+                (v.ln() - lo.ln()) / (hi.ln() - lo.ln())
+            }
+        };
+        if u.is_finite() {
+            u.clamp(0.0, 1.0)
+        } else {
+            0.0
+        }
+    }
+
+    /// Sets the knob to the point `u` of its search interval (a fixed knob is left alone); a
+    /// relative rate after the gains it is relative to (the tuner's space keeps them last).
+    pub fn set_search_point(&self, c: &mut ControllerConfig, u: f64) {
+        let u = u.clamp(0.0, 1.0);
+        let log = |lo: f64, hi: f64| (lo.ln() + u * (hi.ln() - lo.ln())).exp();
+        let v = match self.search {
+            Search::Fixed => return,
+            Search::Linear(lo, hi) => lo + u * (hi - lo),
+            Search::Log(lo, hi) => log(lo, hi),
+            Search::RelativeRate(lo, hi) => log(lo, hi) * c.closing_gain() * c.loop_gain(),
+        };
+        (self.set)(c, v);
+    }
 }
 
 /// Declares a [`Knob`] on a field of [`ControllerConfig`]:
@@ -104,7 +146,8 @@ macro_rules! knob {
 }
 pub(crate) use knob;
 
-/// Every knob of every table, in a fixed order (general, stages, then each law's).
+/// Every knob of every table, in a fixed order (general, stages, each law's, then the
+/// attitude hold's).
 pub fn all() -> impl Iterator<Item = &'static Knob> {
     [
         crate::controller::GENERAL_KNOBS,
@@ -116,6 +159,7 @@ pub fn all() -> impl Iterator<Item = &'static Knob> {
         crate::adrc::ADRC_KNOBS,
         crate::adrc::ADRC_OBSERVER_KNOBS,
         crate::paper_fuzzy::PAPER_KNOBS,
+        crate::attitude::ATTITUDE_KNOBS,
     ]
     .into_iter()
     .flatten()
@@ -129,4 +173,36 @@ pub fn by_path(path: &str) -> Result<&'static Knob, ConfigError> {
             name: path.to_owned(),
             known: all().map(|k| k.path).collect::<Vec<_>>().join(", "),
         })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The value at a knob's path in the configuration's JSON form.
+    fn at(json: &serde_json::Value, path: &str) -> Option<f64> {
+        path.split('.').fold(json, |v, key| &v[key]).as_f64()
+    }
+
+    #[test]
+    fn every_knob_is_the_setting_at_its_json_path_and_set_checks_its_range() {
+        let config = ControllerConfig::default();
+        let json = serde_json::to_value(&config).unwrap();
+        for k in all() {
+            assert_eq!(at(&json, k.path), Some((k.get)(&config)), "{}", k.path);
+            let inside = if k.admits(1.0) { 1.0 } else { k.max };
+            let mut c = config.clone();
+            c.set(k.path, inside).unwrap();
+            assert_eq!(at(&serde_json::to_value(&c).unwrap(), k.path), Some(inside));
+            for outside in [f64::NAN, k.max * 2.0 + 1.0] {
+                let e = c.set(k.path, outside).unwrap_err().to_string();
+                assert!(e.contains(k.path), "{e}");
+            }
+        }
+        let names: Vec<&str> = all().map(|k| k.path).collect();
+        let mut unique = names.clone();
+        unique.sort_unstable();
+        unique.dedup();
+        assert_eq!(unique.len(), names.len(), "a path declared twice");
+    }
 }

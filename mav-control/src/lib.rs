@@ -66,7 +66,7 @@ pub use rule_base::{Inference, RuleBase, RULES, SETS};
 pub use signals::{Command, Measurement};
 pub use sim::{run, ControlledPlant, RunStats, SensorNoise, VerticalSurrogate};
 pub use stages::{StageConfig, Stages};
-pub use tuning::{tune, TrainingCase, TuneResult, TunedParam};
+pub use tuning::{tune, TrainingCase, TuneResult};
 
 /// The examples of README.md, run as doctests so that they stay true.
 #[doc = include_str!("../README.md")]

@@ -41,63 +41,10 @@ pub struct TrainingCase<P> {
     pub noise: Option<SensorNoise>,
 }
 
-/// A tuned parameter: a knob with a search interval, and the map between its value and
-/// the unit interval the search moves in.
-#[derive(Clone, Copy, Debug)]
-pub struct TunedParam {
-    pub knob: &'static Knob,
-}
-
-impl TunedParam {
-    pub fn path(&self) -> &'static str {
-        self.knob.path
-    }
-
-    /// The search variable: the value itself, or for a relative rate the ratio
-    /// rate / (closing gain x loop gain) (see [`Search::RelativeRate`]).
-    fn variable(&self, c: &ControllerConfig) -> f64 {
-        let v = (self.knob.get)(c);
-        match self.knob.search {
-            Search::RelativeRate(..) => v / (c.closing_gain() * c.loop_gain()),
-            _ => v,
-        }
-    }
-
-    fn unit_of(&self, c: &ControllerConfig) -> f64 {
-        let v = self.variable(c);
-        let u = match self.knob.search {
-            Search::Fixed => 0.0,
-            Search::Linear(lo, hi) => (v - lo) / (hi - lo),
-            Search::Log(lo, hi) | Search::RelativeRate(lo, hi) => {
-                (v.ln() - lo.ln()) / (hi.ln() - lo.ln())
-            }
-        };
-        if u.is_finite() {
-            u.clamp(0.0, 1.0)
-        } else {
-            0.0
-        }
-    }
-
-    /// Sets the knob to the point `u` of its interval; a relative rate after the gains it is
-    /// relative to (the space keeps them last).
-    fn set_unit(&self, c: &mut ControllerConfig, u: f64) {
-        let u = u.clamp(0.0, 1.0);
-        let log = |lo: f64, hi: f64| (lo.ln() + u * (hi.ln() - lo.ln())).exp();
-        let v = match self.knob.search {
-            Search::Fixed => return,
-            Search::Linear(lo, hi) => lo + u * (hi - lo),
-            Search::Log(lo, hi) => log(lo, hi),
-            Search::RelativeRate(lo, hi) => log(lo, hi) * c.closing_gain() * c.loop_gain(),
-        };
-        (self.knob.set)(c, v);
-    }
-}
-
 /// The search space of a law on a plumbing: every tuned knob the two read
 /// ([`ControllerConfig::knobs`]), the relative rates last. Every law gets the knobs of the
 /// stages it reads, so no law gets a tuned stage another is denied.
-pub fn space(law: Law, plumbing: Plumbing) -> Vec<TunedParam> {
+pub fn space(law: Law, plumbing: Plumbing) -> Vec<&'static Knob> {
     let knobs: Vec<&'static Knob> = ControllerConfig::knobs(law, plumbing)
         .into_iter()
         .filter(|k| k.is_tuned())
@@ -107,7 +54,7 @@ pub fn space(law: Law, plumbing: Plumbing) -> Vec<TunedParam> {
         .iter()
         .filter(|k| !relative(k))
         .chain(knobs.iter().filter(|k| relative(k)))
-        .map(|&knob| TunedParam { knob })
+        .copied()
         .collect()
 }
 
@@ -311,7 +258,7 @@ pub struct TuneResult {
 /// basins and one seeded search settles in one of them.
 pub fn tune_best_of<P: ControlledPlant + Clone + Sync>(
     base: &ControllerConfig,
-    space: &[TunedParam],
+    space: &[&Knob],
     cases: &[TrainingCase<P>],
     budget: usize,
     seeds: &[u64],
@@ -336,7 +283,7 @@ pub fn tune_best_of<P: ControlledPlant + Clone + Sync>(
 /// compass restart has converged).
 pub fn tune<P: ControlledPlant + Clone>(
     base: &ControllerConfig,
-    space: &[TunedParam],
+    space: &[&Knob],
     cases: &[TrainingCase<P>],
     budget: usize,
     seed: u64,
@@ -349,7 +296,7 @@ pub fn tune<P: ControlledPlant + Clone>(
 /// `budget` evaluations: the second stage of the shipped procedure, for every law alike.
 pub fn refine<P: ControlledPlant + Clone>(
     base: &ControllerConfig,
-    space: &[TunedParam],
+    space: &[&Knob],
     cases: &[TrainingCase<P>],
     budget: usize,
     dt: f64,
@@ -359,7 +306,7 @@ pub fn refine<P: ControlledPlant + Clone>(
 
 fn search<P: ControlledPlant + Clone>(
     base: &ControllerConfig,
-    space: &[TunedParam],
+    space: &[&Knob],
     cases: &[TrainingCase<P>],
     budget: usize,
     random_budget: usize,
@@ -370,7 +317,7 @@ fn search<P: ControlledPlant + Clone>(
     let make = |x: &[f64]| {
         let mut c = base.clone();
         for (p, &u) in space.iter().zip(x) {
-            p.set_unit(&mut c, u);
+            p.set_search_point(&mut c, u);
         }
         c
     };
@@ -378,7 +325,7 @@ fn search<P: ControlledPlant + Clone>(
     let mut evals = 1usize;
     let mut best = Incumbent {
         cost: initial_cost,
-        x: space.iter().map(|p| p.unit_of(base)).collect(),
+        x: space.iter().map(|p| p.search_point(base)).collect(),
         history: vec![(0, initial_cost)],
     };
     let mut samples: Vec<(f64, Vec<f64>)> = Vec::new();
@@ -439,7 +386,7 @@ fn search<P: ControlledPlant + Clone>(
     let config = make(&best.x);
     let values = space
         .iter()
-        .map(|p| (p.path().to_string(), (p.knob.get)(&config)))
+        .map(|p| (p.path.to_string(), (p.get)(&config)))
         .collect();
     TuneResult {
         config,

@@ -874,7 +874,7 @@ fn every_law_searches_the_knobs_of_the_stages_it_reads_and_no_others() {
     for (law, plumbing) in combinations() {
         let space: Vec<&str> = tuning::space(law, plumbing)
             .iter()
-            .map(|p| p.path())
+            .map(|p| p.path)
             .collect();
         let has = |k: &str| space.contains(&k);
         let plain = plumbing == Plumbing::Plain;
@@ -915,11 +915,11 @@ fn every_law_searches_the_knobs_of_the_stages_it_reads_and_no_others() {
         // The relative rates come after the gains they are relative to.
         let first_relative = tuning::space(law, plumbing)
             .iter()
-            .position(|p| matches!(p.knob.search, mav_control::Search::RelativeRate(..)));
+            .position(|p| matches!(p.search, mav_control::Search::RelativeRate(..)));
         if let Some(i) = first_relative {
             assert!(tuning::space(law, plumbing)[i..]
                 .iter()
-                .all(|p| matches!(p.knob.search, mav_control::Search::RelativeRate(..))));
+                .all(|p| matches!(p.search, mav_control::Search::RelativeRate(..))));
         }
     }
     // The fixed law is tuned on its own, without the learning rates.
@@ -929,7 +929,7 @@ fn every_law_searches_the_knobs_of_the_stages_it_reads_and_no_others() {
         "fuzzy.rate_centre",
         "fuzzy.rate_width",
     ] {
-        assert!(fixed.iter().all(|p| p.path() != learning), "{learning}");
+        assert!(fixed.iter().all(|p| p.path != learning), "{learning}");
     }
 }
 
@@ -949,13 +949,13 @@ fn refinement_starts_from_its_base_and_spends_no_more_than_its_budget() {
     let moved: Vec<&str> = space
         .iter()
         .filter(|p| {
-            let (now, was) = ((p.knob.get)(&one.config), (p.knob.get)(&base));
+            let (now, was) = ((p.get)(&one.config), (p.get)(&base));
             (now - was).abs() > 1e-9 * was.abs().max(1e-9)
         })
-        .map(|p| p.path())
+        .map(|p| p.path)
         .collect();
     assert!(
-        moved.is_empty() || moved == [space[0].path()],
+        moved.is_empty() || moved == [space[0].path],
         "moved {moved:?}"
     );
     // Fields outside the space keep the base's values.
