@@ -1,6 +1,7 @@
 //! One closed-loop run of the packaged FMUs, as `paper`, `sweep` and `benchmark` fly it: the
 //! controller against the plant, the signals of every communication point recorded by name.
 
+use crate::csv_file::Column;
 use crate::master::{Drive, Fmu, Loop, Probe, Side, StartValues};
 use anyhow::anyhow;
 use mav_control::{ControllerConfig, Law, Plumbing};
@@ -24,33 +25,18 @@ pub struct Row {
 }
 
 impl Row {
-    /// The columns of a run's CSV file, in the order of [`Row::values`].
-    pub const COLUMNS: [&'static str; 9] = [
-        "t",
-        "reference",
-        "altitude",
-        "amp_1",
-        "amp_2",
-        "amp_3",
-        "amp_4",
-        "roll",
-        "pitch",
+    /// The columns of a run's CSV file.
+    pub const COLUMNS: [Column<Row>; 9] = [
+        ("t", |r| format!("{}", r.t)),
+        ("reference", |r| format!("{}", r.reference)),
+        ("altitude", |r| format!("{}", r.altitude)),
+        ("amp_1", |r| format!("{}", r.amp[0])),
+        ("amp_2", |r| format!("{}", r.amp[1])),
+        ("amp_3", |r| format!("{}", r.amp[2])),
+        ("amp_4", |r| format!("{}", r.amp[3])),
+        ("roll", |r| format!("{}", r.roll)),
+        ("pitch", |r| format!("{}", r.pitch)),
     ];
-
-    pub fn values(&self) -> [f64; 9] {
-        let [a1, a2, a3, a4] = self.amp;
-        [
-            self.t,
-            self.reference,
-            self.altitude,
-            a1,
-            a2,
-            a3,
-            a4,
-            self.roll,
-            self.pitch,
-        ]
-    }
 
     /// Reference minus altitude, m.
     pub fn error(&self) -> f64 {

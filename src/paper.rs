@@ -306,11 +306,7 @@ fn write_run_csv(dir: &Path, slug: &str, run: &Run) -> anyhow::Result<()> {
         run.plant.name(),
         run.column.slug()
     ));
-    crate::csv_file::write(
-        &path,
-        &Row::COLUMNS,
-        run.rows.iter().map(|r| r.values().map(|x| format!("{x}"))),
-    )
+    crate::csv_file::write_table(&path, &Row::COLUMNS, &run.rows)
 }
 
 /// Runs `jobs` on `threads` workers, each with its own loaded FMUs; results in job order.
