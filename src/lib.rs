@@ -3,7 +3,9 @@
 
 pub mod benchmark;
 pub mod binary_check;
+pub mod closed_loop;
 pub mod cross;
+pub mod csv_file;
 pub mod describe;
 pub mod dist;
 pub mod fmus;

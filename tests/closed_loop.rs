@@ -2,7 +2,7 @@
 
 mod common;
 
-use fwmav::master::{Fmu, Loop, StartValues};
+use fwmav::master::{Fmu, Loop, NoDrive, Side, StartValues};
 use mav_control::{Law, Plumbing};
 
 fn dist(id: &str) -> Fmu {
@@ -52,11 +52,18 @@ fn every_law_on_every_plumbing_holds_3_m_on_the_physics_plant() {
                 "amp_1..4 one way; altitude, roll, pitch, w_b* back"
             );
             let probes = [
-                lp.probe(0, "altitude").unwrap(),
-                lp.probe(0, "roll").unwrap(),
-                lp.probe(0, "pitch").unwrap(),
+                lp.probe(Side::Plant, "altitude").unwrap(),
+                lp.probe(Side::Plant, "roll").unwrap(),
+                lp.probe(Side::Plant, "pitch").unwrap(),
             ];
-            let rows = lp.run(0.01, 3000, &probes).unwrap();
+            let rows = lp
+                .run_with(0.01, 3000, &mut NoDrive, |lp| {
+                    probes
+                        .iter()
+                        .map(|&p| lp.read(p))
+                        .collect::<Result<Vec<_>, _>>()
+                })
+                .unwrap();
             let tail = &rows[2000..];
             let worst = tail.iter().map(|r| (r[0] - 3.0).abs()).fold(0.0, f64::max);
             let tolerance = (3.0 * measured_hold(law, plumbing)).max(1e-6);

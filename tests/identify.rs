@@ -6,8 +6,13 @@ use std::process::Command;
 fn vaf(id: &identify::Identified, output: &str, model: &str) -> f64 {
     id.rows
         .iter()
-        .find(|r| r.0 == output && r.1 == model && r.2 == "validation" && r.3 == "free-run")
-        .and_then(|r| r.6)
+        .find(|r| {
+            r.output == output
+                && r.model == model
+                && r.split == "validation"
+                && r.mode == "free-run"
+        })
+        .and_then(|r| r.vaf)
         .unwrap_or(f64::NEG_INFINITY)
 }
 
@@ -104,15 +109,19 @@ fn the_model_shipped_in_the_plant_fmu_is_what_identify_produces() {
 fn impossible_settings_are_refused_with_the_key() {
     let mut c = Config::default();
     c.model.clusters = 1;
-    assert!(c.validate().unwrap_err().contains("model.clusters"));
+    assert!(c
+        .validate()
+        .unwrap_err()
+        .to_string()
+        .contains("model.clusters"));
     let mut c = Config::default();
     c.model.m = 1.0;
-    assert!(c.validate().unwrap_err().contains("model.m"));
+    assert!(c.validate().unwrap_err().to_string().contains("model.m"));
     let c = Config {
         duration: 1.0,
         ..Config::default()
     };
-    assert!(c.validate().unwrap_err().contains("duration"));
+    assert!(c.validate().unwrap_err().to_string().contains("duration"));
 }
 
 fn fwmav(args: &[&str]) -> (bool, String) {

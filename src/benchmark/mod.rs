@@ -17,10 +17,12 @@
 pub mod scenarios;
 pub mod stats;
 
+use anyhow::anyhow;
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
+use crate::csv_file::{write_table, Column};
 use mav_control::{Law, Plumbing};
 use scenarios::{Scenario, PLANTS};
 
@@ -53,24 +55,24 @@ pub struct Record {
     pub command_tv: Option<f64>,
 }
 
-fn plant_name(model: &str) -> Result<String, String> {
+fn plant_name(model: &str) -> anyhow::Result<String> {
     PLANTS
         .iter()
         .find(|p| p.1.to_string() == model || format!("{}", p.1 as f64) == model)
         .map(|p| p.0.to_string())
-        .ok_or_else(|| format!("runs.csv: plant.model {model:?} is not a benchmark plant"))
+        .ok_or_else(|| anyhow!("runs.csv: plant.model {model:?} is not a benchmark plant"))
 }
 
 /// The runs of a benchmark's runs.csv.
-pub fn read_runs(path: &Path) -> Result<Vec<Record>, String> {
+pub fn read_runs(path: &Path) -> anyhow::Result<Vec<Record>> {
     let mut r =
-        csv::Reader::from_path(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
-    let headers = r.headers().map_err(|e| e.to_string())?.clone();
+        csv::Reader::from_path(path).map_err(|e| anyhow!("cannot read {}: {e}", path.display()))?;
+    let headers = r.headers()?.clone();
     let col = |name: &str| {
         headers
             .iter()
             .position(|h| h == name)
-            .ok_or_else(|| format!("{} has no column {name:?}", path.display()))
+            .ok_or_else(|| anyhow!("{} has no column {name:?}", path.display()))
     };
     let (scenario, model, plumbing, law, rank) = (
         col("scenario")?,
@@ -88,20 +90,20 @@ pub fn read_runs(path: &Path) -> Result<Vec<Record>, String> {
     );
     let mut out = Vec::new();
     for row in r.records() {
-        let row = row.map_err(|e| format!("{}: {e}", path.display()))?;
+        let row = row.map_err(|e| anyhow!("{}: {e}", path.display()))?;
         let num = |i: usize| row[i].parse::<f64>().ok().filter(|x| x.is_finite());
         let int = |i: usize| {
             row[i]
                 .parse::<f64>()
                 .map(|x| x as usize)
-                .map_err(|e| format!("{}: {:?}: {e}", path.display(), &row[i]))
+                .map_err(|e| anyhow!("{}: {:?}: {e}", path.display(), &row[i]))
         };
         let ok = &row[status] == "ok";
         out.push(Record {
             scenario: int(scenario)?,
             plant: plant_name(&row[model])?,
-            plumbing: Plumbing::from_slug(&row[plumbing]).map_err(|e| e.to_string())?,
-            law: Law::from_slug(&row[law]).map_err(|e| e.to_string())?,
+            plumbing: Plumbing::from_slug(&row[plumbing])?,
+            law: Law::from_slug(&row[law])?,
             rank: int(rank)?,
             rmse: num(rmse).filter(|_| ok),
             overshoot: num(overshoot).filter(|_| ok),
@@ -261,116 +263,74 @@ fn field(x: Option<f64>) -> String {
     x.map_or(String::new(), |v| format!("{v}"))
 }
 
-fn write_csv(path: &Path, header: &[&str], rows: &[Vec<String>]) -> Result<(), String> {
-    let mut w = csv::Writer::from_path(path)
-        .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
-    let fail = |e: csv::Error| format!("cannot write {}: {e}", path.display());
-    w.write_record(header).map_err(fail)?;
-    for r in rows {
-        w.write_record(r).map_err(fail)?;
-    }
-    w.flush()
-        .map_err(|e| format!("cannot write {}: {e}", path.display()))
-}
-
-pub const SUMMARY_COLUMNS: [&str; 11] = [
-    "plant",
-    "plumbing",
-    "law",
-    "scenarios",
-    "mean_cost",
-    "ci95_low",
-    "ci95_high",
-    "failures",
-    "mean_overshoot",
-    "median_settling_time",
-    "median_command_tv",
+/// The columns of summary.csv.
+const SUMMARY_COLUMNS: [Column<SummaryRow>; 11] = [
+    ("plant", |r| r.plant.clone()),
+    ("plumbing", |r| r.plumbing.slug().into()),
+    ("law", |r| r.law.slug().into()),
+    ("scenarios", |r| r.scenarios.to_string()),
+    ("mean_cost", |r| field(r.mean_cost)),
+    ("ci95_low", |r| field(r.ci.map(|c| c.0))),
+    ("ci95_high", |r| field(r.ci.map(|c| c.1))),
+    ("failures", |r| r.failures.to_string()),
+    ("mean_overshoot", |r| field(r.mean_overshoot)),
+    ("median_settling_time", |r| field(r.median_settling_time)),
+    ("median_command_tv", |r| field(r.median_command_tv)),
 ];
 
-pub const PAIR_COLUMNS: [&str; 8] = [
-    "plant",
-    "plumbing",
-    "law_a",
-    "law_b",
-    "wins_a",
-    "wins_b",
-    "ties",
-    "wilcoxon_p",
+/// The columns of pairs.csv.
+const PAIR_COLUMNS: [Column<PairRow>; 8] = [
+    ("plant", |p| p.plant.clone()),
+    ("plumbing", |p| p.plumbing.slug().into()),
+    ("law_a", |p| p.law_a.slug().into()),
+    ("law_b", |p| p.law_b.slug().into()),
+    ("wins_a", |p| p.wins_a.to_string()),
+    ("wins_b", |p| p.wins_b.to_string()),
+    ("ties", |p| p.ties.to_string()),
+    ("wilcoxon_p", |p| field(p.wilcoxon_p)),
 ];
 
-fn write_scenarios(path: &Path, scenarios: &[Scenario]) -> Result<(), String> {
-    let header = [
-        "scenario",
-        "mass",
-        "lift_scale",
-        "actuator_time_constant",
-        "flap_frequency",
-        "gust_peak",
-        "gust_axis",
-        "gust_time",
-        "gust_duration",
-        "noise",
-        "payload",
-        "payload_time",
-        "reference_shape",
-        "reference_end",
-        "reference_time",
-        "reference_duration",
-        "reference_amplitude",
-        "reference_frequency",
-        "climb_rate_limit",
-        "acceleration_limit",
-    ];
-    let rows: Vec<Vec<String>> = scenarios
-        .iter()
-        .map(|s| {
-            let r = &s.reference;
-            let mut v: Vec<String> = [
-                s.mass,
-                s.lift_scale,
-                s.actuator_time_constant,
-                s.flap_frequency,
-                s.gust_peak,
-            ]
-            .iter()
-            .map(|x| format!("{x}"))
-            .collect();
-            v.insert(0, s.index.to_string());
-            v.push(s.gust_axis.into());
-            v.extend(
-                [
-                    s.gust_time,
-                    s.gust_duration,
-                    s.noise,
-                    s.payload,
-                    s.payload_time,
-                ]
-                .iter()
-                .map(|x| format!("{x}")),
-            );
-            v.push(r.shape.name().into());
-            v.extend(
-                [
-                    r.end,
-                    r.time,
-                    r.duration,
-                    r.amplitude,
-                    r.frequency,
-                    s.limits.climb_rate,
-                    s.limits.acceleration,
-                ]
-                .iter()
-                .map(|x| format!("{x}")),
-            );
-            v
-        })
-        .collect();
-    write_csv(path, &header, &rows)
-}
+/// The columns of scenarios.csv, each with how it is read off a scenario.
+const SCENARIO_COLUMNS: [Column<Scenario>; 20] = [
+    ("scenario", |s| s.index.to_string()),
+    ("mass", |s| format!("{}", s.mass)),
+    ("lift_scale", |s| format!("{}", s.lift_scale)),
+    ("actuator_time_constant", |s| {
+        format!("{}", s.actuator_time_constant)
+    }),
+    ("flap_frequency", |s| format!("{}", s.flap_frequency)),
+    ("gust_peak", |s| format!("{}", s.gust_peak)),
+    ("gust_axis", |s| s.gust_axis.into()),
+    ("gust_time", |s| format!("{}", s.gust_time)),
+    ("gust_duration", |s| format!("{}", s.gust_duration)),
+    ("noise", |s| format!("{}", s.noise)),
+    ("payload", |s| format!("{}", s.payload)),
+    ("payload_time", |s| format!("{}", s.payload_time)),
+    ("reference_shape", |s| s.reference.shape.name().into()),
+    ("reference_end", |s| format!("{}", s.reference.end)),
+    ("reference_time", |s| format!("{}", s.reference.time)),
+    ("reference_duration", |s| {
+        format!("{}", s.reference.duration)
+    }),
+    ("reference_amplitude", |s| {
+        format!("{}", s.reference.amplitude)
+    }),
+    ("reference_frequency", |s| {
+        format!("{}", s.reference.frequency)
+    }),
+    ("climb_rate_limit", |s| format!("{}", s.limits.climb_rate)),
+    ("acceleration_limit", |s| {
+        format!("{}", s.limits.acceleration)
+    }),
+];
 
-fn load_spec(path: &Path) -> Result<crate::sweep::spec::Spec, String> {
-    let shipped = crate::fmus::shipped();
-    crate::sweep::spec::Spec::load(path, &shipped[0].description, &shipped[1].description)
+fn load_spec(path: &Path) -> anyhow::Result<crate::sweep::spec::Spec> {
+    let shipped = crate::fmus::plant_and_controller();
+    crate::sweep::spec::Spec::load(
+        path,
+        &shipped.plant.description,
+        &shipped.controller.description,
+    )
 }
 
 /// The sweep spec of the step table on one plant.
@@ -406,8 +366,37 @@ pub const STEP_REFERENCES: [(&str, &str); 2] = [
     ("sine", "sine 0.5 m, 0.2 Hz"),
 ];
 
-fn run_steps(dist: &Path, opts: &Options) -> Result<String, String> {
-    let mut rows = Vec::new();
+/// A row of steps.csv: one law's RMSE on one reference at one communication step, as the
+/// sweep wrote them (text), sorted in this order of fields.
+#[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord)]
+struct StepRow {
+    plant: String,
+    plumbing: String,
+    law: String,
+    /// The reference's `reference.shape`.
+    reference: String,
+    step: String,
+    /// Empty for a failed run.
+    rmse: String,
+}
+
+impl StepRow {
+    const COLUMNS: [&'static str; 6] = ["plant", "plumbing", "law", "reference", "step", "rmse"];
+
+    fn fields(&self) -> [&str; 6] {
+        [
+            &self.plant,
+            &self.plumbing,
+            &self.law,
+            &self.reference,
+            &self.step,
+            &self.rmse,
+        ]
+    }
+}
+
+fn run_steps(dist: &Path, opts: &Options) -> anyhow::Result<String> {
+    let mut rows: Vec<StepRow> = Vec::new();
     for (plant, model) in PLANTS {
         // The identified model runs at its 0.01 s sample time: only whole multiples of it.
         let steps: Vec<f64> = STEPS
@@ -417,16 +406,16 @@ fn run_steps(dist: &Path, opts: &Options) -> Result<String, String> {
             .collect();
         let dir = opts.out.join("steps").join(plant);
         std::fs::create_dir_all(&dir)
-            .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+            .map_err(|e| anyhow!("cannot create {}: {e}", dir.display()))?;
         let spec_path = dir.join("spec.toml");
         let text = step_spec(model, &steps);
         claim(&dir, &text, dist)?;
         std::fs::write(&spec_path, &text)
-            .map_err(|e| format!("cannot write {}: {e}", spec_path.display()))?;
+            .map_err(|e| anyhow!("cannot write {}: {e}", spec_path.display()))?;
         let spec = load_spec(&spec_path)?;
         crate::sweep::run(&spec, dist, &sweep_options(&dir, opts))?;
-        let mut r = csv::Reader::from_path(dir.join("runs.csv")).map_err(|e| e.to_string())?;
-        let headers = r.headers().map_err(|e| e.to_string())?.clone();
+        let mut r = csv::Reader::from_path(dir.join("runs.csv"))?;
+        let headers = r.headers()?.clone();
         let col = |n: &str| headers.iter().position(|h| h == n).unwrap_or(usize::MAX);
         let (c_law, c_plumbing, c_step, c_shape, c_rmse, c_status) = (
             col("law"),
@@ -437,28 +426,28 @@ fn run_steps(dist: &Path, opts: &Options) -> Result<String, String> {
             col("status"),
         );
         for row in r.records() {
-            let row = row.map_err(|e| e.to_string())?;
+            let row = row?;
             let get = |i: usize| row.get(i).unwrap_or("").to_string();
             let rmse = if get(c_status) == "ok" {
                 get(c_rmse)
             } else {
                 String::new()
             };
-            rows.push(vec![
-                plant.to_string(),
-                get(c_plumbing),
-                get(c_law),
-                get(c_shape),
-                get(c_step),
+            rows.push(StepRow {
+                plant: plant.to_string(),
+                plumbing: get(c_plumbing),
+                law: get(c_law),
+                reference: get(c_shape),
+                step: get(c_step),
                 rmse,
-            ]);
+            });
         }
     }
     rows.sort();
-    write_csv(
+    crate::csv_file::write(
         &opts.out.join("steps.csv"),
-        &["plant", "plumbing", "law", "reference", "step", "rmse"],
-        &rows,
+        &StepRow::COLUMNS,
+        rows.iter().map(StepRow::fields),
     )?;
     let mut table = String::from(
         "\nRMSE (m) against the communication step h (s); ratio = RMSE(0.05) / RMSE(0.01)\n",
@@ -476,13 +465,13 @@ fn run_steps(dist: &Path, opts: &Options) -> Result<String, String> {
                     let at = |h: f64| {
                         rows.iter()
                             .find(|r| {
-                                r[0] == plant
-                                    && r[1] == plumbing.slug()
-                                    && r[2] == law.slug()
-                                    && r[3] == shape
-                                    && r[4].parse::<f64>().ok() == Some(h)
+                                r.plant == plant
+                                    && r.plumbing == plumbing.slug()
+                                    && r.law == law.slug()
+                                    && r.reference == shape
+                                    && r.step.parse::<f64>().ok() == Some(h)
                             })
-                            .and_then(|r| r[5].parse::<f64>().ok())
+                            .and_then(|r| r.rmse.parse::<f64>().ok())
                     };
                     let cells: String = STEPS
                         .iter()
@@ -517,12 +506,12 @@ fn fingerprint(parts: &[&[u8]]) -> u64 {
 
 /// Resuming reuses the runs already in `dir`: only when they come from the same spec and the
 /// same FMU files. `dir/made_from` records that; another spec or a rebuilt FMU is refused.
-fn claim(dir: &Path, spec: &str, dist: &Path) -> Result<(), String> {
+fn claim(dir: &Path, spec: &str, dist: &Path) -> anyhow::Result<()> {
     let mut files = Vec::new();
     for name in ["FWMAVPlant.fmu", "FWMAVController.fmu"] {
         let path = dist.join(name);
         files.push(
-            std::fs::read(&path).map_err(|e| format!("cannot read {}: {e}", path.display()))?,
+            std::fs::read(&path).map_err(|e| anyhow!("cannot read {}: {e}", path.display()))?,
         );
     }
     let mut parts: Vec<&[u8]> = vec![spec.as_bytes()];
@@ -531,12 +520,12 @@ fn claim(dir: &Path, spec: &str, dist: &Path) -> Result<(), String> {
     let path = dir.join("made_from");
     match std::fs::read_to_string(&path) {
         Ok(old) if old == stamp => Ok(()),
-        Ok(_) if dir.join("runs.csv").exists() => Err(format!(
+        Ok(_) if dir.join("runs.csv").exists() => Err(anyhow!(
             "{} holds runs of another benchmark (other scenarios, gains or FMUs): remove it or use another --out",
             dir.display()
         )),
         _ => std::fs::write(&path, stamp)
-            .map_err(|e| format!("cannot write {}: {e}", path.display())),
+            .map_err(|e| anyhow!("cannot write {}: {e}", path.display())),
     }
 }
 
@@ -551,10 +540,10 @@ fn sweep_options(out: &Path, opts: &Options) -> crate::sweep::Options {
     }
 }
 
-pub fn run(dist: &Path, opts: &Options) -> Result<(), String> {
+pub fn run(dist: &Path, opts: &Options) -> anyhow::Result<()> {
     let started = std::time::Instant::now();
     std::fs::create_dir_all(&opts.out)
-        .map_err(|e| format!("cannot create {}: {e}", opts.out.display()))?;
+        .map_err(|e| anyhow!("cannot create {}: {e}", opts.out.display()))?;
     let nominal = scenarios::limits(&mav_physics::PlantParams::default())?;
     let scenarios = scenarios::generate(opts.scenarios, opts.seed)?;
     let (climb, accel): (Vec<f64>, Vec<f64>) = scenarios
@@ -577,56 +566,23 @@ pub fn run(dist: &Path, opts: &Options) -> Result<(), String> {
         range(&accel),
         100.0 * scenarios::FEASIBLE_FRACTION
     );
-    write_scenarios(&opts.out.join("scenarios.csv"), &scenarios)?;
+    write_table(
+        &opts.out.join("scenarios.csv"),
+        &SCENARIO_COLUMNS,
+        &scenarios,
+    )?;
     let ranks = scenarios::ranks();
     let spec_path = opts.out.join("spec.toml");
     let text = scenarios::spec(&scenarios, ranks);
     claim(&opts.out, &text, dist)?;
     std::fs::write(&spec_path, &text)
-        .map_err(|e| format!("cannot write {}: {e}", spec_path.display()))?;
+        .map_err(|e| anyhow!("cannot write {}: {e}", spec_path.display()))?;
     let spec = load_spec(&spec_path)?;
     crate::sweep::run(&spec, dist, &sweep_options(&opts.out, opts))?;
     let records = read_runs(&opts.out.join("runs.csv"))?;
     let (summary, pairs) = summarize(&records);
-    let summary_rows: Vec<Vec<String>> = summary
-        .iter()
-        .map(|r| {
-            vec![
-                r.plant.clone(),
-                r.plumbing.slug().into(),
-                r.law.slug().into(),
-                r.scenarios.to_string(),
-                field(r.mean_cost),
-                field(r.ci.map(|c| c.0)),
-                field(r.ci.map(|c| c.1)),
-                r.failures.to_string(),
-                field(r.mean_overshoot),
-                field(r.median_settling_time),
-                field(r.median_command_tv),
-            ]
-        })
-        .collect();
-    write_csv(
-        &opts.out.join("summary.csv"),
-        &SUMMARY_COLUMNS,
-        &summary_rows,
-    )?;
-    let pair_rows: Vec<Vec<String>> = pairs
-        .iter()
-        .map(|p| {
-            vec![
-                p.plant.clone(),
-                p.plumbing.slug().into(),
-                p.law_a.slug().into(),
-                p.law_b.slug().into(),
-                p.wins_a.to_string(),
-                p.wins_b.to_string(),
-                p.ties.to_string(),
-                field(p.wilcoxon_p),
-            ]
-        })
-        .collect();
-    write_csv(&opts.out.join("pairs.csv"), &PAIR_COLUMNS, &pair_rows)?;
+    write_table(&opts.out.join("summary.csv"), &SUMMARY_COLUMNS, &summary)?;
+    write_table(&opts.out.join("pairs.csv"), &PAIR_COLUMNS, &pairs)?;
     print!("{}", report(&summary, &pairs, ranks));
     if opts.plots {
         for (plant, _) in PLANTS {

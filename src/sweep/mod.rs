@@ -10,13 +10,16 @@
 //! so that parts done anywhere merge into the whole; `--plan` prints what is still to do, and
 //! `--summarize` writes the summary once every run is in (scripts/sweep.py on Dask uses them).
 
+mod drive;
 pub mod metrics;
 pub mod spec;
 
-use crate::master::{Drive, Fmu, Probe, StartValues};
-use crate::paper::{self, LoopSpec, ReferenceSource, Row};
+use crate::closed_loop::{self, Fmus, LoopSpec, Row};
+use crate::master::StartValues;
+use crate::paper::ReferenceSource;
 use crate::plot::{self, Series, COLORS};
-use fuzzy::SplitMix64;
+use anyhow::anyhow;
+use drive::{Disturbances, Fed};
 use mav_control::{Law, Plumbing};
 use metrics::{measure, Measures};
 use spec::{run_id, Spec, Value};
@@ -38,54 +41,12 @@ pub const MEASURES: [&str; 8] = [
     "status",
 ];
 
-/// What the master feeds `altitude_ref`: samples from a file or a shaped reference.
-enum Fed<'a> {
-    Table(&'a [(f64, f64)]),
-    Shape(mav_control::Reference),
-}
-
-/// Disturbances, sensor noise and a fed reference, applied by the master.
-struct Disturbances<'a> {
-    payload: Option<(Probe, f64, f64)>,
-    gust: Option<(Probe, f64, f64, f64)>,
-    noise: Option<(f64, SplitMix64)>,
-    reference: Option<(Probe, Fed<'a>)>,
-}
-
-impl Drive for Disturbances<'_> {
-    fn inputs(&mut self, t: f64, out: &mut Vec<(Probe, f64)>) {
-        if let Some((p, kg, at)) = self.payload {
-            out.push((p, if t >= at { kg } else { 0.0 }));
-        }
-        if let Some((p, peak, at, length)) = self.gust {
-            let phase = (t - at) / length;
-            let w = if (0.0..=1.0).contains(&phase) {
-                0.5 * peak * (1.0 - (std::f64::consts::TAU * phase).cos())
-            } else {
-                0.0
-            };
-            out.push((p, w));
-        }
-        match &self.reference {
-            Some((p, Fed::Table(samples))) => out.push((*p, paper::interpolate(samples, t))),
-            Some((p, Fed::Shape(r))) => out.push((*p, r.value(t))),
-            None => {}
-        }
-    }
-
-    fn transfer(&mut self, name: &str, value: f64) -> f64 {
-        match (&mut self.noise, name) {
-            (Some((sigma, rng)), "altitude") => value + *sigma * rng.normal(),
-            _ => value,
-        }
-    }
-}
-
 /// The communication step of a run: `master.step`, or the spec's `step`.
 fn step_of(spec: &Spec, run: &BTreeMap<String, Value>) -> f64 {
     number(run, "master.step", spec.step)
 }
 
+/// The run's number at `key`, or `default`.
 fn number(run: &BTreeMap<String, Value>, key: &str, default: f64) -> f64 {
     match run.get(key) {
         Some(Value::Number(x)) => *x,
@@ -94,14 +55,10 @@ fn number(run: &BTreeMap<String, Value>, key: &str, default: f64) -> f64 {
 }
 
 /// One run of the spec through the packaged FMUs.
-fn simulate(
-    plant: &Fmu,
-    controller: &Fmu,
-    spec: &Spec,
-    run: &BTreeMap<String, Value>,
-) -> Result<Vec<Row>, String> {
+fn simulate(fmus: &Fmus, spec: &Spec, run: &BTreeMap<String, Value>) -> anyhow::Result<Vec<Row>> {
+    let Fmus { plant, controller } = fmus;
     let mut p = StartValues {
-        reals: vec![("amplitude_0".into(), paper::hover_trim(controller)?)],
+        reals: vec![("amplitude_0".into(), closed_loop::hover_trim(controller)?)],
         ..Default::default()
     };
     let text = |key: &str| match run.get(key) {
@@ -110,7 +67,8 @@ fn simulate(
     };
     let law = text("law").map_or(Ok(Law::default()), Law::from_slug)?;
     let plumbing = text("plumbing").map_or(Ok(Plumbing::default()), Plumbing::from_slug)?;
-    let mut c = paper::controller_starts(law, plumbing, number(run, "gains_rank", 0.0) as usize)?;
+    let mut c =
+        closed_loop::controller_starts(law, plumbing, number(run, "gains_rank", 0.0) as usize)?;
     let table = match run.get("reference") {
         Some(Value::Text(file)) => match ReferenceSource::from_csv(&spec.base.join(file))? {
             ReferenceSource::Table { samples, .. } => Some(samples),
@@ -151,49 +109,13 @@ fn simulate(
             Value::Text(s) => starts.strings.push((name.into(), s.clone())),
         }
     }
-    let probe = |fmu: &Fmu, index, name: &str| fmu.vr(name).map(|vr| Probe { fmu: index, vr });
-    let payload = number(run, "disturbance.payload", 0.0);
-    let gust = number(run, "disturbance.gust", 0.0);
-    let noise = number(run, "noise.altitude", 0.0);
-    let mut drive = Disturbances {
-        payload: (payload > 0.0)
-            .then(|| {
-                probe(plant, 0, "payload")
-                    .map(|p| (p, payload, number(run, "disturbance.payload_time", 0.0)))
-            })
-            .transpose()?,
-        gust: (gust > 0.0)
-            .then(|| {
-                let axis = match run.get("disturbance.gust_axis") {
-                    Some(Value::Text(a)) => a.clone(),
-                    _ => "x".to_string(),
-                };
-                probe(plant, 0, &format!("wind_{axis}")).map(|p| {
-                    (
-                        p,
-                        gust,
-                        number(run, "disturbance.gust_time", 10.0),
-                        number(run, "disturbance.gust_duration", 2.0).max(1e-3),
-                    )
-                })
-            })
-            .transpose()?,
-        noise: (noise > 0.0).then(|| {
-            (
-                noise,
-                SplitMix64::new(number(run, "noise.seed", 0.0) as u64),
-            )
-        }),
-        reference: match (&table, shaped) {
-            (Some(samples), _) => Some((
-                probe(controller, 1, "altitude_ref")?,
-                Fed::Table(samples.as_slice()),
-            )),
-            (None, Some(r)) => Some((probe(controller, 1, "altitude_ref")?, Fed::Shape(r))),
-            (None, None) => None,
-        },
+    let fed = match (&table, shaped) {
+        (Some(samples), _) => Some(Fed::Table(samples.as_slice())),
+        (None, Some(r)) => Some(Fed::Shape(r)),
+        (None, None) => None,
     };
-    paper::closed_loop(
+    let mut drive = Disturbances::of(run, fmus, fed)?;
+    closed_loop::closed_loop(
         plant,
         controller,
         LoopSpec {
@@ -206,28 +128,20 @@ fn simulate(
     )
 }
 
-fn csv_field(s: &str) -> String {
-    if s.contains([',', '"', '\n']) {
-        format!("\"{}\"", s.replace('"', "\"\""))
-    } else {
-        s.to_owned()
-    }
-}
-
 /// The fields of a run's row before its measures: its id and its value of each axis.
 fn row_start(spec: &Spec, run: &BTreeMap<String, Value>) -> Vec<String> {
-    let mut fields = vec![csv_field(&run_id(run))];
-    for axis in &spec.axes {
-        fields.push(csv_field(&run[axis].to_string()));
-    }
+    let mut fields = vec![run_id(run)];
+    fields.extend(spec.axes.iter().map(|axis| run[axis].to_string()));
     fields
 }
 
-fn row_text(
+/// A run's row of runs.csv: [`row_start`], then its measures and `ok`, or no measures and
+/// the error.
+fn row(
     spec: &Spec,
     run: &BTreeMap<String, Value>,
-    result: &Result<Measures, String>,
-) -> String {
+    result: &anyhow::Result<Measures>,
+) -> Vec<String> {
     let mut fields = row_start(spec, run);
     match result {
         Ok(m) => {
@@ -242,41 +156,34 @@ fn row_text(
         Err(e) => {
             fields.extend(std::iter::repeat_n(String::new(), MEASURES.len() - 1));
             // One line per run, so that runs.csv can be read (and resumed) line by line.
-            let one_line = e.lines().collect::<Vec<_>>().join(" | ");
-            fields.push(csv_field(&format!("error: {one_line}")));
+            let one_line = format!("{e:#}").lines().collect::<Vec<_>>().join(" | ");
+            fields.push(format!("error: {one_line}"));
         }
     }
-    fields.join(",")
-}
-
-fn header(spec: &Spec) -> String {
-    let mut cols = vec!["run_id".to_string()];
-    cols.extend(spec.axes.iter().cloned());
-    cols.extend(MEASURES.iter().map(|s| s.to_string()));
-    cols.join(",")
-}
-
-/// Split one CSV line (quotes as written by [`csv_field`]).
-fn split_csv(line: &str) -> Vec<String> {
-    let (mut fields, mut cur, mut quoted) = (Vec::new(), String::new(), false);
-    let mut chars = line.chars().peekable();
-    while let Some(c) = chars.next() {
-        match (c, quoted) {
-            ('"', true) if chars.peek() == Some(&'"') => {
-                cur.push('"');
-                chars.next();
-            }
-            ('"', _) => quoted = !quoted,
-            (',', false) => fields.push(std::mem::take(&mut cur)),
-            _ => cur.push(c),
-        }
-    }
-    fields.push(cur);
     fields
 }
 
-fn status_col(spec: &Spec) -> usize {
-    1 + spec.axes.len() + MEASURES.len() - 1
+/// The columns of runs.csv: the run's id, its axes, its measures and its status.
+fn header(spec: &Spec) -> Vec<String> {
+    let mut cols = vec![RUN_ID.to_string()];
+    cols.extend(spec.axes.iter().cloned());
+    cols.extend(MEASURES.iter().map(|s| s.to_string()));
+    cols
+}
+
+const RUN_ID: &str = "run_id";
+const STATUS: &str = "status";
+
+/// The records of a runs.csv text, the header first; rows of any length are read (a row of
+/// the wrong length is a run to do again, not a reason to stop).
+fn records(text: &str, path: &Path) -> anyhow::Result<Vec<csv::StringRecord>> {
+    csv::ReaderBuilder::new()
+        .has_headers(false)
+        .flexible(true)
+        .from_reader(text.as_bytes())
+        .into_records()
+        .collect::<Result<_, _>>()
+        .map_err(|e| anyhow!("cannot read {}: {e}", path.display()))
 }
 
 /// What runs.csv already holds.
@@ -290,59 +197,60 @@ struct Done {
 /// Make `path` ready to take more runs of `spec` (checked to be from a sweep with the same
 /// columns): a line cut off by an interruption and the runs that failed are removed, so that
 /// they are done again; the header is written to a new file.
-fn prepare(path: &Path, spec: &Spec) -> Result<Done, String> {
+fn prepare(path: &Path, spec: &Spec) -> anyhow::Result<Done> {
     let text = match std::fs::read_to_string(path) {
         Ok(text) => text,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => String::new(),
-        Err(e) => return Err(format!("cannot read {}: {e}", path.display())),
+        Err(e) => return Err(anyhow!("cannot read {}: {e}", path.display())),
     };
     let head = header(spec);
     // A last line without its newline was cut off mid-write.
     let complete = &text[..text.rfind('\n').map_or(0, |i| i + 1)];
-    let mut lines = complete.lines();
-    match lines.next() {
-        None => {}
-        Some(h) if h == head => {}
-        Some(_) => {
-            return Err(format!(
-                "{} holds runs of another sweep (its columns differ): use another --out directory",
-                path.display()
-            ))
-        }
+    let mut rows = records(complete, path)?.into_iter();
+    if rows
+        .next()
+        .is_some_and(|h| !h.iter().eq(head.iter().map(String::as_str)))
+    {
+        return Err(anyhow!(
+            "{} holds runs of another sweep (its columns differ): use another --out directory",
+            path.display()
+        ));
     }
-    let status = status_col(spec);
-    let (mut ok, mut kept, mut dropped) = (HashSet::new(), format!("{head}\n"), 0);
-    for line in lines.filter(|l| !l.is_empty()) {
-        let fields = split_csv(line);
-        if fields.get(status).is_some_and(|s| s == "ok") {
-            ok.insert(fields[0].clone());
-            kept.push_str(line);
-            kept.push('\n');
+    let status = head.len() - 1;
+    let mut kept = csv::Writer::from_writer(Vec::new());
+    let fail = |e: &dyn std::fmt::Display| anyhow!("cannot rewrite {}: {e}", path.display());
+    kept.write_record(&head).map_err(|e| fail(&e))?;
+    let (mut ok, mut dropped) = (HashSet::new(), 0);
+    for row in rows {
+        if row.len() == head.len() && &row[status] == "ok" {
+            ok.insert(row[0].to_owned());
+            kept.write_record(&row).map_err(|e| fail(&e))?;
         } else {
             dropped += 1;
         }
     }
-    if kept != text {
+    let kept = kept.into_inner().map_err(|e| fail(&e))?;
+    if kept != text.as_bytes() {
         // Beside the file and renamed over it, so that an interruption loses nothing.
         let tmp = path.with_extension("csv.tmp");
         std::fs::write(&tmp, &kept)
             .and_then(|()| std::fs::rename(&tmp, path))
-            .map_err(|e| format!("cannot rewrite {}: {e}", path.display()))?;
+            .map_err(|e| fail(&e))?;
     }
     Ok(Done { ok, dropped })
 }
 
 /// Parse `--runs`: positions in the spec's expansion order (from 0), as `0-9,20` (ranges
 /// inclusive), each checked against the number of runs `n`; sorted, without repeats.
-pub fn parse_runs(text: &str, n: usize) -> Result<Vec<usize>, String> {
+pub fn parse_runs(text: &str, n: usize) -> anyhow::Result<Vec<usize>> {
     let last = n.checked_sub(1);
-    let position = |s: &str| -> Result<usize, String> {
+    let position = |s: &str| -> anyhow::Result<usize> {
         let i: usize = s.trim().parse().map_err(|_| {
-            format!("--runs {text:?}: {s:?} is not a run position (use e.g. 0-9,20)")
+            anyhow!("--runs {text:?}: {s:?} is not a run position (use e.g. 0-9,20)")
         })?;
         match last {
             Some(last) if i <= last => Ok(i),
-            _ => Err(format!(
+            _ => Err(anyhow!(
                 "--runs {text:?}: run {i} is not in the spec, which has {n} runs (0-{})",
                 n.saturating_sub(1)
             )),
@@ -354,7 +262,7 @@ pub fn parse_runs(text: &str, n: usize) -> Result<Vec<usize>, String> {
             Some((a, b)) => {
                 let (a, b) = (position(a)?, position(b)?);
                 if a > b {
-                    return Err(format!("--runs {text:?}: the range {part:?} is empty"));
+                    return Err(anyhow!("--runs {text:?}: the range {part:?} is empty"));
                 }
                 runs.extend(a..=b);
             }
@@ -379,8 +287,8 @@ pub struct Options {
 }
 
 /// The positions of the spec's runs still to do in `out`, after [`prepare`].
-fn to_do(spec: &Spec, out: &Path) -> Result<(Vec<usize>, Done), String> {
-    std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+fn to_do(spec: &Spec, out: &Path) -> anyhow::Result<(Vec<usize>, Done)> {
+    std::fs::create_dir_all(out).map_err(|e| anyhow!("cannot create {}: {e}", out.display()))?;
     let done = prepare(&out.join("runs.csv"), spec)?;
     let todo = (0..spec.runs.len())
         .filter(|&i| !done.ok.contains(&run_id(&spec.runs[i])))
@@ -399,7 +307,7 @@ fn value_json(v: &Value) -> serde_json::Value {
 /// the sweep (runs, done, header, duration, step, and the files the runs name relative to the
 /// spec, which a remote worker needs beside it), then one line per run to do (its position,
 /// the start of its runs.csv row, its settings). Nothing runs.
-pub fn plan(spec: &Spec, out: &Path) -> Result<(), String> {
+pub fn plan(spec: &Spec, out: &Path) -> anyhow::Result<()> {
     let (todo, done) = to_do(spec, out)?;
     let mut files: Vec<&str> = spec
         .runs
@@ -418,7 +326,7 @@ pub fn plan(spec: &Spec, out: &Path) -> Result<(), String> {
         "runs": spec.runs.len(),
         "done": done.ok.len(),
         "redo": done.dropped,
-        "header": header(spec),
+        "header": crate::csv_file::line(header(spec)),
         "duration": spec.duration,
         "step": spec.step,
         "files": files,
@@ -431,26 +339,29 @@ pub fn plan(spec: &Spec, out: &Path) -> Result<(), String> {
             .iter()
             .map(|(k, v)| (k.clone(), value_json(v)))
             .collect();
-        let prefix = row_start(spec, run).join(",");
+        let prefix = crate::csv_file::line(row_start(spec, run));
         let line = serde_json::json!({"index": i, "prefix": prefix, "settings": settings});
         let _ = writeln!(text, "{line}");
     }
     std::io::stdout()
         .write_all(text.as_bytes())
-        .map_err(|e| format!("cannot write the plan: {e}"))
+        .map_err(|e| anyhow!("cannot write the plan: {e}"))
 }
 
-pub fn run(spec: &Spec, dist: &Path, opts: &Options) -> Result<(), String> {
+pub fn run(spec: &Spec, dist: &Path, opts: &Options) -> anyhow::Result<()> {
     let runs_path = opts.out.join("runs.csv");
     let (mut todo_all, done) = to_do(spec, &opts.out)?;
     if let Some(selected) = &opts.runs {
         todo_all.retain(|i| selected.binary_search(i).is_ok());
     }
     let todo: Vec<&BTreeMap<String, Value>> = todo_all.iter().map(|&i| &spec.runs[i]).collect();
-    let mut file = std::fs::OpenOptions::new()
+    let file = std::fs::OpenOptions::new()
         .append(true)
         .open(&runs_path)
-        .map_err(|e| format!("cannot open {}: {e}", runs_path.display()))?;
+        .map_err(|e| anyhow!("cannot open {}: {e}", runs_path.display()))?;
+    let mut file = csv::Writer::from_writer(file);
+    let cannot_write =
+        |e: &dyn std::fmt::Display| anyhow!("cannot write {}: {e}", runs_path.display());
     let redo = match done.dropped {
         0 => String::new(),
         n => format!(" ({n} failed runs dropped from it, to do again)"),
@@ -480,27 +391,23 @@ pub fn run(spec: &Spec, dist: &Path, opts: &Options) -> Result<(), String> {
         bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
     }
     let next = AtomicUsize::new(0);
-    let (tx, rx) = mpsc::channel::<(usize, Result<Measures, String>)>();
-    let plant_path = dist.join("FWMAVPlant.fmu");
-    let controller_path = dist.join("FWMAVController.fmu");
+    let (tx, rx) = mpsc::channel::<(usize, anyhow::Result<Measures>)>();
     let mut failures = 0;
-    std::thread::scope(|scope| -> Result<(), String> {
+    std::thread::scope(|scope| -> anyhow::Result<()> {
         for _ in 0..opts.jobs.max(1) {
             let tx = tx.clone();
             let (todo, next) = (&todo, &next);
-            let (plant_path, controller_path) = (&plant_path, &controller_path);
             scope.spawn(move || {
-                let fmus =
-                    Fmu::load(plant_path).and_then(|p| Fmu::load(controller_path).map(|c| (p, c)));
+                let fmus = Fmus::load(dist);
                 loop {
                     let i = next.fetch_add(1, Ordering::Relaxed);
                     if i >= todo.len() {
                         break;
                     }
                     let result = match &fmus {
-                        Ok((p, c)) => simulate(p, c, spec, todo[i])
+                        Ok(fmus) => simulate(fmus, spec, todo[i])
                             .map(|rows| measure(&rows, step_of(spec, todo[i]))),
-                        Err(e) => Err(e.clone()),
+                        Err(e) => Err(anyhow!("{e:#}")),
                     };
                     if tx.send((i, result)).is_err() {
                         break;
@@ -511,8 +418,10 @@ pub fn run(spec: &Spec, dist: &Path, opts: &Options) -> Result<(), String> {
         drop(tx);
         for (i, result) in rx {
             failures += usize::from(result.is_err());
-            writeln!(file, "{}", row_text(spec, todo[i], &result)).map_err(|e| e.to_string())?;
-            file.flush().map_err(|e| e.to_string())?;
+            // Written and flushed one run at a time, so that an interruption loses no run.
+            file.write_record(row(spec, todo[i], &result))
+                .map_err(|e| cannot_write(&e))?;
+            file.flush().map_err(|e| cannot_write(&e))?;
             bar.inc(1);
         }
         Ok(())
@@ -539,7 +448,7 @@ pub fn run(spec: &Spec, dist: &Path, opts: &Options) -> Result<(), String> {
     );
     match failures {
         0 => Ok(()),
-        n => Err(format!(
+        n => Err(anyhow!(
             "{n} of {} runs failed; their status in {} says why",
             todo.len(),
             runs_path.display()
@@ -551,24 +460,19 @@ pub fn run(spec: &Spec, dist: &Path, opts: &Options) -> Result<(), String> {
 /// run of the spec is in runs.csv and at least one succeeded; fail, saying how many, when runs
 /// failed or are missing. A summary of failures alone, or of a part of the spec, is not
 /// written (and an old one, which no longer describes runs.csv, is removed).
-pub fn finish(spec: &Spec, out: &Path, plots: bool) -> Result<(), String> {
+pub fn finish(spec: &Spec, out: &Path, plots: bool) -> anyhow::Result<()> {
     let runs_path = out.join("runs.csv");
-    let text = std::fs::read_to_string(&runs_path)
-        .map_err(|e| format!("cannot read {}: {e}", runs_path.display()))?;
-    let status = status_col(spec);
-    let statuses: BTreeMap<String, String> = text
-        .lines()
-        .skip(1)
-        .filter(|l| !l.is_empty())
-        .map(split_csv)
-        .filter(|f| f.len() > status)
-        .map(|mut f| (std::mem::take(&mut f[0]), std::mem::take(&mut f[status])))
+    let runs = Runs::read(&runs_path)?;
+    let statuses: BTreeMap<&str, &str> = runs
+        .rows
+        .iter()
+        .filter_map(|r| Some((runs.field(r, RUN_ID), runs.get(r, STATUS)?)))
         .collect();
     let (mut missing, mut failed, mut first_error) = (0, 0, None);
     for run in &spec.runs {
-        match statuses.get(&run_id(run)) {
+        match statuses.get(run_id(run).as_str()).copied() {
             None => missing += 1,
-            Some(s) if s == "ok" => {}
+            Some("ok") => {}
             Some(s) => {
                 failed += 1;
                 first_error.get_or_insert(s.strip_prefix("error: ").unwrap_or(s));
@@ -580,7 +484,7 @@ pub fn finish(spec: &Spec, out: &Path, plots: bool) -> Result<(), String> {
     let first = first_error.map_or(String::new(), |e| format!("; the first says: {e}"));
     if missing > 0 {
         let _ = std::fs::remove_file(&summary);
-        return Err(format!(
+        return Err(anyhow!(
             "{missing} of {n} runs of the spec are not in {} yet: summary.csv not written \
              (run the sweep again to do them)",
             runs_path.display()
@@ -588,7 +492,7 @@ pub fn finish(spec: &Spec, out: &Path, plots: bool) -> Result<(), String> {
     }
     if failed == n {
         let _ = std::fs::remove_file(&summary);
-        return Err(format!(
+        return Err(anyhow!(
             "all {n} runs failed, so there is no result: summary.csv not written \
              (the status column of {} says why{first})",
             runs_path.display()
@@ -597,7 +501,7 @@ pub fn finish(spec: &Spec, out: &Path, plots: bool) -> Result<(), String> {
     summarize(spec, out, plots)?;
     match failed {
         0 => Ok(()),
-        k => Err(format!(
+        k => Err(anyhow!(
             "{k} of {n} runs failed (summary.csv counts them in its `failed` column; the \
              status column of {} says why{first}); run the same command again to redo them",
             runs_path.display()
@@ -607,29 +511,13 @@ pub fn finish(spec: &Spec, out: &Path, plots: bool) -> Result<(), String> {
 
 /// Mean measures per value of each axis and controller (law/plumbing), from everything in
 /// runs.csv.
-fn summarize(spec: &Spec, out: &Path, plots: bool) -> Result<(), String> {
-    let text = std::fs::read_to_string(out.join("runs.csv")).map_err(|e| e.to_string())?;
-    let rows: Vec<Vec<String>> = text
-        .lines()
-        .skip(1)
-        .filter(|l| !l.is_empty())
-        .map(split_csv)
-        .collect();
-    let col = |name: &str| {
-        1 + spec
-            .axes
-            .iter()
-            .position(|a| a == name)
-            .unwrap_or(usize::MAX - 1)
-    };
-    let measure_col =
-        |m: &str| 1 + spec.axes.len() + MEASURES.iter().position(|x| *x == m).expect("a measure");
+fn summarize(spec: &Spec, out: &Path, plots: bool) -> anyhow::Result<()> {
+    let runs = Runs::read(&out.join("runs.csv"))?;
     // A key's value in a row: its column if it is an axis, else the spec's fixed value.
-    let value_of = |r: &Vec<String>, key: &str, default: &str| -> String {
+    let value_of = |r: &csv::StringRecord, key: &str, default: &str| -> String {
         spec.axes
-            .iter()
-            .position(|a| a == key)
-            .map(|i| r[1 + i].clone())
+            .contains(&key.to_string())
+            .then(|| runs.field(r, key).to_owned())
             .or_else(|| {
                 spec.runs
                     .first()
@@ -638,22 +526,20 @@ fn summarize(spec: &Spec, out: &Path, plots: bool) -> Result<(), String> {
             })
             .unwrap_or_else(|| default.into())
     };
-    let algorithm_of = |r: &Vec<String>| -> String {
+    let algorithm_of = |r: &csv::StringRecord| -> String {
         format!(
             "{}/{}",
             value_of(r, "law", Law::default().slug()),
             value_of(r, "plumbing", Plumbing::default().slug())
         )
     };
-    let mut csv = String::from(
-        "axis,value,controller,runs,failed,mean_rmse,mean_iae,mean_max_error,mean_overshoot\n",
-    );
+    let mut summary: Vec<[String; 9]> = Vec::new();
     let mut table = String::new();
     for axis in spec.axes.iter().filter(|a| *a != "law" && *a != "plumbing") {
-        let mut groups: BTreeMap<(String, String), Vec<&Vec<String>>> = BTreeMap::new();
-        for r in &rows {
+        let mut groups: BTreeMap<(String, String), Vec<&csv::StringRecord>> = BTreeMap::new();
+        for r in &runs.rows {
             groups
-                .entry((r[col(axis)].clone(), algorithm_of(r)))
+                .entry((runs.field(r, axis).to_owned(), algorithm_of(r)))
                 .or_default()
                 .push(r);
         }
@@ -661,12 +547,12 @@ fn summarize(spec: &Spec, out: &Path, plots: bool) -> Result<(), String> {
         for ((value, algorithm), group) in &groups {
             let ok: Vec<_> = group
                 .iter()
-                .filter(|r| r[measure_col("status")] == "ok")
+                .filter(|r| runs.field(r, STATUS) == "ok")
                 .collect();
             let mean = |m: &str| {
                 let xs: Vec<f64> = ok
                     .iter()
-                    .filter_map(|r| r[measure_col(m)].parse().ok())
+                    .filter_map(|r| runs.field(r, m).parse().ok())
                     .collect();
                 if xs.is_empty() {
                     f64::NAN
@@ -675,16 +561,17 @@ fn summarize(spec: &Spec, out: &Path, plots: bool) -> Result<(), String> {
                 }
             };
             let rmse = mean("rmse");
-            let _ = writeln!(
-                csv,
-                "{axis},{},{algorithm},{},{},{rmse},{},{},{}",
-                csv_field(value),
-                group.len(),
-                group.len() - ok.len(),
-                mean("iae"),
-                mean("max_error"),
-                mean("overshoot")
-            );
+            summary.push([
+                axis.clone(),
+                value.clone(),
+                algorithm.clone(),
+                group.len().to_string(),
+                (group.len() - ok.len()).to_string(),
+                format!("{rmse}"),
+                format!("{}", mean("iae")),
+                format!("{}", mean("max_error")),
+                format!("{}", mean("overshoot")),
+            ]);
             let _ = writeln!(
                 table,
                 "{axis:<28} {value:<16} {algorithm:<22} runs {:>4}  mean RMSE {rmse:.4}",
@@ -714,8 +601,63 @@ fn summarize(spec: &Spec, out: &Path, plots: bool) -> Result<(), String> {
             )?;
         }
     }
-    std::fs::write(out.join("summary.csv"), csv).map_err(|e| e.to_string())?;
+    let path = out.join("summary.csv");
+    crate::csv_file::write(&path, &SUMMARY_COLUMNS, &summary)?;
     print!("{table}");
-    println!("wrote {}", out.join("summary.csv").display());
+    println!("wrote {}", path.display());
     Ok(())
+}
+
+/// The columns of summary.csv: per axis value and controller, the runs, the failed ones and
+/// the mean measures of the others.
+pub const SUMMARY_COLUMNS: [&str; 9] = [
+    "axis",
+    "value",
+    "controller",
+    "runs",
+    "failed",
+    "mean_rmse",
+    "mean_iae",
+    "mean_max_error",
+    "mean_overshoot",
+];
+
+/// runs.csv as read back, its fields looked up by column name.
+struct Runs {
+    columns: std::collections::HashMap<String, usize>,
+    rows: Vec<csv::StringRecord>,
+}
+
+impl Runs {
+    fn read(path: &Path) -> anyhow::Result<Runs> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| anyhow!("cannot read {}: {e}", path.display()))?;
+        let mut rows = records(&text, path)?.into_iter();
+        let header = rows.next().unwrap_or_default();
+        let columns: std::collections::HashMap<String, usize> = header
+            .iter()
+            .enumerate()
+            .map(|(i, h)| (h.to_owned(), i))
+            .collect();
+        if let Some(name) = [RUN_ID, STATUS]
+            .into_iter()
+            .find(|n| !columns.contains_key(*n))
+        {
+            return Err(anyhow!("{} has no column {name:?}", path.display()));
+        }
+        Ok(Runs {
+            columns,
+            rows: rows.collect(),
+        })
+    }
+
+    /// The field of `row` in the column `name`, if the row reaches it.
+    fn get<'r>(&self, row: &'r csv::StringRecord, name: &str) -> Option<&'r str> {
+        self.columns.get(name).and_then(|&i| row.get(i))
+    }
+
+    /// [`Runs::get`], empty when the row is short of the column.
+    fn field<'r>(&self, row: &'r csv::StringRecord, name: &str) -> &'r str {
+        self.get(row, name).unwrap_or("")
+    }
 }
