@@ -2,7 +2,7 @@
 #ifndef FWMAVCONTROLLER_VALUE_REFERENCES_H
 #define FWMAVCONTROLLER_VALUE_REFERENCES_H
 
-#define FWMAVCONTROLLER_GUID "{111ffdb2-288c-5064-bfb8-a5bc78150575}"
+#define FWMAVCONTROLLER_GUID "{3b42c4c7-77c6-5fb1-bb8e-876323aeeaac}"
 
 /* Real input [m]: Altitude reference, used when reference = 0 */
 #define FWMAVCONTROLLER_VR_ALTITUDE_REF 1u
@@ -32,25 +32,39 @@
 #define FWMAVCONTROLLER_VR_ERROR_RATE 105u
 /* Real output [m]: The altitude reference in use */
 #define FWMAVCONTROLLER_VR_REFERENCE_VALUE 106u
-/* Integer parameter: The altitude law: 0 = adaptive_fuzzy, 1 = pid, 2 = fixed_fuzzy, 3 = adrc, 4 = paper_fuzzy; its gains are the parameters <law>.<plumbing>.* */
+/* Enumeration parameter: The altitude law; its gains are the parameters <law>.<plumbing>.* */
 #define FWMAVCONTROLLER_VR_LAW 200u
-/* Integer parameter: The stages around the law: 0 = plain, 1 = shared (plain: e and a filtered de/dt in, a collective linear in degrees out; shared: climb-rate observer, braking-curve demand, lift-law inversion, learned offset) */
+#define FWMAVCONTROLLER_LAW_ADAPTIVE_FUZZY 0
+#define FWMAVCONTROLLER_LAW_PID 1
+#define FWMAVCONTROLLER_LAW_FIXED_FUZZY 2
+#define FWMAVCONTROLLER_LAW_ADRC 3
+#define FWMAVCONTROLLER_LAW_PAPER_FUZZY 4
+/* Enumeration parameter: The stages around the law (plain: e and a filtered de/dt in, a collective linear in degrees out; shared: climb-rate observer, braking-curve demand, lift-law inversion, learned offset) */
 #define FWMAVCONTROLLER_VR_PLUMBING 202u
+#define FWMAVCONTROLLER_PLUMBING_PLAIN 0
+#define FWMAVCONTROLLER_PLUMBING_SHARED 1
 /* Boolean parameter: The master applies a command one communication step after the step that computed it (Jacobi coupling, as FMPy's SSP simulation, libcosim and fwmav do); the observers model that delay */
 #define FWMAVCONTROLLER_VR_COUPLING_DELAY 203u
-/* Integer parameter: 0 = the altitude_ref input; 1 = constant (ref_level); 2 = sine (ref_amplitude, ref_sine_frequency, ref_offset); 3 = square (ref_amplitude, ref_square_frequency, ref_offset); 4 = 10u(t-T), T = ref_step_time; 5 = 5u(t)+5u(t-T); 6 = -5u(t)+10u(t-T) */
+/* Enumeration parameter: The altitude reference the controller follows */
 #define FWMAVCONTROLLER_VR_REFERENCE 201u
-/* Real parameter [m]: Level of reference 1 (constant) */
+#define FWMAVCONTROLLER_REFERENCE_INPUT 0
+#define FWMAVCONTROLLER_REFERENCE_CONSTANT 1
+#define FWMAVCONTROLLER_REFERENCE_SINE 2
+#define FWMAVCONTROLLER_REFERENCE_SQUARE 3
+#define FWMAVCONTROLLER_REFERENCE_STEP 4
+#define FWMAVCONTROLLER_REFERENCE_STAIRCASE 5
+#define FWMAVCONTROLLER_REFERENCE_CROSSING 6
+/* Real parameter [m]: Level of the constant reference */
 #define FWMAVCONTROLLER_VR_REF_LEVEL 300u
-/* Real parameter [m]: Amplitude of references 2 (sine) and 3 (square) */
+/* Real parameter [m]: Amplitude of the sine and square references */
 #define FWMAVCONTROLLER_VR_REF_AMPLITUDE 301u
-/* Real parameter [Hz]: Frequency of reference 2 (sine) */
+/* Real parameter [Hz]: Frequency of the sine reference */
 #define FWMAVCONTROLLER_VR_REF_SINE_FREQUENCY 302u
-/* Real parameter [Hz]: Frequency of reference 3 (square) */
+/* Real parameter [Hz]: Frequency of the square reference */
 #define FWMAVCONTROLLER_VR_REF_SQUARE_FREQUENCY 303u
-/* Real parameter [m]: Offset of references 2 (sine) and 3 (square) */
+/* Real parameter [m]: Offset of the sine and square references */
 #define FWMAVCONTROLLER_VR_REF_OFFSET 304u
-/* Real parameter [s]: Step time T of references 4-6 */
+/* Real parameter [s]: Step time T of the step, staircase and crossing references */
 #define FWMAVCONTROLLER_VR_REF_STEP_TIME 305u
 /* Real parameter [deg]: Hover-trim feedforward: the collective amplitude that holds the vehicle at rest */
 #define FWMAVCONTROLLER_VR_HOVER_AMPLITUDE 400u
@@ -59,182 +73,182 @@
 /* Real parameter [s]: Wing-amplitude lag the observers assume (the plant's actuator_time_constant) */
 #define FWMAVCONTROLLER_VR_ACTUATOR_TIME_CONSTANT 402u
 /* Real parameter [s]: Filtered-derivative measurement: time constant of the error-rate filter (adaptive fuzzy on the plain plumbing) */
-#define FWMAVCONTROLLER_VR_ADAPTIVE_FUZZY.PLAIN.RATE_FILTER_TAU 1000u
+#define FWMAVCONTROLLER_VR_ADAPTIVE_FUZZY_PLAIN_RATE_FILTER_TAU 1000u
 /* Real parameter [1/s]: Closing gain lambda: slope of the closing-speed demand near the target (adaptive fuzzy on the plain plumbing) */
-#define FWMAVCONTROLLER_VR_ADAPTIVE_FUZZY.PLAIN.CLOSING_GAIN 1001u
+#define FWMAVCONTROLLER_VR_ADAPTIVE_FUZZY_PLAIN_CLOSING_GAIN 1001u
 /* Real parameter [s/m]: Input scaling of the closing speeds lambda e_s and de/dt (adaptive fuzzy on the plain plumbing) */
-#define FWMAVCONTROLLER_VR_ADAPTIVE_FUZZY.PLAIN.RATE_SCALE 1002u
+#define FWMAVCONTROLLER_VR_ADAPTIVE_FUZZY_PLAIN_RATE_SCALE 1002u
 /* Real parameter [m/s2]: Slope of the initial surface per unit of scaled input (adaptive fuzzy on the plain plumbing) */
-#define FWMAVCONTROLLER_VR_ADAPTIVE_FUZZY.PLAIN.OUTPUT_SCALE 1003u
+#define FWMAVCONTROLLER_VR_ADAPTIVE_FUZZY_PLAIN_OUTPUT_SCALE 1003u
 /* Real parameter: Multiplier on the FCM-derived set widths (adaptive fuzzy on the plain plumbing) */
-#define FWMAVCONTROLLER_VR_ADAPTIVE_FUZZY.PLAIN.WIDTH_SCALE 1004u
+#define FWMAVCONTROLLER_VR_ADAPTIVE_FUZZY_PLAIN_WIDTH_SCALE 1004u
 /* Real parameter [m/s2]: Bound on every rule consequent (adaptive fuzzy on the plain plumbing) */
-#define FWMAVCONTROLLER_VR_ADAPTIVE_FUZZY.PLAIN.CONSEQUENT_LIMIT 1005u
+#define FWMAVCONTROLLER_VR_ADAPTIVE_FUZZY_PLAIN_CONSEQUENT_LIMIT 1005u
 /* Real parameter [m/s]: Half-width of the zone around the sliding surface where the rules act and learn (adaptive fuzzy on the plain plumbing) */
-#define FWMAVCONTROLLER_VR_ADAPTIVE_FUZZY.PLAIN.TEACH_LIMIT 1006u
+#define FWMAVCONTROLLER_VR_ADAPTIVE_FUZZY_PLAIN_TEACH_LIMIT 1006u
 /* Real parameter: Extra loop gain beyond the zone, as a multiple of output_scale * rate_scale (adaptive fuzzy on the plain plumbing) */
-#define FWMAVCONTROLLER_VR_ADAPTIVE_FUZZY.PLAIN.FAR_GAIN 1007u
+#define FWMAVCONTROLLER_VR_ADAPTIVE_FUZZY_PLAIN_FAR_GAIN 1007u
 /* Real parameter [1/s2]: Consequent learning rate on the sliding error (adaptive fuzzy on the plain plumbing) */
-#define FWMAVCONTROLLER_VR_ADAPTIVE_FUZZY.PLAIN.RATE_CONSEQUENT 1008u
+#define FWMAVCONTROLLER_VR_ADAPTIVE_FUZZY_PLAIN_RATE_CONSEQUENT 1008u
 /* Real parameter [1/m]: Set-centre learning rate (adaptive fuzzy on the plain plumbing) */
-#define FWMAVCONTROLLER_VR_ADAPTIVE_FUZZY.PLAIN.RATE_CENTRE 1009u
+#define FWMAVCONTROLLER_VR_ADAPTIVE_FUZZY_PLAIN_RATE_CENTRE 1009u
 /* Real parameter [1/m]: Set-width learning rate (adaptive fuzzy on the plain plumbing) */
-#define FWMAVCONTROLLER_VR_ADAPTIVE_FUZZY.PLAIN.RATE_WIDTH 1010u
+#define FWMAVCONTROLLER_VR_ADAPTIVE_FUZZY_PLAIN_RATE_WIDTH 1010u
 /* Real parameter [s]: Filtered-derivative measurement: time constant of the error-rate filter (PID on the plain plumbing) */
-#define FWMAVCONTROLLER_VR_PID.PLAIN.RATE_FILTER_TAU 1100u
+#define FWMAVCONTROLLER_VR_PID_PLAIN_RATE_FILTER_TAU 1100u
 /* Real parameter [1/s2]: PID proportional gain, (m/s2) of command per m of error (PID on the plain plumbing) */
-#define FWMAVCONTROLLER_VR_PID.PLAIN.KP 1101u
+#define FWMAVCONTROLLER_VR_PID_PLAIN_KP 1101u
 /* Real parameter [1/s3]: PID integral gain, (m/s2) per m.s of error (PID on the plain plumbing) */
-#define FWMAVCONTROLLER_VR_PID.PLAIN.KI 1102u
+#define FWMAVCONTROLLER_VR_PID_PLAIN_KI 1102u
 /* Real parameter [1/s]: PID derivative gain, (m/s2) per m/s of error rate (PID on the plain plumbing) */
-#define FWMAVCONTROLLER_VR_PID.PLAIN.KD 1103u
+#define FWMAVCONTROLLER_VR_PID_PLAIN_KD 1103u
 /* Real parameter [m/s2]: PID anti-windup: bound on the integral term (PID on the plain plumbing) */
-#define FWMAVCONTROLLER_VR_PID.PLAIN.INTEGRAL_LIMIT 1104u
+#define FWMAVCONTROLLER_VR_PID_PLAIN_INTEGRAL_LIMIT 1104u
 /* Real parameter [s]: Filtered-derivative measurement: time constant of the error-rate filter (fixed fuzzy on the plain plumbing) */
-#define FWMAVCONTROLLER_VR_FIXED_FUZZY.PLAIN.RATE_FILTER_TAU 1200u
+#define FWMAVCONTROLLER_VR_FIXED_FUZZY_PLAIN_RATE_FILTER_TAU 1200u
 /* Real parameter [1/s]: Closing gain lambda: slope of the closing-speed demand near the target (fixed fuzzy on the plain plumbing) */
-#define FWMAVCONTROLLER_VR_FIXED_FUZZY.PLAIN.CLOSING_GAIN 1201u
+#define FWMAVCONTROLLER_VR_FIXED_FUZZY_PLAIN_CLOSING_GAIN 1201u
 /* Real parameter [s/m]: Input scaling of the closing speeds lambda e_s and de/dt (fixed fuzzy on the plain plumbing) */
-#define FWMAVCONTROLLER_VR_FIXED_FUZZY.PLAIN.RATE_SCALE 1202u
+#define FWMAVCONTROLLER_VR_FIXED_FUZZY_PLAIN_RATE_SCALE 1202u
 /* Real parameter [m/s2]: Slope of the initial surface per unit of scaled input (fixed fuzzy on the plain plumbing) */
-#define FWMAVCONTROLLER_VR_FIXED_FUZZY.PLAIN.OUTPUT_SCALE 1203u
+#define FWMAVCONTROLLER_VR_FIXED_FUZZY_PLAIN_OUTPUT_SCALE 1203u
 /* Real parameter: Multiplier on the FCM-derived set widths (fixed fuzzy on the plain plumbing) */
-#define FWMAVCONTROLLER_VR_FIXED_FUZZY.PLAIN.WIDTH_SCALE 1204u
+#define FWMAVCONTROLLER_VR_FIXED_FUZZY_PLAIN_WIDTH_SCALE 1204u
 /* Real parameter [m/s2]: Bound on every rule consequent (fixed fuzzy on the plain plumbing) */
-#define FWMAVCONTROLLER_VR_FIXED_FUZZY.PLAIN.CONSEQUENT_LIMIT 1205u
+#define FWMAVCONTROLLER_VR_FIXED_FUZZY_PLAIN_CONSEQUENT_LIMIT 1205u
 /* Real parameter [m/s]: Half-width of the zone around the sliding surface where the rules act and learn (fixed fuzzy on the plain plumbing) */
-#define FWMAVCONTROLLER_VR_FIXED_FUZZY.PLAIN.TEACH_LIMIT 1206u
+#define FWMAVCONTROLLER_VR_FIXED_FUZZY_PLAIN_TEACH_LIMIT 1206u
 /* Real parameter: Extra loop gain beyond the zone, as a multiple of output_scale * rate_scale (fixed fuzzy on the plain plumbing) */
-#define FWMAVCONTROLLER_VR_FIXED_FUZZY.PLAIN.FAR_GAIN 1207u
+#define FWMAVCONTROLLER_VR_FIXED_FUZZY_PLAIN_FAR_GAIN 1207u
 /* Real parameter [rad/s]: ADRC controller bandwidth w_c: both closed-loop poles at -w_c (ADRC on the plain plumbing) */
-#define FWMAVCONTROLLER_VR_ADRC.PLAIN.CONTROLLER_BANDWIDTH 1300u
+#define FWMAVCONTROLLER_VR_ADRC_PLAIN_CONTROLLER_BANDWIDTH 1300u
 /* Real parameter [rad/s]: ADRC extended state observer bandwidth w_o: all three observer poles at -w_o (ADRC on the plain plumbing) */
-#define FWMAVCONTROLLER_VR_ADRC.PLAIN.OBSERVER_BANDWIDTH 1301u
+#define FWMAVCONTROLLER_VR_ADRC_PLAIN_OBSERVER_BANDWIDTH 1301u
 /* Real parameter: ADRC assumed gain from the command to the vertical acceleration (ADRC on the plain plumbing) */
-#define FWMAVCONTROLLER_VR_ADRC.PLAIN.B0 1302u
+#define FWMAVCONTROLLER_VR_ADRC_PLAIN_B0 1302u
 /* Real parameter [s]: Filtered-derivative measurement: time constant of the error-rate filter (paper fuzzy on the plain plumbing) */
-#define FWMAVCONTROLLER_VR_PAPER_FUZZY.PLAIN.RATE_FILTER_TAU 1400u
+#define FWMAVCONTROLLER_VR_PAPER_FUZZY_PLAIN_RATE_FILTER_TAU 1400u
 /* Real parameter [1/m]: Input scaling of the error (paper fuzzy on the plain plumbing) */
-#define FWMAVCONTROLLER_VR_PAPER_FUZZY.PLAIN.ERROR_SCALE 1401u
+#define FWMAVCONTROLLER_VR_PAPER_FUZZY_PLAIN_ERROR_SCALE 1401u
 /* Real parameter [s/m]: Input scaling of the error rate (paper fuzzy on the plain plumbing) */
-#define FWMAVCONTROLLER_VR_PAPER_FUZZY.PLAIN.RATE_SCALE 1402u
+#define FWMAVCONTROLLER_VR_PAPER_FUZZY_PLAIN_RATE_SCALE 1402u
 /* Real parameter [m/s2]: Slope of the initial surface per unit of scaled input (paper fuzzy on the plain plumbing) */
-#define FWMAVCONTROLLER_VR_PAPER_FUZZY.PLAIN.OUTPUT_SCALE 1403u
+#define FWMAVCONTROLLER_VR_PAPER_FUZZY_PLAIN_OUTPUT_SCALE 1403u
 /* Real parameter: Multiplier on the FCM-derived set widths (paper fuzzy on the plain plumbing) */
-#define FWMAVCONTROLLER_VR_PAPER_FUZZY.PLAIN.WIDTH_SCALE 1404u
+#define FWMAVCONTROLLER_VR_PAPER_FUZZY_PLAIN_WIDTH_SCALE 1404u
 /* Real parameter [m/s2]: Bound on every rule consequent (paper fuzzy on the plain plumbing) */
-#define FWMAVCONTROLLER_VR_PAPER_FUZZY.PLAIN.CONSEQUENT_LIMIT 1405u
+#define FWMAVCONTROLLER_VR_PAPER_FUZZY_PLAIN_CONSEQUENT_LIMIT 1405u
 /* Real parameter [1/s3]: Consequent learning rate on the error (paper fuzzy on the plain plumbing) */
-#define FWMAVCONTROLLER_VR_PAPER_FUZZY.PLAIN.RATE_CONSEQUENT 1406u
+#define FWMAVCONTROLLER_VR_PAPER_FUZZY_PLAIN_RATE_CONSEQUENT 1406u
 /* Real parameter: Fraction of the way the sets move to each new FCM placement (paper fuzzy on the plain plumbing) */
-#define FWMAVCONTROLLER_VR_PAPER_FUZZY.PLAIN.REPLACEMENT 1407u
+#define FWMAVCONTROLLER_VR_PAPER_FUZZY_PLAIN_REPLACEMENT 1407u
 /* Real parameter [rad/s]: Observer measurement: bandwidth of the climb-rate extended state observer (adaptive fuzzy on the shared plumbing) */
-#define FWMAVCONTROLLER_VR_ADAPTIVE_FUZZY.SHARED.OBSERVER_BANDWIDTH 1500u
+#define FWMAVCONTROLLER_VR_ADAPTIVE_FUZZY_SHARED_OBSERVER_BANDWIDTH 1500u
 /* Real parameter: Braking-curve demand: fraction of the braking authority the curve plans with (adaptive fuzzy on the shared plumbing) */
-#define FWMAVCONTROLLER_VR_ADAPTIVE_FUZZY.SHARED.BRAKING_FRACTION 1501u
+#define FWMAVCONTROLLER_VR_ADAPTIVE_FUZZY_SHARED_BRAKING_FRACTION 1501u
 /* Real parameter [1/s2]: Learned offset: learning rate on the sliding error (adaptive fuzzy on the shared plumbing) */
-#define FWMAVCONTROLLER_VR_ADAPTIVE_FUZZY.SHARED.OFFSET_RATE 1502u
+#define FWMAVCONTROLLER_VR_ADAPTIVE_FUZZY_SHARED_OFFSET_RATE 1502u
 /* Real parameter [m/s2]: Learned offset: bound on the offset (adaptive fuzzy on the shared plumbing) */
-#define FWMAVCONTROLLER_VR_ADAPTIVE_FUZZY.SHARED.OFFSET_LIMIT 1503u
+#define FWMAVCONTROLLER_VR_ADAPTIVE_FUZZY_SHARED_OFFSET_LIMIT 1503u
 /* Real parameter [m/s]: Learned offset: learns only while the sliding error and the reference rate are below this (adaptive fuzzy on the shared plumbing) */
-#define FWMAVCONTROLLER_VR_ADAPTIVE_FUZZY.SHARED.OFFSET_ZONE 1504u
+#define FWMAVCONTROLLER_VR_ADAPTIVE_FUZZY_SHARED_OFFSET_ZONE 1504u
 /* Real parameter [1/s]: Closing gain lambda: slope of the closing-speed demand near the target (adaptive fuzzy on the shared plumbing) */
-#define FWMAVCONTROLLER_VR_ADAPTIVE_FUZZY.SHARED.CLOSING_GAIN 1505u
+#define FWMAVCONTROLLER_VR_ADAPTIVE_FUZZY_SHARED_CLOSING_GAIN 1505u
 /* Real parameter [s/m]: Input scaling of the closing speeds lambda e_s and de/dt (adaptive fuzzy on the shared plumbing) */
-#define FWMAVCONTROLLER_VR_ADAPTIVE_FUZZY.SHARED.RATE_SCALE 1506u
+#define FWMAVCONTROLLER_VR_ADAPTIVE_FUZZY_SHARED_RATE_SCALE 1506u
 /* Real parameter [m/s2]: Slope of the initial surface per unit of scaled input (adaptive fuzzy on the shared plumbing) */
-#define FWMAVCONTROLLER_VR_ADAPTIVE_FUZZY.SHARED.OUTPUT_SCALE 1507u
+#define FWMAVCONTROLLER_VR_ADAPTIVE_FUZZY_SHARED_OUTPUT_SCALE 1507u
 /* Real parameter: Multiplier on the FCM-derived set widths (adaptive fuzzy on the shared plumbing) */
-#define FWMAVCONTROLLER_VR_ADAPTIVE_FUZZY.SHARED.WIDTH_SCALE 1508u
+#define FWMAVCONTROLLER_VR_ADAPTIVE_FUZZY_SHARED_WIDTH_SCALE 1508u
 /* Real parameter [m/s2]: Bound on every rule consequent (adaptive fuzzy on the shared plumbing) */
-#define FWMAVCONTROLLER_VR_ADAPTIVE_FUZZY.SHARED.CONSEQUENT_LIMIT 1509u
+#define FWMAVCONTROLLER_VR_ADAPTIVE_FUZZY_SHARED_CONSEQUENT_LIMIT 1509u
 /* Real parameter [m/s]: Half-width of the zone around the sliding surface where the rules act and learn (adaptive fuzzy on the shared plumbing) */
-#define FWMAVCONTROLLER_VR_ADAPTIVE_FUZZY.SHARED.TEACH_LIMIT 1510u
+#define FWMAVCONTROLLER_VR_ADAPTIVE_FUZZY_SHARED_TEACH_LIMIT 1510u
 /* Real parameter: Extra loop gain beyond the zone, as a multiple of output_scale * rate_scale (adaptive fuzzy on the shared plumbing) */
-#define FWMAVCONTROLLER_VR_ADAPTIVE_FUZZY.SHARED.FAR_GAIN 1511u
+#define FWMAVCONTROLLER_VR_ADAPTIVE_FUZZY_SHARED_FAR_GAIN 1511u
 /* Real parameter [1/s2]: Consequent learning rate on the sliding error (adaptive fuzzy on the shared plumbing) */
-#define FWMAVCONTROLLER_VR_ADAPTIVE_FUZZY.SHARED.RATE_CONSEQUENT 1512u
+#define FWMAVCONTROLLER_VR_ADAPTIVE_FUZZY_SHARED_RATE_CONSEQUENT 1512u
 /* Real parameter [1/m]: Set-centre learning rate (adaptive fuzzy on the shared plumbing) */
-#define FWMAVCONTROLLER_VR_ADAPTIVE_FUZZY.SHARED.RATE_CENTRE 1513u
+#define FWMAVCONTROLLER_VR_ADAPTIVE_FUZZY_SHARED_RATE_CENTRE 1513u
 /* Real parameter [1/m]: Set-width learning rate (adaptive fuzzy on the shared plumbing) */
-#define FWMAVCONTROLLER_VR_ADAPTIVE_FUZZY.SHARED.RATE_WIDTH 1514u
+#define FWMAVCONTROLLER_VR_ADAPTIVE_FUZZY_SHARED_RATE_WIDTH 1514u
 /* Real parameter [rad/s]: Observer measurement: bandwidth of the climb-rate extended state observer (PID on the shared plumbing) */
-#define FWMAVCONTROLLER_VR_PID.SHARED.OBSERVER_BANDWIDTH 1600u
+#define FWMAVCONTROLLER_VR_PID_SHARED_OBSERVER_BANDWIDTH 1600u
 /* Real parameter: Braking-curve demand: fraction of the braking authority the curve plans with (PID on the shared plumbing) */
-#define FWMAVCONTROLLER_VR_PID.SHARED.BRAKING_FRACTION 1601u
+#define FWMAVCONTROLLER_VR_PID_SHARED_BRAKING_FRACTION 1601u
 /* Real parameter [1/s2]: Learned offset: learning rate on the sliding error (PID on the shared plumbing) */
-#define FWMAVCONTROLLER_VR_PID.SHARED.OFFSET_RATE 1602u
+#define FWMAVCONTROLLER_VR_PID_SHARED_OFFSET_RATE 1602u
 /* Real parameter [m/s2]: Learned offset: bound on the offset (PID on the shared plumbing) */
-#define FWMAVCONTROLLER_VR_PID.SHARED.OFFSET_LIMIT 1603u
+#define FWMAVCONTROLLER_VR_PID_SHARED_OFFSET_LIMIT 1603u
 /* Real parameter [m/s]: Learned offset: learns only while the sliding error and the reference rate are below this (PID on the shared plumbing) */
-#define FWMAVCONTROLLER_VR_PID.SHARED.OFFSET_ZONE 1604u
+#define FWMAVCONTROLLER_VR_PID_SHARED_OFFSET_ZONE 1604u
 /* Real parameter [1/s2]: PID proportional gain, (m/s2) of command per m of error (PID on the shared plumbing) */
-#define FWMAVCONTROLLER_VR_PID.SHARED.KP 1605u
+#define FWMAVCONTROLLER_VR_PID_SHARED_KP 1605u
 /* Real parameter [1/s3]: PID integral gain, (m/s2) per m.s of error (PID on the shared plumbing) */
-#define FWMAVCONTROLLER_VR_PID.SHARED.KI 1606u
+#define FWMAVCONTROLLER_VR_PID_SHARED_KI 1606u
 /* Real parameter [1/s]: PID derivative gain, (m/s2) per m/s of error rate (PID on the shared plumbing) */
-#define FWMAVCONTROLLER_VR_PID.SHARED.KD 1607u
+#define FWMAVCONTROLLER_VR_PID_SHARED_KD 1607u
 /* Real parameter [m/s2]: PID anti-windup: bound on the integral term (PID on the shared plumbing) */
-#define FWMAVCONTROLLER_VR_PID.SHARED.INTEGRAL_LIMIT 1608u
+#define FWMAVCONTROLLER_VR_PID_SHARED_INTEGRAL_LIMIT 1608u
 /* Real parameter [rad/s]: Observer measurement: bandwidth of the climb-rate extended state observer (fixed fuzzy on the shared plumbing) */
-#define FWMAVCONTROLLER_VR_FIXED_FUZZY.SHARED.OBSERVER_BANDWIDTH 1700u
+#define FWMAVCONTROLLER_VR_FIXED_FUZZY_SHARED_OBSERVER_BANDWIDTH 1700u
 /* Real parameter: Braking-curve demand: fraction of the braking authority the curve plans with (fixed fuzzy on the shared plumbing) */
-#define FWMAVCONTROLLER_VR_FIXED_FUZZY.SHARED.BRAKING_FRACTION 1701u
+#define FWMAVCONTROLLER_VR_FIXED_FUZZY_SHARED_BRAKING_FRACTION 1701u
 /* Real parameter [1/s2]: Learned offset: learning rate on the sliding error (fixed fuzzy on the shared plumbing) */
-#define FWMAVCONTROLLER_VR_FIXED_FUZZY.SHARED.OFFSET_RATE 1702u
+#define FWMAVCONTROLLER_VR_FIXED_FUZZY_SHARED_OFFSET_RATE 1702u
 /* Real parameter [m/s2]: Learned offset: bound on the offset (fixed fuzzy on the shared plumbing) */
-#define FWMAVCONTROLLER_VR_FIXED_FUZZY.SHARED.OFFSET_LIMIT 1703u
+#define FWMAVCONTROLLER_VR_FIXED_FUZZY_SHARED_OFFSET_LIMIT 1703u
 /* Real parameter [m/s]: Learned offset: learns only while the sliding error and the reference rate are below this (fixed fuzzy on the shared plumbing) */
-#define FWMAVCONTROLLER_VR_FIXED_FUZZY.SHARED.OFFSET_ZONE 1704u
+#define FWMAVCONTROLLER_VR_FIXED_FUZZY_SHARED_OFFSET_ZONE 1704u
 /* Real parameter [1/s]: Closing gain lambda: slope of the closing-speed demand near the target (fixed fuzzy on the shared plumbing) */
-#define FWMAVCONTROLLER_VR_FIXED_FUZZY.SHARED.CLOSING_GAIN 1705u
+#define FWMAVCONTROLLER_VR_FIXED_FUZZY_SHARED_CLOSING_GAIN 1705u
 /* Real parameter [s/m]: Input scaling of the closing speeds lambda e_s and de/dt (fixed fuzzy on the shared plumbing) */
-#define FWMAVCONTROLLER_VR_FIXED_FUZZY.SHARED.RATE_SCALE 1706u
+#define FWMAVCONTROLLER_VR_FIXED_FUZZY_SHARED_RATE_SCALE 1706u
 /* Real parameter [m/s2]: Slope of the initial surface per unit of scaled input (fixed fuzzy on the shared plumbing) */
-#define FWMAVCONTROLLER_VR_FIXED_FUZZY.SHARED.OUTPUT_SCALE 1707u
+#define FWMAVCONTROLLER_VR_FIXED_FUZZY_SHARED_OUTPUT_SCALE 1707u
 /* Real parameter: Multiplier on the FCM-derived set widths (fixed fuzzy on the shared plumbing) */
-#define FWMAVCONTROLLER_VR_FIXED_FUZZY.SHARED.WIDTH_SCALE 1708u
+#define FWMAVCONTROLLER_VR_FIXED_FUZZY_SHARED_WIDTH_SCALE 1708u
 /* Real parameter [m/s2]: Bound on every rule consequent (fixed fuzzy on the shared plumbing) */
-#define FWMAVCONTROLLER_VR_FIXED_FUZZY.SHARED.CONSEQUENT_LIMIT 1709u
+#define FWMAVCONTROLLER_VR_FIXED_FUZZY_SHARED_CONSEQUENT_LIMIT 1709u
 /* Real parameter [m/s]: Half-width of the zone around the sliding surface where the rules act and learn (fixed fuzzy on the shared plumbing) */
-#define FWMAVCONTROLLER_VR_FIXED_FUZZY.SHARED.TEACH_LIMIT 1710u
+#define FWMAVCONTROLLER_VR_FIXED_FUZZY_SHARED_TEACH_LIMIT 1710u
 /* Real parameter: Extra loop gain beyond the zone, as a multiple of output_scale * rate_scale (fixed fuzzy on the shared plumbing) */
-#define FWMAVCONTROLLER_VR_FIXED_FUZZY.SHARED.FAR_GAIN 1711u
+#define FWMAVCONTROLLER_VR_FIXED_FUZZY_SHARED_FAR_GAIN 1711u
 /* Real parameter [rad/s]: Observer measurement: bandwidth of the climb-rate extended state observer (ADRC on the shared plumbing) */
-#define FWMAVCONTROLLER_VR_ADRC.SHARED.OBSERVER_BANDWIDTH 1800u
+#define FWMAVCONTROLLER_VR_ADRC_SHARED_OBSERVER_BANDWIDTH 1800u
 /* Real parameter: Braking-curve demand: fraction of the braking authority the curve plans with (ADRC on the shared plumbing) */
-#define FWMAVCONTROLLER_VR_ADRC.SHARED.BRAKING_FRACTION 1801u
+#define FWMAVCONTROLLER_VR_ADRC_SHARED_BRAKING_FRACTION 1801u
 /* Real parameter [1/s2]: Learned offset: learning rate on the sliding error (ADRC on the shared plumbing) */
-#define FWMAVCONTROLLER_VR_ADRC.SHARED.OFFSET_RATE 1802u
+#define FWMAVCONTROLLER_VR_ADRC_SHARED_OFFSET_RATE 1802u
 /* Real parameter [m/s2]: Learned offset: bound on the offset (ADRC on the shared plumbing) */
-#define FWMAVCONTROLLER_VR_ADRC.SHARED.OFFSET_LIMIT 1803u
+#define FWMAVCONTROLLER_VR_ADRC_SHARED_OFFSET_LIMIT 1803u
 /* Real parameter [m/s]: Learned offset: learns only while the sliding error and the reference rate are below this (ADRC on the shared plumbing) */
-#define FWMAVCONTROLLER_VR_ADRC.SHARED.OFFSET_ZONE 1804u
+#define FWMAVCONTROLLER_VR_ADRC_SHARED_OFFSET_ZONE 1804u
 /* Real parameter [rad/s]: ADRC controller bandwidth w_c: both closed-loop poles at -w_c (ADRC on the shared plumbing) */
-#define FWMAVCONTROLLER_VR_ADRC.SHARED.CONTROLLER_BANDWIDTH 1805u
+#define FWMAVCONTROLLER_VR_ADRC_SHARED_CONTROLLER_BANDWIDTH 1805u
 /* Real parameter [rad/s]: Observer measurement: bandwidth of the climb-rate extended state observer (paper fuzzy on the shared plumbing) */
-#define FWMAVCONTROLLER_VR_PAPER_FUZZY.SHARED.OBSERVER_BANDWIDTH 1900u
+#define FWMAVCONTROLLER_VR_PAPER_FUZZY_SHARED_OBSERVER_BANDWIDTH 1900u
 /* Real parameter: Braking-curve demand: fraction of the braking authority the curve plans with (paper fuzzy on the shared plumbing) */
-#define FWMAVCONTROLLER_VR_PAPER_FUZZY.SHARED.BRAKING_FRACTION 1901u
+#define FWMAVCONTROLLER_VR_PAPER_FUZZY_SHARED_BRAKING_FRACTION 1901u
 /* Real parameter [1/s2]: Learned offset: learning rate on the sliding error (paper fuzzy on the shared plumbing) */
-#define FWMAVCONTROLLER_VR_PAPER_FUZZY.SHARED.OFFSET_RATE 1902u
+#define FWMAVCONTROLLER_VR_PAPER_FUZZY_SHARED_OFFSET_RATE 1902u
 /* Real parameter [m/s2]: Learned offset: bound on the offset (paper fuzzy on the shared plumbing) */
-#define FWMAVCONTROLLER_VR_PAPER_FUZZY.SHARED.OFFSET_LIMIT 1903u
+#define FWMAVCONTROLLER_VR_PAPER_FUZZY_SHARED_OFFSET_LIMIT 1903u
 /* Real parameter [m/s]: Learned offset: learns only while the sliding error and the reference rate are below this (paper fuzzy on the shared plumbing) */
-#define FWMAVCONTROLLER_VR_PAPER_FUZZY.SHARED.OFFSET_ZONE 1904u
+#define FWMAVCONTROLLER_VR_PAPER_FUZZY_SHARED_OFFSET_ZONE 1904u
 /* Real parameter [1/m]: Input scaling of the error (paper fuzzy on the shared plumbing) */
-#define FWMAVCONTROLLER_VR_PAPER_FUZZY.SHARED.ERROR_SCALE 1905u
+#define FWMAVCONTROLLER_VR_PAPER_FUZZY_SHARED_ERROR_SCALE 1905u
 /* Real parameter [s/m]: Input scaling of the error rate (paper fuzzy on the shared plumbing) */
-#define FWMAVCONTROLLER_VR_PAPER_FUZZY.SHARED.RATE_SCALE 1906u
+#define FWMAVCONTROLLER_VR_PAPER_FUZZY_SHARED_RATE_SCALE 1906u
 /* Real parameter [m/s2]: Slope of the initial surface per unit of scaled input (paper fuzzy on the shared plumbing) */
-#define FWMAVCONTROLLER_VR_PAPER_FUZZY.SHARED.OUTPUT_SCALE 1907u
+#define FWMAVCONTROLLER_VR_PAPER_FUZZY_SHARED_OUTPUT_SCALE 1907u
 /* Real parameter: Multiplier on the FCM-derived set widths (paper fuzzy on the shared plumbing) */
-#define FWMAVCONTROLLER_VR_PAPER_FUZZY.SHARED.WIDTH_SCALE 1908u
+#define FWMAVCONTROLLER_VR_PAPER_FUZZY_SHARED_WIDTH_SCALE 1908u
 /* Real parameter [m/s2]: Bound on every rule consequent (paper fuzzy on the shared plumbing) */
-#define FWMAVCONTROLLER_VR_PAPER_FUZZY.SHARED.CONSEQUENT_LIMIT 1909u
+#define FWMAVCONTROLLER_VR_PAPER_FUZZY_SHARED_CONSEQUENT_LIMIT 1909u
 /* Real parameter [1/s3]: Consequent learning rate on the error (paper fuzzy on the shared plumbing) */
-#define FWMAVCONTROLLER_VR_PAPER_FUZZY.SHARED.RATE_CONSEQUENT 1910u
+#define FWMAVCONTROLLER_VR_PAPER_FUZZY_SHARED_RATE_CONSEQUENT 1910u
 /* Real parameter: Fraction of the way the sets move to each new FCM placement (paper fuzzy on the shared plumbing) */
-#define FWMAVCONTROLLER_VR_PAPER_FUZZY.SHARED.REPLACEMENT 1911u
+#define FWMAVCONTROLLER_VR_PAPER_FUZZY_SHARED_REPLACEMENT 1911u
 
 #endif /* FWMAVCONTROLLER_VALUE_REFERENCES_H */

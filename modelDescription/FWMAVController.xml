@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="FWMAVController" guid="{111ffdb2-288c-5064-bfb8-a5bc78150575}" description="Altitude controller of the four-wing flapping MAV: FCM-based adaptive fuzzy, PID, fixed fuzzy, ADRC or the paper&apos;s fuzzy law, on plain or shared plumbing, with attitude hold and mixer" author="fwmav" version="0.1.0" generationTool="fwmav fmi2-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="FWMAVController" guid="{3b42c4c7-77c6-5fb1-bb8e-876323aeeaac}" description="Altitude controller of the four-wing flapping MAV: FCM-based adaptive fuzzy, PID, fixed fuzzy, ADRC or the paper&apos;s fuzzy law, on plain or shared plumbing, with attitude hold and mixer" author="fwmav" version="0.1.0" generationTool="fwmav fmi2-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="FWMAVController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1/m">
@@ -42,6 +42,34 @@
       <BaseUnit m="-1" s="1"/>
     </Unit>
   </UnitDefinitions>
+  <TypeDefinitions>
+    <SimpleType name="mav_control.Law" description="The altitude laws">
+      <Enumeration>
+        <Item name="adaptive_fuzzy" value="0" description="adaptive fuzzy"/>
+        <Item name="pid" value="1" description="PID"/>
+        <Item name="fixed_fuzzy" value="2" description="fixed fuzzy"/>
+        <Item name="adrc" value="3" description="ADRC"/>
+        <Item name="paper_fuzzy" value="4" description="paper fuzzy"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="mav_control.Plumbing" description="The stages around a law">
+      <Enumeration>
+        <Item name="plain" value="0" description="plain"/>
+        <Item name="shared" value="1" description="shared"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="mav_control.ReferenceChoice" description="The altitude reference: the input or a shape of the paper&apos;s six">
+      <Enumeration>
+        <Item name="input" value="0" description="the altitude_ref input"/>
+        <Item name="constant" value="1" description="constant: ref_level"/>
+        <Item name="sine" value="2" description="sine: ref_offset + ref_amplitude sin(2 pi ref_sine_frequency t)"/>
+        <Item name="square" value="3" description="square: ref_offset + ref_amplitude, then - ref_amplitude, at ref_square_frequency"/>
+        <Item name="step" value="4" description="10u(t-T): 0 m, then 10 m from T = ref_step_time"/>
+        <Item name="staircase" value="5" description="5u(t)+5u(t-T): 5 m, then 10 m from T = ref_step_time"/>
+        <Item name="crossing" value="6" description="-5u(t)+10u(t-T): -5 m, then 5 m from T = ref_step_time"/>
+      </Enumeration>
+    </SimpleType>
+  </TypeDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Model events: clamped inputs, mode changes, learned-parameter reports"/>
     <Category name="logStatusWarning" description="Calls that returned fmi2Warning"/>
@@ -109,43 +137,43 @@
       <Real unit="m"/>
     </ScalarVariable>
     <!-- Index 15 -->
-    <ScalarVariable name="law" valueReference="200" description="The altitude law: 0 = adaptive_fuzzy, 1 = pid, 2 = fixed_fuzzy, 3 = adrc, 4 = paper_fuzzy; its gains are the parameters &lt;law&gt;.&lt;plumbing&gt;.*" causality="parameter" variability="fixed" initial="exact">
-      <Integer min="0" max="4" start="0"/>
+    <ScalarVariable name="law" valueReference="200" description="The altitude law; its gains are the parameters &lt;law&gt;.&lt;plumbing&gt;.*" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="mav_control.Law" start="0"/>
     </ScalarVariable>
     <!-- Index 16 -->
-    <ScalarVariable name="plumbing" valueReference="202" description="The stages around the law: 0 = plain, 1 = shared (plain: e and a filtered de/dt in, a collective linear in degrees out; shared: climb-rate observer, braking-curve demand, lift-law inversion, learned offset)" causality="parameter" variability="fixed" initial="exact">
-      <Integer min="0" max="1" start="1"/>
+    <ScalarVariable name="plumbing" valueReference="202" description="The stages around the law (plain: e and a filtered de/dt in, a collective linear in degrees out; shared: climb-rate observer, braking-curve demand, lift-law inversion, learned offset)" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="mav_control.Plumbing" start="1"/>
     </ScalarVariable>
     <!-- Index 17 -->
     <ScalarVariable name="coupling_delay" valueReference="203" description="The master applies a command one communication step after the step that computed it (Jacobi coupling, as FMPy&apos;s SSP simulation, libcosim and fwmav do); the observers model that delay" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="true"/>
     </ScalarVariable>
     <!-- Index 18 -->
-    <ScalarVariable name="reference" valueReference="201" description="0 = the altitude_ref input; 1 = constant (ref_level); 2 = sine (ref_amplitude, ref_sine_frequency, ref_offset); 3 = square (ref_amplitude, ref_square_frequency, ref_offset); 4 = 10u(t-T), T = ref_step_time; 5 = 5u(t)+5u(t-T); 6 = -5u(t)+10u(t-T)" causality="parameter" variability="fixed" initial="exact">
-      <Integer min="0" max="6" start="0"/>
+    <ScalarVariable name="reference" valueReference="201" description="The altitude reference the controller follows" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="mav_control.ReferenceChoice" start="0"/>
     </ScalarVariable>
     <!-- Index 19 -->
-    <ScalarVariable name="ref_level" valueReference="300" description="Level of reference 1 (constant)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="ref_level" valueReference="300" description="Level of the constant reference" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" start="10.0"/>
     </ScalarVariable>
     <!-- Index 20 -->
-    <ScalarVariable name="ref_amplitude" valueReference="301" description="Amplitude of references 2 (sine) and 3 (square)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="ref_amplitude" valueReference="301" description="Amplitude of the sine and square references" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" start="1.0"/>
     </ScalarVariable>
     <!-- Index 21 -->
-    <ScalarVariable name="ref_sine_frequency" valueReference="302" description="Frequency of reference 2 (sine)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="ref_sine_frequency" valueReference="302" description="Frequency of the sine reference" causality="parameter" variability="fixed" initial="exact">
       <Real unit="Hz" start="1.0"/>
     </ScalarVariable>
     <!-- Index 22 -->
-    <ScalarVariable name="ref_square_frequency" valueReference="303" description="Frequency of reference 3 (square)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="ref_square_frequency" valueReference="303" description="Frequency of the square reference" causality="parameter" variability="fixed" initial="exact">
       <Real unit="Hz" start="0.1"/>
     </ScalarVariable>
     <!-- Index 23 -->
-    <ScalarVariable name="ref_offset" valueReference="304" description="Offset of references 2 (sine) and 3 (square)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="ref_offset" valueReference="304" description="Offset of the sine and square references" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" start="0.0"/>
     </ScalarVariable>
     <!-- Index 24 -->
-    <ScalarVariable name="ref_step_time" valueReference="305" description="Step time T of references 4-6" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="ref_step_time" valueReference="305" description="Step time T of the step, staircase and crossing references" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" start="20.0"/>
     </ScalarVariable>
     <!-- Index 25 -->

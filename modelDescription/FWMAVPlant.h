@@ -2,7 +2,7 @@
 #ifndef FWMAVPLANT_VALUE_REFERENCES_H
 #define FWMAVPLANT_VALUE_REFERENCES_H
 
-#define FWMAVPLANT_GUID "{d88cd5b3-f1e5-5799-8f30-f1cfcd938b79}"
+#define FWMAVPLANT_GUID "{e12bae05-300f-57ab-a7a2-29540869b015}"
 
 /* Real input [deg]: Flapping amplitude (peak-to-peak) of wing 1 (front-left); negative reverses the stroke phase and the lift; clamped to [-90, 90] */
 #define FWMAVPLANT_VR_AMP_1 1u
@@ -44,12 +44,16 @@
 #define FWMAVPLANT_VR_PITCH 110u
 /* Real output [rad]: Yaw angle (ZYX Euler), positive = nose right */
 #define FWMAVPLANT_VR_YAW 111u
-/* Integer parameter: 0 = physics simulator; 1 = identified Takagi-Sugeno fuzzy model (mass, lift_scale, flap_frequency, actuator_time_constant and payload act through the lift-to-weight ratio at its amplitude inputs; wind does not act) */
+/* Enumeration parameter: The physics, or the identified model (on which mass, lift_scale, flap_frequency, actuator_time_constant and payload act through the lift-to-weight ratio at its amplitude inputs, and wind does not act) */
 #define FWMAVPLANT_VR_MODEL 200u
+#define FWMAVPLANT_MODEL_PHYSICS 0
+#define FWMAVPLANT_MODEL_IDENTIFIED 1
 /* String parameter: model = 1: path of an identified-plant JSON file (from `fwmav identify`); empty = the model shipped in resources/identified_model.json */
 #define FWMAVPLANT_VR_MODEL_FILE 250u
-/* Integer parameter: 0 = instantaneous (wingbeat resolved by internal sub-steps); 1 = cycle-averaged */
+/* Enumeration parameter: The force model of the physics (model = physics) */
 #define FWMAVPLANT_VR_AERO 201u
+#define FWMAVPLANT_AERO_INSTANTANEOUS 0
+#define FWMAVPLANT_AERO_CYCLE_AVERAGED 1
 /* Real parameter [kg]: Vehicle mass without payload */
 #define FWMAVPLANT_VR_MASS 300u
 /* Real parameter [kg.m2]: Roll moment of inertia (body x) */
@@ -82,8 +86,11 @@
 #define FWMAVPLANT_VR_ALPHA_PHASE 314u
 /* Real parameter [deg]: Stroke-plane inclination (nose-down tilt), 0 = horizontal */
 #define FWMAVPLANT_VR_STROKE_PLANE_INCLINATION 315u
-/* Real parameter: Coefficient set: 0 Wang 2004, 1 Dickinson 1999, 2 RoboBee */
+/* Enumeration parameter: Lift and drag coefficient fit */
 #define FWMAVPLANT_VR_AERO_COEFFICIENTS 316u
+#define FWMAVPLANT_AERO_COEFFICIENTS_WANG_2004 0
+#define FWMAVPLANT_AERO_COEFFICIENTS_DICKINSON_1999 1
+#define FWMAVPLANT_AERO_COEFFICIENTS_ROBOBEE 2
 /* Real parameter [m]: Body-x position of front wings' centre of pressure */
 #define FWMAVPLANT_VR_COP_X_FRONT 317u
 /* Real parameter [m]: Body-x position of rear wings' centre of pressure */
@@ -116,7 +123,7 @@
 #define FWMAVPLANT_VR_YAW_0 331u
 /* Real parameter [deg]: Initial amplitude state of all four actuators */
 #define FWMAVPLANT_VR_AMPLITUDE_0 332u
-/* Real parameter: Ground contact switch: 0 off, 1 on */
+/* Boolean parameter: Ground contact: an inelastic ground at ground_altitude (off: free flight below it) */
 #define FWMAVPLANT_VR_GROUND_CONTACT 333u
 /* Real parameter [m]: Ground altitude when ground contact is on */
 #define FWMAVPLANT_VR_GROUND_ALTITUDE 334u

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="FWMAVPlant" guid="{d88cd5b3-f1e5-5799-8f30-f1cfcd938b79}" description="Four-wing flapping-wing micro air vehicle: quasi-steady blade-element aerodynamics on a 6-DOF rigid body" author="fwmav" version="0.1.0" generationTool="fwmav fmi2-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="FWMAVPlant" guid="{e12bae05-300f-57ab-a7a2-29540869b015}" description="Four-wing flapping-wing micro air vehicle: quasi-steady blade-element aerodynamics on a 6-DOF rigid body" author="fwmav" version="0.1.0" generationTool="fwmav fmi2-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="FWMAVPlant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Hz">
@@ -42,6 +42,27 @@
       <BaseUnit s="1"/>
     </Unit>
   </UnitDefinitions>
+  <TypeDefinitions>
+    <SimpleType name="fmu_plant.ModelKind" description="What simulates the vehicle">
+      <Enumeration>
+        <Item name="physics" value="0" description="the physics simulator"/>
+        <Item name="identified" value="1" description="the identified Takagi-Sugeno fuzzy model"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="mav_physics.AeroMode" description="How the wingbeat enters the force model">
+      <Enumeration>
+        <Item name="instantaneous" value="0" description="instantaneous: the wingbeat resolved by internal sub-steps"/>
+        <Item name="cycle_averaged" value="1" description="cycle-averaged: the exact wingbeat mean of the same forces"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="mav_physics.CoefficientSet" description="Quasi-steady lift and drag coefficient fits">
+      <Enumeration>
+        <Item name="wang_2004" value="0" description="Wang, Birch &amp; Dickinson (2004): C_L = 1.2 sin 2a"/>
+        <Item name="dickinson_1999" value="1" description="Dickinson, Lehmann &amp; Sane (1999)"/>
+        <Item name="robobee" value="2" description="RoboBee fit (Wood group): C_L = 1.8 sin 2a"/>
+      </Enumeration>
+    </SimpleType>
+  </TypeDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Model events: clamped inputs, mode changes, learned-parameter reports"/>
     <Category name="logStatusWarning" description="Calls that returned fmi2Warning"/>
@@ -133,16 +154,16 @@
       <Real unit="rad"/>
     </ScalarVariable>
     <!-- Index 21 -->
-    <ScalarVariable name="model" valueReference="200" description="0 = physics simulator; 1 = identified Takagi-Sugeno fuzzy model (mass, lift_scale, flap_frequency, actuator_time_constant and payload act through the lift-to-weight ratio at its amplitude inputs; wind does not act)" causality="parameter" variability="fixed" initial="exact">
-      <Integer min="0" max="1" start="0"/>
+    <ScalarVariable name="model" valueReference="200" description="The physics, or the identified model (on which mass, lift_scale, flap_frequency, actuator_time_constant and payload act through the lift-to-weight ratio at its amplitude inputs, and wind does not act)" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="fmu_plant.ModelKind" start="0"/>
     </ScalarVariable>
     <!-- Index 22 -->
     <ScalarVariable name="model_file" valueReference="250" description="model = 1: path of an identified-plant JSON file (from `fwmav identify`); empty = the model shipped in resources/identified_model.json" causality="parameter" variability="fixed" initial="exact">
       <String start=""/>
     </ScalarVariable>
     <!-- Index 23 -->
-    <ScalarVariable name="aero" valueReference="201" description="0 = instantaneous (wingbeat resolved by internal sub-steps); 1 = cycle-averaged" causality="parameter" variability="fixed" initial="exact">
-      <Integer min="0" max="1" start="1"/>
+    <ScalarVariable name="aero" valueReference="201" description="The force model of the physics (model = physics)" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="mav_physics.AeroMode" start="1"/>
     </ScalarVariable>
     <!-- Index 24 -->
     <ScalarVariable name="mass" valueReference="300" description="Vehicle mass without payload" causality="parameter" variability="fixed" initial="exact">
@@ -209,8 +230,8 @@
       <Real unit="deg" min="-90.0" max="90.0" start="0.0"/>
     </ScalarVariable>
     <!-- Index 40 -->
-    <ScalarVariable name="aero_coefficients" valueReference="316" description="Coefficient set: 0 Wang 2004, 1 Dickinson 1999, 2 RoboBee" causality="parameter" variability="fixed" initial="exact">
-      <Real min="0.0" max="2.0" start="0.0"/>
+    <ScalarVariable name="aero_coefficients" valueReference="316" description="Lift and drag coefficient fit" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="mav_physics.CoefficientSet" start="0"/>
     </ScalarVariable>
     <!-- Index 41 -->
     <ScalarVariable name="cop_x_front" valueReference="317" description="Body-x position of front wings&apos; centre of pressure" causality="parameter" variability="fixed" initial="exact">
@@ -277,8 +298,8 @@
       <Real unit="deg" min="-90.0" max="90.0" start="0.0"/>
     </ScalarVariable>
     <!-- Index 57 -->
-    <ScalarVariable name="ground_contact" valueReference="333" description="Ground contact switch: 0 off, 1 on" causality="parameter" variability="fixed" initial="exact">
-      <Real min="0.0" max="1.0" start="0.0"/>
+    <ScalarVariable name="ground_contact" valueReference="333" description="Ground contact: an inelastic ground at ground_altitude (off: free flight below it)" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="false"/>
     </ScalarVariable>
     <!-- Index 58 -->
     <ScalarVariable name="ground_altitude" valueReference="334" description="Ground altitude when ground contact is on" causality="parameter" variability="fixed" initial="exact">

@@ -46,7 +46,7 @@ class Bench:
         self.integer = []
         if setting:
             name, _, value = setting.partition("=")
-            if name not in by_name or by_name[name].type != "Integer":
+            if name not in by_name or by_name[name].type not in ("Integer", "Enumeration"):
                 raise SystemExit(f"{self.path.name} has no Integer variable {name!r} (in {spec!r})")
             if not value.lstrip("-").isdigit():
                 raise SystemExit(f"{name} needs an integer value, e.g. {name}=1 (in {spec!r})")

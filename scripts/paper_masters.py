@@ -19,6 +19,8 @@ cosim   libcosim (libcosimpy) with its fixed-step algorithm: all slaves step fro
         applies in the instantiated state, before setupExperiment. Its times are integer
         nanoseconds: fmi2DoStep gets t_k = k*1e7/1e9 and h_k = t_{k+1} - t_k, which moves the last
         bits (altitude ~1e-14 m); run_fmpy(times="ns") reproduces libcosim's run exactly.
+        libcosim ignores FMI 2.0 Enumeration variables, so it loads copies of the FMUs whose
+        Enumerations are Integers (libcosim_copy) to set `law`, `plumbing`, `reference`, `model`.
 ssp     fmpy.ssp.simulation.simulate_ssp on dist/AltitudeLoop.ssp: also Jacobi, but every connector
         starts at 0.0 (the first step of the plant runs with amp_1..4 = 0 and the controller's with
         altitude etc. = 0, the initial outputs are never read) and time is accumulated (t += h).
@@ -37,6 +39,7 @@ import argparse
 import math
 import re
 import tempfile
+import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -52,15 +55,16 @@ COLUMNS = ["t", "reference", "altitude", "amp_1", "amp_2", "amp_3", "amp_4", "ro
 # (component, variable) of the recorded columns after t: 0 = plant, 1 = controller (as in paper.rs)
 PROBES = [(1, "reference_value"), (0, "altitude"), (1, "amp_1"), (1, "amp_2"), (1, "amp_3"),
           (1, "amp_4"), (0, "roll"), (0, "pitch")]
-MODEL = {"physics": 0, "identified": 1}  # the plant's `model`
+PLANTS = ["physics", "identified"]  # the items of the plant's `model`
 LAWS = ["adaptive_fuzzy", "pid", "fixed_fuzzy", "adrc", "paper_fuzzy"]
 PLUMBINGS = ["plain", "shared"]
-
-
-def codes(description: str) -> dict[str, int]:
-    """The integer codes an enumeration-like parameter's description lists ("0 = plain, ...")."""
-    return {name: int(code) for code, name in re.findall(r"(\d+) = ([a-z_]+)", description)}
 MASTERS = ("fmpy", "cosim", "ssp")
+INTEGERS = ("Integer", "Enumeration")  # the types set with fmi2SetInteger
+
+
+def codes(variable) -> dict[str, int]:
+    """The values an Enumeration variable accepts, by item name ({"plain": 0, "shared": 1})."""
+    return {item.name: int(item.value) for item in variable.declaredType.items}
 
 
 @dataclass
@@ -106,9 +110,10 @@ class Models:
         """Per FMU: (name, type, vr, value) to set during initialization, as paper.rs sets them."""
         hover = float(self.vars[1]["hover_amplitude"].start)
         wanted = [
-            {"model": MODEL[exp.plant], "amplitude_0": hover, **exp.plant_params},
-            {"law": codes(self.vars[1]["law"].description)[exp.law],
-             "plumbing": codes(self.vars[1]["plumbing"].description)[exp.plumbing],
+            {"model": codes(self.vars[0]["model"])[exp.plant], "amplitude_0": hover,
+             **exp.plant_params},
+            {"law": codes(self.vars[1]["law"])[exp.law],
+             "plumbing": codes(self.vars[1]["plumbing"])[exp.plumbing],
              "reference": exp.reference, **exp.controller_params},
         ]
         out = []
@@ -116,7 +121,7 @@ class Models:
             rows = []
             for name, value in values.items():
                 kind = self.vars[fmu][name].type
-                value = int(value) if kind == "Integer" else float(value)
+                value = int(value) if kind in INTEGERS else float(value)
                 rows.append((name, kind, self.vr(fmu, name), value))
             out.append(rows)
         return out
@@ -181,7 +186,7 @@ def run_fmpy(exp: Experiment, times: str = "computed", zero_first_inputs: bool =
                 s.setupExperiment(startTime=0.0, stopTime=exp.duration)
                 s.enterInitializationMode()
                 for _name, kind, vr, value in starts[i]:
-                    (s.setInteger if kind == "Integer" else s.setReal)([vr], [value])
+                    (s.setInteger if kind in INTEGERS else s.setReal)([vr], [value])
                 s.exitInitializationMode()
 
             out_vrs = [[vr for src, vr, _ in m.links if src == i] for i in (0, 1)]
@@ -215,6 +220,39 @@ def run_fmpy(exp: Experiment, times: str = "computed", zero_first_inputs: bool =
 
 # --- (b) libcosim -----------------------------------------------------------------------------
 
+def libcosim_copy(fmu: Path, folder: Path) -> Path:
+    """A copy of `fmu` in `folder` whose Enumeration variables are Integers with the items'
+    range, the same binary and GUID.
+
+    libcosim (libcosimpy 0.0.6) ignores FMI 2.0 Enumeration variables ("Enumeration variable
+    type not supported, variable with name law will be ignored"), so it could not set `law`,
+    `plumbing`, `reference` or `model`; as Integers it sets them with fmi2SetInteger like any
+    other master, and the FMU still refuses a value that is not an item.
+    """
+    import xml.etree.ElementTree as ET
+
+    with zipfile.ZipFile(fmu) as z:
+        files = {name: z.read(name) for name in z.namelist()}
+    text = files["modelDescription.xml"].decode("utf-8")
+    ranges = {}
+    for t in ET.fromstring(text).iter("SimpleType"):
+        values = [int(i.get("value")) for i in t.iter("Item")]
+        if values:
+            ranges[t.get("name")] = (min(values), max(values))
+
+    def integer(m: re.Match) -> str:
+        lo, hi = ranges[m.group(1)]
+        return f'<Integer min="{lo}" max="{hi}"'
+
+    files["modelDescription.xml"] = re.sub(r'<Enumeration declaredType="([^"]+)"', integer,
+                                           text).encode("utf-8")
+    copy = folder / fmu.name
+    with zipfile.ZipFile(copy, "w", zipfile.ZIP_DEFLATED) as z:
+        for name, data in files.items():
+            z.writestr(name, data)
+    return copy
+
+
 def run_cosim(exp: Experiment) -> np.ndarray:
     from libcosimpy.CosimEnums import CosimVariableType
     from libcosimpy.CosimExecution import CosimExecution
@@ -226,15 +264,17 @@ def run_cosim(exp: Experiment) -> np.ndarray:
     m = Models(exp.dist)
     n = exp.steps
     execution = CosimExecution.from_step_size(step_size=STEP_NS)
+    copies = tempfile.TemporaryDirectory(prefix="paper_masters_cosim_")
+    paths = [libcosim_copy(p, Path(copies.name)) for p in m.paths]
     idx = [execution.add_local_slave(CosimLocalSlave(fmu_path=str(p), instance_name=name))
-           for p, name in zip(m.paths, ("plant", "controller"))]
+           for p, name in zip(paths, ("plant", "controller"))]
     assert min(idx) >= 0, "libcosim could not load the FMUs"
     for src, out_vr, in_vr in m.links:
         status = execution.connect_real_variables(idx[src], out_vr, idx[1 - src], in_vr)
         assert status == 0, f"libcosim refused the connection of vr {out_vr} to vr {in_vr}"
     for i, values in enumerate(m.starts(exp)):
         for _name, kind, vr, value in values:
-            setter = execution.integer_initial_value if kind == "Integer" else execution.real_initial_value
+            setter = execution.integer_initial_value if kind in INTEGERS else execution.real_initial_value
             assert setter(idx[i], vr, value), f"libcosim refused the start value vr {vr} = {value}"
 
     observer = CosimObserver.create_time_series(buffer_size=n + 1)
@@ -255,6 +295,7 @@ def run_cosim(exp: Experiment) -> np.ndarray:
             f"libcosim time series of vr {vr}: unexpected steps {step0[:3]} {steps[:3]}..."
         raw[0, j] = x0[0]
         raw[1:, j] = xs
+    copies.cleanup()
     return align(raw, n)
 
 
@@ -307,7 +348,7 @@ def main(argv=None):
     ap.add_argument("--reference", type=int, default=5, choices=range(1, 7))
     ap.add_argument("--law", choices=LAWS, default="pid")
     ap.add_argument("--plumbing", choices=PLUMBINGS, default="shared")
-    ap.add_argument("--plant", choices=list(MODEL), default="physics")
+    ap.add_argument("--plant", choices=PLANTS, default="physics")
     ap.add_argument("--duration", type=float, default=40.0)
     ap.add_argument("--master", choices=[*MASTERS, "all"], default="all")
     ap.add_argument("--out", type=Path, default=REPO / "results" / "paper_masters")

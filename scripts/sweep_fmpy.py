@@ -139,8 +139,8 @@ def start_values(models: pm.Models, run: dict, table) -> list:
     starts = [{"Integer": [], "Real": [("amplitude_0", hover)], "String": []},
               {"Integer": [], "Real": [], "String": []}]
     description = models.vars[1]
-    laws = pm.codes(description["law"].description)
-    plumbings = pm.codes(description["plumbing"].description)
+    laws = pm.codes(description["law"])
+    plumbings = pm.codes(description["plumbing"])
     starts[1]["Integer"].append(("law", laws[run.get("law", "adaptive_fuzzy")]))
     starts[1]["Integer"].append(("plumbing", plumbings[run.get("plumbing", "shared")]))
     starts[1]["Integer"].append(("reference", 0 if table is not None
@@ -156,7 +156,7 @@ def start_values(models: pm.Models, run: dict, table) -> list:
         if isinstance(value, str):
             starts[i]["String"].append((name, value))
             continue
-        kind = "Integer" if v is not None and v.type == "Integer" else "Real"
+        kind = "Integer" if v is not None and v.type in pm.INTEGERS else "Real"
         starts[i][kind] = [(n, x) for n, x in starts[i][kind] if n != name]
         starts[i][kind].append((name, as_i32(value) if kind == "Integer" else value))
     return [[(kind, n, x) for kind in ("Integer", "Real", "String") for n, x in s[kind]]

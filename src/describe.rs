@@ -12,8 +12,9 @@ const INTERFACE_INTRO: &str = "\
 Every variable of the two shipped FMI 2.0 Co-Simulation FMUs, as their variable tables declare \
 it. This page is generated, like `modelDescription/*.xml` and `modelDescription/*.h`, by `cargo \
 run --release -- describe`, and `tests/model_description.rs` fails when it is stale: do not edit \
-it by hand. A parameter outside its min/max, or a fixed one set after initialization, is \
-refused.
+it by hand. A parameter outside its min/max, an Enumeration value that is not one of its items, \
+or a fixed parameter set after initialization is refused by the set call, with a log line that \
+names the variable and what it accepts.
 ";
 
 /// What the variable tables cannot say, per model identifier.

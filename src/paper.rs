@@ -98,18 +98,20 @@ pub enum PlantKind {
 impl PlantKind {
     pub const ALL: [PlantKind; 2] = [PlantKind::Identified, PlantKind::Physics];
 
-    pub fn model(self) -> i32 {
+    /// The plant FMU's `model`.
+    pub fn kind(self) -> fmu_plant::ModelKind {
         match self {
-            PlantKind::Physics => 0,
-            PlantKind::Identified => 1,
+            PlantKind::Physics => fmu_plant::ModelKind::Physics,
+            PlantKind::Identified => fmu_plant::ModelKind::Identified,
         }
     }
 
+    pub fn model(self) -> i32 {
+        self.kind().code()
+    }
+
     pub fn name(self) -> &'static str {
-        match self {
-            PlantKind::Physics => "physics",
-            PlantKind::Identified => "identified",
-        }
+        self.kind().name()
     }
 }
 

@@ -141,3 +141,47 @@ fn the_guid_changes_whenever_the_interface_does() {
         assert_eq!(guid(info), shipped, "the same table, the same GUID");
     }
 }
+
+/// The value-reference headers are C that a firmware build accepts: every macro name is an
+/// identifier (`pid.plain.kp` is `..._VR_PID_PLAIN_KP`), none is defined twice, and the
+/// Enumeration items are constants a master can set.
+#[test]
+fn the_value_reference_headers_compile_as_c() {
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("vr_headers");
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut source = String::new();
+    for (name, text) in fwmav::describe::generated() {
+        if name.extension().is_some_and(|e| e == "h") {
+            let file = name.file_name().unwrap();
+            std::fs::write(dir.join(file), text).unwrap();
+            source.push_str(&format!("#include \"{}\"\n", file.to_string_lossy()));
+        }
+    }
+    source.push_str(
+        "int main(void) {\n\
+         \x20   unsigned vr[] = {FWMAVCONTROLLER_VR_PID_PLAIN_KP, FWMAVCONTROLLER_VR_LAW};\n\
+         \x20   int law = FWMAVCONTROLLER_LAW_PID, model = FWMAVPLANT_MODEL_IDENTIFIED;\n\
+         \x20   return (int)(vr[0] + vr[1]) == 0 || law != 1 || model != 1;\n}\n",
+    );
+    let main = dir.join("main.c");
+    std::fs::write(&main, source).unwrap();
+    let cc = std::env::var("CC").unwrap_or_else(|_| "cc".into());
+    let out = std::process::Command::new(&cc)
+        .args(["-std=c11", "-Wall", "-Wextra", "-Werror", "-pedantic", "-o"])
+        .arg(dir.join("main"))
+        .arg(&main)
+        .output()
+        .unwrap_or_else(|e| panic!("cannot run {cc}: {e} (is a C compiler installed?)"));
+    assert!(
+        out.status.success(),
+        "the headers do not compile:\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let status = std::process::Command::new(dir.join("main"))
+        .status()
+        .unwrap();
+    assert!(
+        status.success(),
+        "the constants have the values of the items"
+    );
+}

@@ -1,7 +1,7 @@
 //! A model's declared description, checked once and compiled into lookups, with its GUID.
 
 use crate::units;
-use crate::variables::{Causality, Initial, Start, ValueRef, VarType, Variable};
+use crate::variables::{Causality, Enumeration, Initial, Start, ValueRef, VarType, Variable};
 
 /// Log categories every FMU built on this layer declares (and fmi2SetDebugLogging accepts).
 pub const LOG_CATEGORIES: &[(&str, &str)] = &[
@@ -29,6 +29,19 @@ pub struct ModelInfo {
     pub needs_resources: bool,
     pub default_stop_time: f64,
     pub default_step_size: f64,
+}
+
+impl ModelInfo {
+    /// The Enumeration types of the variables, each once, in the order of first use.
+    pub fn enumerations(&self) -> Vec<&Enumeration> {
+        let mut types: Vec<&Enumeration> = Vec::new();
+        for e in self.variables.iter().filter_map(|v| v.enumeration.as_ref()) {
+            if !types.iter().any(|t| t.name == e.name) {
+                types.push(e);
+            }
+        }
+        types
+    }
 }
 
 /// A checked [`ModelInfo`] with its GUID and value-reference lookups.
@@ -166,8 +179,24 @@ fn check(info: &ModelInfo) -> Result<(), String> {
                 return Err(format!("{name}: min {lo} is above max {hi}"));
             }
         }
-        if !v.items.is_empty() {
-            check_items(v)?;
+        if let Some(e) = &v.enumeration {
+            check_enumeration(v, e)?;
+            if let Some(w) = info.variables.iter().find(|w| w.name == e.name) {
+                return Err(format!(
+                    "{name}: its type {:?} has the name of the variable {:?}",
+                    e.name, w.name
+                ));
+            }
+            let other = info.variables[..i]
+                .iter()
+                .filter_map(|w| w.enumeration.as_ref())
+                .find(|f| f.name == e.name);
+            if other.is_some_and(|f| f != e) {
+                return Err(format!(
+                    "{name}: the type {:?} is declared twice, differently",
+                    e.name
+                ));
+            }
         }
         if let crate::Dependencies::On(list) = &v.dependencies {
             for dep in list {
@@ -184,26 +213,58 @@ fn check(info: &ModelInfo) -> Result<(), String> {
     Ok(())
 }
 
-/// A selector names each of its values once, and exactly the values min..=max.
-fn check_items(v: &Variable) -> Result<(), String> {
+/// An enumeration is an Integer with a start among its items, each named once and valued once;
+/// its items say what is allowed, so it has no min/max of its own.
+fn check_enumeration(v: &Variable, e: &Enumeration) -> Result<(), String> {
     let name = &v.name;
     if v.var_type != VarType::Integer {
         return Err(format!(
-            "{name}: only an Integer variable can name its values"
+            "{name}: only an Integer variable can be an Enumeration"
         ));
     }
-    let (Some(lo), Some(hi)) = (v.min, v.max) else {
-        return Err(format!("{name}: a variable with items needs min and max"));
-    };
-    let mut values: Vec<f64> = v.items.iter().map(|(value, _)| f64::from(*value)).collect();
-    values.sort_by(f64::total_cmp);
-    let expected: Vec<f64> = (lo as i64..=hi as i64).map(|x| x as f64).collect();
-    if values != expected {
+    if v.min.is_some() || v.max.is_some() {
         return Err(format!(
-            "{name}: the items must name each value from {lo} to {hi} once"
+            "{name}: an Enumeration's items are its range: no min/max"
         ));
     }
-    Ok(())
+    if e.name.is_empty() || e.items.is_empty() {
+        return Err(format!(
+            "{name}: an Enumeration type needs a name and items"
+        ));
+    }
+    for (j, item) in e.items.iter().enumerate() {
+        let identifier = item
+            .name
+            .chars()
+            .next()
+            .is_some_and(|c| c.is_ascii_alphabetic())
+            && item
+                .name
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || c == '_');
+        if !identifier {
+            return Err(format!(
+                "{name}: item name {:?} must be an identifier (it is one in C headers)",
+                item.name
+            ));
+        }
+        if e.items[..j].iter().any(|o| o.name == item.name) {
+            return Err(format!("{name}: item name {:?} is used twice", item.name));
+        }
+        if e.items[..j].iter().any(|o| o.value >= item.value) {
+            return Err(format!(
+                "{name}: item values must increase (at {:?})",
+                item.name
+            ));
+        }
+    }
+    match v.start {
+        Some(Start::Integer(x)) if e.item(x).is_none() => Err(format!(
+            "{name}: start value {x} is not one of {}",
+            e.allowed()
+        )),
+        _ => Ok(()),
+    }
 }
 
 #[cfg(test)]
@@ -224,27 +285,52 @@ mod tests {
         })
     }
 
-    fn selector(min: f64, max: f64, items: &[(i32, &str)]) -> Variable {
-        Variable::parameter("mode", 1, Start::Integer(0))
-            .range(min, max)
-            .items(items)
+    fn selector(start: i32, items: &[(i32, &'static str)]) -> Variable {
+        let e = Enumeration::new("t.Mode", "A mode", items, |(v, n)| (v, n, ""));
+        Variable::parameter("mode", 1, Start::Integer(start)).enumeration(e)
     }
 
     #[test]
-    fn a_selector_names_each_value_from_min_to_max_once() {
+    fn an_enumeration_names_each_value_once_and_starts_at_one_of_them() {
         let both = [(0, "off"), (1, "on")];
-        assert!(with(selector(0.0, 1.0, &both)).is_ok());
+        assert!(with(selector(1, &both)).is_ok());
+        assert!(with(selector(2, &both)).is_err(), "a start that is no item");
+        assert!(with(selector(0, &[(0, "off"), (1, "off")])).is_err());
+        assert!(with(selector(0, &[(0, "off"), (0, "again")])).is_err());
+        assert!(with(selector(0, &[(0, "off"), (1, "not an identifier")])).is_err());
+        assert!(with(selector(0, &[])).is_err(), "no items");
         assert!(
-            with(selector(0.0, 2.0, &both)).is_err(),
-            "a value without a name"
+            with(selector(0, &both).range(0.0, 1.0)).is_err(),
+            "the items are the range"
         );
-        assert!(with(selector(0.0, 1.0, &[(0, "off"), (0, "again"), (1, "on")])).is_err());
-        assert!(with(selector(0.0, 1.0, &[(0, "off"), (2, "on")])).is_err());
-        let unbounded = Variable::parameter("mode", 1, Start::Integer(0)).items(&both);
-        assert!(with(unbounded).is_err(), "items need min and max");
-        let real = Variable::parameter("gain", 1, Start::Real(0.0))
-            .range(0.0, 1.0)
-            .items(&both);
-        assert!(with(real).is_err(), "only an Integer names its values");
+        let e = Enumeration::new("t.Mode", "", &both, |(v, n)| (v, n, ""));
+        let real = Variable::parameter("gain", 1, Start::Real(0.0)).enumeration(e);
+        assert!(with(real).is_err(), "only an Integer is an Enumeration");
+    }
+
+    #[test]
+    fn a_type_is_declared_once_and_named_unlike_any_variable() {
+        let info = |variables| ModelInfo {
+            variables,
+            ..with(selector(0, &[(0, "a")])).unwrap().info
+        };
+        let mode = |vr, items: &[(i32, &'static str)]| {
+            let e = Enumeration::new("t.Mode", "", items, |(v, n)| (v, n, ""));
+            Variable::parameter(&format!("mode{vr}"), vr, Start::Integer(0)).enumeration(e)
+        };
+        let same = vec![mode(1, &[(0, "a")]), mode(2, &[(0, "a")])];
+        let description = Description::new(info(same)).unwrap();
+        assert_eq!(
+            description.xml().matches("<SimpleType").count(),
+            1,
+            "one type, used twice"
+        );
+        let differ = vec![mode(1, &[(0, "a")]), mode(2, &[(0, "b")])];
+        assert!(Description::new(info(differ)).is_err());
+        let clash = vec![
+            mode(1, &[(0, "a")]),
+            Variable::parameter("t.Mode", 2, Start::Real(0.0)),
+        ];
+        assert!(Description::new(info(clash)).is_err());
     }
 }

@@ -22,7 +22,10 @@ fn number(x: Option<f64>, integer: bool) -> String {
 fn start(v: &Variable) -> String {
     match &v.start {
         Some(Start::Real(x)) => format!("{x:?}"),
-        Some(Start::Integer(x)) => x.to_string(),
+        Some(Start::Integer(x)) => match v.enumeration.as_ref().and_then(|e| e.item(*x)) {
+            Some(item) => format!("{x} ({})", item.name),
+            None => x.to_string(),
+        },
         Some(Start::Boolean(x)) => x.to_string(),
         Some(Start::String(s)) if s.is_empty() => "\"\"".into(),
         Some(Start::String(s)) => format!("`{s}`"),
@@ -30,8 +33,16 @@ fn start(v: &Variable) -> String {
     }
 }
 
+/// `Real`, or `Enumeration (mav_control.Law)`.
+fn type_name(v: &Variable) -> String {
+    match &v.enumeration {
+        Some(e) => format!("Enumeration ({})", e.name),
+        None => v.var_type.xml_name().to_owned(),
+    }
+}
+
 /// One section per model: its default experiment, a table per causality in declaration order
-/// (inputs, outputs, parameters), and the named values of its selectors.
+/// (inputs, outputs, parameters), and the items of its Enumerations.
 pub fn interface(d: &Description) -> String {
     let info = &d.info;
     let mut out = format!(
@@ -80,7 +91,7 @@ pub fn interface(d: &Description) -> String {
             out.push_str(&format!(
                 "| `{}` | {} | {} | {} | {} | {} | {} | {} | {} |\n",
                 v.name,
-                v.var_type.xml_name(),
+                cell(&type_name(v)),
                 v.causality.xml_name(),
                 v.variability.xml_name(),
                 cell(v.unit.as_deref().unwrap_or("")),
@@ -94,17 +105,24 @@ pub fn interface(d: &Description) -> String {
     let selectors: Vec<&Variable> = info
         .variables
         .iter()
-        .filter(|v| !v.items.is_empty())
+        .filter(|v| v.enumeration.is_some())
         .collect();
     if !selectors.is_empty() {
         out.push_str(
             "\n### Enumeration items\n\n\
-             The Integer selectors and what each value means.\n\n\
-             | variable | value | meaning |\n|---|---|---|\n",
+             The values each Enumeration variable accepts (set with fmi2SetInteger); any other \
+             value is refused at the set call.\n\n\
+             | variable | value | name | meaning |\n|---|---|---|---|\n",
         );
         for v in selectors {
-            for (value, name) in &v.items {
-                out.push_str(&format!("| `{}` | {value} | {} |\n", v.name, cell(name)));
+            for item in v.enumeration.iter().flat_map(|e| &e.items) {
+                out.push_str(&format!(
+                    "| `{}` | {} | {} | {} |\n",
+                    v.name,
+                    item.value,
+                    item.name,
+                    cell(&item.description)
+                ));
             }
         }
     }

@@ -2,6 +2,19 @@
 
 use crate::description::Description;
 
+/// `pid.plain.kp` -> `PID_PLAIN_KP`: a name as part of a C macro name.
+fn macro_part(name: &str) -> String {
+    name.chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() {
+                c.to_ascii_uppercase()
+            } else {
+                '_'
+            }
+        })
+        .collect()
+}
+
 pub fn value_references(d: &Description) -> String {
     let id = d.model_identifier();
     let upper = id.to_ascii_uppercase();
@@ -19,13 +32,21 @@ pub fn value_references(d: &Description) -> String {
             .unwrap_or_default();
         out.push_str(&format!(
             "/* {} {}{}: {} */\n#define {upper}_VR_{} {}u\n",
-            v.var_type.xml_name(),
+            v.xml_type(),
             v.causality.xml_name(),
             unit,
             v.description.replace("*/", "* /"),
-            v.name.to_ascii_uppercase(),
+            macro_part(&v.name),
             v.vr
         ));
+        for item in v.enumeration.iter().flat_map(|e| &e.items) {
+            out.push_str(&format!(
+                "#define {upper}_{}_{} {}\n",
+                macro_part(&v.name),
+                macro_part(&item.name),
+                item.value
+            ));
+        }
     }
     out.push_str(&format!("\n#endif /* {upper}_VALUE_REFERENCES_H */\n"));
     out

@@ -333,9 +333,18 @@ impl<M: Model> Instance<M> {
     pub fn set_integer(&mut self, vrs: &[ValueRef], values: &[i32]) -> Status {
         self.trace(|| format!("fmi2SetInteger({vrs:?}, {values:?})"));
         let r = self
-            .check_set("fmi2SetInteger", VarType::Integer, vrs, values, |v, x| {
-                in_range(v, f64::from(x))
-            })
+            .check_set(
+                "fmi2SetInteger",
+                VarType::Integer,
+                vrs,
+                values,
+                |v, x| match &v.enumeration {
+                    Some(e) if e.item(x).is_none() => {
+                        Err(format!("{x} is not one of {}", e.allowed()))
+                    }
+                    _ => in_range(v, f64::from(x)),
+                },
+            )
             .map(|_| {
                 for (&vr, &x) in vrs.iter().zip(values) {
                     self.now.values.set_integer(vr, x);

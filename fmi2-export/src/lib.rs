@@ -31,7 +31,8 @@ pub use model::{Context, Model, StepError};
 pub use units::{lookup as unit, UnitDef};
 pub use values::Values;
 pub use variables::{
-    items_text, Causality, Dependencies, Initial, Start, ValueRef, VarType, Variability, Variable,
+    Causality, Dependencies, Enumeration, Initial, Item, Start, ValueRef, VarType, Variability,
+    Variable,
 };
 
 /// fmi2Status.

@@ -2,7 +2,10 @@
 //! shipped; the layer's tests and the overhead benchmark use it, and its `fault` parameter lets
 //! tests drive every failure path (a panic, a discarded step, a refused initialization).
 
-use crate::{Context, Dependencies, Model, ModelInfo, Start, StepError, Values, VarType, Variable};
+use crate::{
+    Context, Dependencies, Enumeration, Model, ModelInfo, Start, StepError, Values, VarType,
+    Variable,
+};
 use serde::{Deserialize, Serialize};
 
 pub const U: u32 = 0;
@@ -13,6 +16,14 @@ pub const OFFSET: u32 = 4;
 pub const FAULT: u32 = 5;
 pub const ENABLED: u32 = 6;
 pub const LABEL: u32 = 7;
+
+/// The values of `fault`: which failure path a test drives.
+const FAULTS: [(i32, &str, &str); 4] = [
+    (0, "none", "no fault"),
+    (1, "panic", "do_step panics"),
+    (2, "discard", "do_step discards"),
+    (3, "refuse", "initialization fails"),
+];
 
 #[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub struct Trivial {
@@ -46,10 +57,13 @@ impl Model for Trivial {
                     .unit("m")
                     .describe("Offset"),
                 Variable::parameter("fault", FAULT, Start::Integer(0))
-                    .range(0.0, 3.0)
-                    .describe(
-                        "Test hook: 1 do_step panics, 2 do_step discards, 3 initialization fails",
-                    ),
+                    .enumeration(Enumeration::new(
+                        "fmi2_export.trivial.Fault",
+                        "A failure path for the tests",
+                        &FAULTS,
+                        |item| item,
+                    ))
+                    .describe("Test hook: the failure path to drive"),
                 Variable::parameter("enabled", ENABLED, Start::Boolean(true))
                     .tunable()
                     .describe("When false, y holds"),

@@ -127,20 +127,73 @@ pub struct Variable {
     pub description: String,
     /// Only meaningful for outputs.
     pub dependencies: Dependencies,
-    /// The named values of an Integer that selects one of a few alternatives, every value from
-    /// min to max. FMI 2.0 would declare an Enumeration type; a plain Integer keeps every
-    /// master's start-value handling simple, so the names go into the description (see
-    /// [`items_text`]) and the generated documentation instead of the XML's type definitions.
-    pub items: Vec<(i32, String)>,
+    /// For an Integer that selects one of a few alternatives: its FMI 2.0 Enumeration type. The
+    /// variable is then an `<Enumeration>` in modelDescription.xml (a menu in a tool, not a
+    /// slider), still read and written with fmi2Get/SetInteger, and the layer refuses any value
+    /// that is not one of the items at the set call.
+    pub enumeration: Option<Enumeration>,
 }
 
-/// `0 = physics; 1 = identified`: the items of a selector as its description spells them.
-pub fn items_text<S: AsRef<str>>(items: &[(i32, S)]) -> String {
-    items
-        .iter()
-        .map(|(value, name)| format!("{value} = {}", name.as_ref()))
-        .collect::<Vec<_>>()
-        .join("; ")
+/// An FMI 2.0 Enumeration type (`TypeDefinitions/SimpleType/Enumeration`): named integers.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Enumeration {
+    /// The SimpleType's name. Qualified by the crate of the Rust enum it comes from
+    /// (`mav_control.Law`), so it names the source and cannot be confused with a variable.
+    pub name: String,
+    pub description: String,
+    /// In increasing value order.
+    pub items: Vec<Item>,
+}
+
+/// One named value of an [`Enumeration`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct Item {
+    pub value: i32,
+    /// A short identifier (`adaptive_fuzzy`): what a master shows and a C header defines.
+    pub name: String,
+    pub description: String,
+}
+
+impl Enumeration {
+    /// The enumeration of the values of a Rust enum (`Law::ALL`), each mapped by `item` to
+    /// its code, name and description, so the items are derived from the enum itself.
+    pub fn new<'a, T: Copy>(
+        name: &str,
+        description: &str,
+        values: &[T],
+        item: impl Fn(T) -> (i32, &'a str, &'a str),
+    ) -> Self {
+        let mut items: Vec<Item> = values
+            .iter()
+            .map(|&x| {
+                let (value, name, description) = item(x);
+                Item {
+                    value,
+                    name: name.to_owned(),
+                    description: description.to_owned(),
+                }
+            })
+            .collect();
+        items.sort_by_key(|i| i.value);
+        Enumeration {
+            name: name.to_owned(),
+            description: description.to_owned(),
+            items,
+        }
+    }
+
+    pub fn item(&self, value: i32) -> Option<&Item> {
+        self.items.iter().find(|i| i.value == value)
+    }
+
+    /// `0 = physics, 1 = identified`: the allowed values, for messages.
+    pub fn allowed(&self) -> String {
+        self.items
+            .iter()
+            .map(|i| format!("{} = {}", i.value, i.name))
+            .collect::<Vec<_>>()
+            .join(", ")
+    }
 }
 
 impl Variable {
@@ -163,7 +216,7 @@ impl Variable {
             max: None,
             description: String::new(),
             dependencies: Dependencies::None,
-            items: Vec::new(),
+            enumeration: None,
         }
     }
 
@@ -218,14 +271,19 @@ impl Variable {
         self
     }
 
-    /// Names the values of a selector (an Integer parameter); [`crate::Description::new`]
-    /// checks that they are exactly min..=max.
-    pub fn items<S: AsRef<str>>(mut self, items: &[(i32, S)]) -> Self {
-        self.items = items
-            .iter()
-            .map(|(value, name)| (*value, name.as_ref().to_owned()))
-            .collect();
+    /// Makes an Integer variable an Enumeration of this type; [`crate::Description::new`]
+    /// checks that its start value is one of the items.
+    pub fn enumeration(mut self, enumeration: Enumeration) -> Self {
+        self.enumeration = Some(enumeration);
         self
+    }
+
+    /// The element of the variable's type in modelDescription.xml.
+    pub fn xml_type(&self) -> &'static str {
+        match self.enumeration {
+            Some(_) => "Enumeration",
+            None => self.var_type.xml_name(),
+        }
     }
 
     pub fn depends_on(mut self, dependencies: Dependencies) -> Self {

@@ -101,6 +101,32 @@ pub fn model_description(info: &ModelInfo, guid: &str) -> String {
         x.close("UnitDefinitions");
     }
 
+    let types = info.enumerations();
+    if !types.is_empty() {
+        x.open("TypeDefinitions", &[]);
+        for e in types {
+            let mut attrs = vec![("name", e.name.clone())];
+            if !e.description.is_empty() {
+                attrs.push(("description", e.description.clone()));
+            }
+            x.open("SimpleType", &attrs);
+            x.open("Enumeration", &[]);
+            for item in &e.items {
+                let mut attrs = vec![
+                    ("name", item.name.clone()),
+                    ("value", item.value.to_string()),
+                ];
+                if !item.description.is_empty() {
+                    attrs.push(("description", item.description.clone()));
+                }
+                x.empty("Item", &attrs);
+            }
+            x.close("Enumeration");
+            x.close("SimpleType");
+        }
+        x.close("TypeDefinitions");
+    }
+
     x.open("LogCategories", &[]);
     for (name, description) in LOG_CATEGORIES {
         x.empty(
@@ -143,6 +169,9 @@ pub fn model_description(info: &ModelInfo, guid: &str) -> String {
         }
         x.open("ScalarVariable", &attrs);
         let mut type_attrs = Vec::new();
+        if let Some(e) = &v.enumeration {
+            type_attrs.push(("declaredType", e.name.clone()));
+        }
         if let Some(u) = &v.unit {
             type_attrs.push(("unit", u.clone()));
         }
@@ -163,7 +192,7 @@ pub fn model_description(info: &ModelInfo, guid: &str) -> String {
             Some(Start::String(s)) => type_attrs.push(("start", s.clone())),
             None => {}
         }
-        x.empty(v.var_type.xml_name(), &type_attrs);
+        x.empty(v.xml_type(), &type_attrs);
         x.close("ScalarVariable");
     }
     x.close("ModelVariables");

@@ -154,6 +154,34 @@ fn value_checks_refuse_and_change_nothing() {
 }
 
 #[test]
+fn an_enumeration_refuses_a_value_that_is_no_item_at_the_set_call() {
+    let f = Fmu::new();
+    assert_eq!(f.setup(None), OK);
+    assert_eq!(f.enter(), OK);
+    let items = "0 = none, 1 = panic, 2 = discard, 3 = refuse";
+    for bad in [4, -1, i32::MAX] {
+        assert_eq!(f.set_int(trivial::FAULT, bad), ERROR, "fault = {bad}");
+        assert!(
+            f.last_log().contains(&format!(
+                "fmi2SetInteger: fault: {bad} is not one of {items}"
+            )),
+            "{}",
+            f.last_log()
+        );
+    }
+    let mut x = -1;
+    let status = unsafe { get_integer::<Trivial>(f.desc, f.c, &trivial::FAULT, 1, &mut x) };
+    assert_eq!((status, x), (OK, 0), "a refused value is not written");
+    assert_eq!(f.set_int(trivial::FAULT, 2), OK);
+    assert_eq!(f.exit(), OK, "an item passes to the model");
+    assert_eq!(
+        f.step(0.0, 0.01),
+        DISCARD,
+        "fault = 2 (discard) took effect"
+    );
+}
+
+#[test]
 fn step_arguments_are_checked() {
     let f = Fmu::new();
     assert_eq!(f.setup(Some(0.05)), OK);

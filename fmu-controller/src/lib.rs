@@ -10,6 +10,7 @@ use fmi2_export::{Context, Model, ModelInfo, StepError, Values};
 use mav_control::controller::GENERAL_KNOBS;
 use mav_control::{
     AltitudeController, Command, ControllerConfig, Law, Measurement, Plumbing, Reference,
+    ReferenceChoice,
 };
 use serde::{Deserialize, Serialize};
 use variables::vr;
@@ -67,33 +68,31 @@ fn reference_from(io: &Values) -> Result<Option<Reference>, String> {
         io.real(vr::REF_OFFSET),
         io.real(vr::REF_STEP_TIME),
     );
-    Ok(Some(match io.integer(vr::REFERENCE) {
-        0 => return Ok(None),
-        1 => Reference::Constant {
+    let choice = ReferenceChoice::from_code(io.integer(vr::REFERENCE))?;
+    Ok(Some(match choice {
+        ReferenceChoice::Input => return Ok(None),
+        ReferenceChoice::Constant => Reference::Constant {
             level: io.real(vr::REF_LEVEL),
         },
-        2 => Reference::Sine {
+        ReferenceChoice::Sine => Reference::Sine {
             amplitude,
             frequency: io.real(vr::REF_SINE_FREQUENCY),
             offset,
         },
-        3 => Reference::Square {
+        ReferenceChoice::Square => Reference::Square {
             amplitude,
             frequency: io.real(vr::REF_SQUARE_FREQUENCY),
             offset,
         },
-        k @ 4..=6 => match Reference::paper(k as usize - 1) {
-            Some(Reference::Step { before, after, .. }) => Reference::Step {
-                time,
-                before,
-                after,
-            },
-            _ => unreachable!("paper references 4..6 are steps"),
-        },
-        other => {
-            return Err(format!(
-                "reference = {other}: use 0 (the altitude_ref input) or 1..6"
-            ))
+        ReferenceChoice::Step | ReferenceChoice::Staircase | ReferenceChoice::Crossing => {
+            match choice.paper_index().and_then(Reference::paper) {
+                Some(Reference::Step { before, after, .. }) => Reference::Step {
+                    time,
+                    before,
+                    after,
+                },
+                other => unreachable!("{choice} is a step of the paper's, not {other:?}"),
+            }
         }
     }))
 }

@@ -2,9 +2,9 @@
 //! controller crate's knob tables: one parameter `<law>.<plumbing>.<knob>` per tuned knob of
 //! every law on every plumbing, starting at its shipped value.
 
-use fmi2_export::{items_text, ModelInfo, Start, VarType, Variable};
+use fmi2_export::{Enumeration, ModelInfo, Start, VarType, Variable};
 use mav_control::controller::GENERAL_KNOBS;
-use mav_control::{ControllerConfig, Knob, Law, Plumbing};
+use mav_control::{ControllerConfig, Knob, Law, Plumbing, ReferenceChoice};
 
 pub mod vr {
     pub const ALTITUDE_REF: u32 = 1;
@@ -78,19 +78,29 @@ fn knob_parameter(name: &str, vr: u32, knob: &Knob, start: f64, description: &st
         .describe(description)
 }
 
-/// The values of `reference`: the altitude_ref input or one of the paper's six references.
-const REFERENCES: [(i32, &str); 7] = [
-    (0, "the altitude_ref input"),
-    (1, "constant (ref_level)"),
-    (2, "sine (ref_amplitude, ref_sine_frequency, ref_offset)"),
-    (
-        3,
-        "square (ref_amplitude, ref_square_frequency, ref_offset)",
-    ),
-    (4, "10u(t-T), T = ref_step_time"),
-    (5, "5u(t)+5u(t-T)"),
-    (6, "-5u(t)+10u(t-T)"),
-];
+fn laws() -> Enumeration {
+    Enumeration::new("mav_control.Law", "The altitude laws", Law::ALL, |l| {
+        (l.code(), l.slug(), l.label())
+    })
+}
+
+fn plumbings() -> Enumeration {
+    Enumeration::new(
+        "mav_control.Plumbing",
+        "The stages around a law",
+        Plumbing::ALL,
+        |p| (p.code(), p.slug(), p.label()),
+    )
+}
+
+fn references() -> Enumeration {
+    Enumeration::new(
+        "mav_control.ReferenceChoice",
+        "The altitude reference: the input or a shape of the paper's six",
+        ReferenceChoice::ALL,
+        |r| (r.code(), r.slug(), r.label()),
+    )
+}
 
 pub fn info() -> ModelInfo {
     let mut v = vec![
@@ -141,20 +151,10 @@ pub fn info() -> ModelInfo {
             .unit("m")
             .describe("The altitude reference in use"),
     );
-    let laws = Law::ALL.len() as f64;
     v.push(
         Variable::parameter("law", vr::LAW, Start::Integer(Law::default().code()))
-            .range(0.0, laws - 1.0)
-            .items(
-                &Law::ALL
-                    .iter()
-                    .map(|l| (l.code(), l.slug()))
-                    .collect::<Vec<_>>(),
-            )
-            .describe(&format!(
-                "The altitude law: {}; its gains are the parameters <law>.<plumbing>.*",
-                Law::allowed()
-            )),
+            .enumeration(laws())
+            .describe("The altitude law; its gains are the parameters <law>.<plumbing>.*"),
     );
     v.push(
         Variable::parameter(
@@ -162,27 +162,21 @@ pub fn info() -> ModelInfo {
             vr::PLUMBING,
             Start::Integer(Plumbing::default().code()),
         )
-        .range(0.0, Plumbing::ALL.len() as f64 - 1.0)
-        .items(
-            &Plumbing::ALL
-                .iter()
-                .map(|p| (p.code(), p.slug()))
-                .collect::<Vec<_>>(),
-        )
-        .describe(&format!(
-            "The stages around the law: {} (plain: e and a filtered de/dt in, a collective linear in degrees out; shared: climb-rate observer, braking-curve demand, lift-law inversion, learned offset)",
-            Plumbing::allowed()
-        )),
+        .enumeration(plumbings())
+        .describe("The stages around the law (plain: e and a filtered de/dt in, a collective linear in degrees out; shared: climb-rate observer, braking-curve demand, lift-law inversion, learned offset)"),
     );
     v.push(
         Variable::parameter("coupling_delay", vr::COUPLING_DELAY, Start::Boolean(true))
             .describe("The master applies a command one communication step after the step that computed it (Jacobi coupling, as FMPy's SSP simulation, libcosim and fwmav do); the observers model that delay"),
     );
     v.push(
-        Variable::parameter("reference", vr::REFERENCE, Start::Integer(0))
-            .range(0.0, REFERENCES.len() as f64 - 1.0)
-            .items(&REFERENCES)
-            .describe(&items_text(&REFERENCES)),
+        Variable::parameter(
+            "reference",
+            vr::REFERENCE,
+            Start::Integer(ReferenceChoice::Input.code()),
+        )
+        .enumeration(references())
+        .describe("The altitude reference the controller follows"),
     );
     let refs: [(&str, u32, f64, &str, &str); 6] = [
         (
@@ -190,42 +184,42 @@ pub fn info() -> ModelInfo {
             vr::REF_LEVEL,
             10.0,
             "m",
-            "Level of reference 1 (constant)",
+            "Level of the constant reference",
         ),
         (
             "ref_amplitude",
             vr::REF_AMPLITUDE,
             1.0,
             "m",
-            "Amplitude of references 2 (sine) and 3 (square)",
+            "Amplitude of the sine and square references",
         ),
         (
             "ref_sine_frequency",
             vr::REF_SINE_FREQUENCY,
             1.0,
             "Hz",
-            "Frequency of reference 2 (sine)",
+            "Frequency of the sine reference",
         ),
         (
             "ref_square_frequency",
             vr::REF_SQUARE_FREQUENCY,
             0.1,
             "Hz",
-            "Frequency of reference 3 (square)",
+            "Frequency of the square reference",
         ),
         (
             "ref_offset",
             vr::REF_OFFSET,
             0.0,
             "m",
-            "Offset of references 2 (sine) and 3 (square)",
+            "Offset of the sine and square references",
         ),
         (
             "ref_step_time",
             vr::REF_STEP_TIME,
             20.0,
             "s",
-            "Step time T of references 4-6",
+            "Step time T of the step, staircase and crossing references",
         ),
     ];
     for (name, r, start, unit, description) in refs {

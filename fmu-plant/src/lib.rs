@@ -9,7 +9,7 @@ mod variables;
 
 use fmi2_export::{Context, Model, ModelInfo, StepError, Values};
 use identified::{IdentifiedPlant, IdentifiedVehicle, PlantModel, VehicleChange};
-use mav_physics::{AeroMode, Plant, PlantInputs, PlantParams, Pose, PARAMS};
+use mav_physics::{AeroMode, ParamKind, Plant, PlantInputs, PlantParams, Pose, PARAMS};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 use variables::vr;
@@ -18,6 +18,46 @@ pub const MODEL_IDENTIFIER: &str = "FWMAVPlant";
 
 /// The identified model shipped in the FMU's resources/.
 pub const DEFAULT_MODEL_FILE: &str = "identified_model.json";
+
+/// What simulates the vehicle: the plant FMU's `model` parameter.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum ModelKind {
+    /// `mav_physics::Plant`.
+    Physics,
+    /// The identified Takagi-Sugeno fuzzy model ([`identified`]).
+    Identified,
+}
+
+impl ModelKind {
+    /// Every kind, in code order.
+    pub const ALL: [ModelKind; 2] = [ModelKind::Physics, ModelKind::Identified];
+
+    pub fn code(self) -> i32 {
+        match self {
+            ModelKind::Physics => 0,
+            ModelKind::Identified => 1,
+        }
+    }
+
+    pub fn from_code(code: i32) -> Option<Self> {
+        Self::ALL.into_iter().find(|m| m.code() == code)
+    }
+
+    /// snake_case, as in result files and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            ModelKind::Physics => "physics",
+            ModelKind::Identified => "identified",
+        }
+    }
+
+    pub fn label(self) -> &'static str {
+        match self {
+            ModelKind::Physics => "the physics simulator",
+            ModelKind::Identified => "the identified Takagi-Sugeno fuzzy model",
+        }
+    }
+}
 
 /// The FMU's model: the plant, built from the parameters at initialization.
 #[derive(Clone, Debug, Default, Serialize, Deserialize)]
@@ -48,7 +88,13 @@ fn load_model(path: &Path) -> Result<PlantModel, String> {
 fn params_from(io: &Values) -> PlantParams {
     let mut p = PlantParams::default();
     for (i, spec) in PARAMS.iter().enumerate() {
-        (spec.set)(&mut p, io.real(vr::param(i)));
+        let r = vr::param(i);
+        let x = match spec.kind {
+            ParamKind::Number => io.real(r),
+            ParamKind::Switch => f64::from(u8::from(io.boolean(r))),
+            ParamKind::CoefficientSet => f64::from(io.integer(r)),
+        };
+        (spec.set)(&mut p, x);
     }
     p
 }
@@ -119,19 +165,15 @@ impl Model for PlantFmu {
     }
 
     fn initialize(&mut self, io: &mut Values, _ctx: &Context) -> Result<(), String> {
-        let aero = match io.integer(vr::AERO) {
-            0 => AeroMode::Instantaneous,
-            1 => AeroMode::CycleAveraged,
-            other => {
-                return Err(format!(
-                    "aero = {other}: use 0 (instantaneous) or 1 (cycle-averaged)"
-                ))
-            }
-        };
+        // fmi2SetInteger admits only the items: these cannot fail unless the tables disagree.
+        let aero = AeroMode::from_code(io.integer(vr::AERO))
+            .ok_or_else(|| format!("aero = {} is no AeroMode", io.integer(vr::AERO)))?;
+        let model = ModelKind::from_code(io.integer(vr::MODEL))
+            .ok_or_else(|| format!("model = {} is no ModelKind", io.integer(vr::MODEL)))?;
         let params = params_from(io);
-        let running = match io.integer(vr::MODEL) {
-            0 => Running::Physics(Plant::new(params, aero)?),
-            1 => {
+        let running = match model {
+            ModelKind::Physics => Running::Physics(Plant::new(params, aero)?),
+            ModelKind::Identified => {
                 params.validate()?;
                 let file = match io.string(vr::MODEL_FILE) {
                     "" => self
@@ -153,11 +195,6 @@ impl Model for PlantFmu {
                     plant,
                     VehicleChange::from_params(&params),
                     params.amplitude_0,
-                ))
-            }
-            other => {
-                return Err(format!(
-                    "model = {other}: use 0 (physics) or 1 (identified fuzzy model)"
                 ))
             }
         };

@@ -1,7 +1,8 @@
 //! The variable table of FWMAVPlant: names, value references, units and starts, declared once.
 
-use fmi2_export::{items_text, ModelInfo, Start, VarType, Variable};
-use mav_physics::{PlantParams, PARAMS};
+use crate::ModelKind;
+use fmi2_export::{Enumeration, ModelInfo, Start, VarType, Variable};
+use mav_physics::{AeroMode, CoefficientSet, ParamKind, ParamSpec, PlantParams, PARAMS};
 
 pub mod vr {
     pub const AMPS: [u32; 4] = [1, 2, 3, 4];
@@ -51,17 +52,49 @@ const OUTPUTS: [(&str, &str, &str); 12] = [
     ("yaw", "rad", "Yaw angle (ZYX Euler), positive = nose right"),
 ];
 
-/// The values of `model`.
-const MODELS: [(i32, &str); 2] = [
-    (0, "physics simulator"),
-    (1, "identified Takagi-Sugeno fuzzy model"),
-];
+fn models() -> Enumeration {
+    Enumeration::new(
+        "fmu_plant.ModelKind",
+        "What simulates the vehicle",
+        &ModelKind::ALL,
+        |m| (m.code(), m.name(), m.label()),
+    )
+}
 
-/// The values of `aero`.
-const AEROS: [(i32, &str); 2] = [
-    (0, "instantaneous (wingbeat resolved by internal sub-steps)"),
-    (1, "cycle-averaged"),
-];
+fn aero_modes() -> Enumeration {
+    Enumeration::new(
+        "mav_physics.AeroMode",
+        "How the wingbeat enters the force model",
+        &AeroMode::ALL,
+        |m| (m.code(), m.name(), m.label()),
+    )
+}
+
+fn coefficient_sets() -> Enumeration {
+    Enumeration::new(
+        "mav_physics.CoefficientSet",
+        "Quasi-steady lift and drag coefficient fits",
+        &CoefficientSet::ALL,
+        |c| (c.code() as i32, c.name(), c.label()),
+    )
+}
+
+/// A physical parameter as its kind shows it: a Real within its range, a Boolean switch or an
+/// Enumeration of coefficient sets, starting at its value in `defaults`.
+fn param_variable(i: usize, spec: &ParamSpec, defaults: &PlantParams) -> Variable {
+    let x = (spec.get)(defaults);
+    let v = match spec.kind {
+        ParamKind::Number => Variable::parameter(spec.name, vr::param(i), Start::Real(x))
+            .unit(spec.unit)
+            .range(spec.min, spec.max),
+        ParamKind::Switch => Variable::parameter(spec.name, vr::param(i), Start::Boolean(x != 0.0)),
+        ParamKind::CoefficientSet => {
+            Variable::parameter(spec.name, vr::param(i), Start::Integer(x as i32))
+                .enumeration(coefficient_sets())
+        }
+    };
+    v.describe(spec.description)
+}
 
 pub fn info() -> ModelInfo {
     let mut v = Vec::new();
@@ -100,10 +133,9 @@ pub fn info() -> ModelInfo {
         );
     }
     v.push(
-        Variable::parameter("model", vr::MODEL, Start::Integer(0))
-            .range(0.0, 1.0)
-            .items(&MODELS)
-            .describe(&format!("{} (mass, lift_scale, flap_frequency, actuator_time_constant and payload act through the lift-to-weight ratio at its amplitude inputs; wind does not act)", items_text(&MODELS))),
+        Variable::parameter("model", vr::MODEL, Start::Integer(ModelKind::Physics.code()))
+            .enumeration(models())
+            .describe("The physics, or the identified model (on which mass, lift_scale, flap_frequency, actuator_time_constant and payload act through the lift-to-weight ratio at its amplitude inputs, and wind does not act)"),
     );
     v.push(
         Variable::parameter("model_file", vr::MODEL_FILE, Start::String(String::new())).describe(
@@ -111,19 +143,17 @@ pub fn info() -> ModelInfo {
         ),
     );
     v.push(
-        Variable::parameter("aero", vr::AERO, Start::Integer(1))
-            .range(0.0, 1.0)
-            .items(&AEROS)
-            .describe(&items_text(&AEROS)),
+        Variable::parameter(
+            "aero",
+            vr::AERO,
+            Start::Integer(AeroMode::CycleAveraged.code()),
+        )
+        .enumeration(aero_modes())
+        .describe("The force model of the physics (model = physics)"),
     );
     let defaults = PlantParams::default();
     for (i, spec) in PARAMS.iter().enumerate() {
-        v.push(
-            Variable::parameter(spec.name, vr::param(i), Start::Real((spec.get)(&defaults)))
-                .unit(spec.unit)
-                .range(spec.min, spec.max)
-                .describe(spec.description),
-        );
+        v.push(param_variable(i, spec, &defaults));
     }
     ModelInfo {
         model_identifier: crate::MODEL_IDENTIFIER,

@@ -142,29 +142,97 @@ fn parameters_reach_the_physics_and_outputs_start_from_them() {
 }
 
 #[test]
-fn an_invalid_parameter_combination_is_refused_at_initialization() {
+fn a_value_outside_its_range_or_items_is_refused_at_the_set_call() {
     let (mut inst, log) = instance();
-    assert_eq!(
-        inst.set_real(&[vr("mass")], &[-1.0]),
-        Status::Error,
-        "below the declared min"
+    let last = |log: &Arc<Mutex<Vec<String>>>| log.lock().unwrap().last().cloned().unwrap();
+    assert_eq!(inst.set_real(&[vr("mass")], &[-1.0]), Status::Error);
+    assert!(
+        last(&log).contains("mass: value -1 is outside [0.0001, 10]"),
+        "{}",
+        last(&log)
     );
+    for (name, bad, allowed) in [
+        ("aero", 7, "0 = instantaneous, 1 = cycle_averaged"),
+        ("model", 2, "0 = physics, 1 = identified"),
+        (
+            "aero_coefficients",
+            3,
+            "0 = wang_2004, 1 = dickinson_1999, 2 = robobee",
+        ),
+    ] {
+        assert_eq!(
+            inst.set_integer(&[vr(name)], &[bad]),
+            Status::Error,
+            "{name}"
+        );
+        let message = last(&log);
+        assert!(
+            message.contains(&format!(
+                "fmi2SetInteger: {name}: {bad} is not one of {allowed}"
+            )),
+            "{message}"
+        );
+    }
     assert_eq!(
-        inst.set_integer(&[vr("aero")], &[7]),
-        Status::Error,
-        "outside [0, 1]"
-    );
-    assert_eq!(
-        inst.set_real(&[vr("aero_coefficients")], &[0.5]),
+        inst.set_integer(&[vr("aero_coefficients")], &[2]),
         Status::Ok
     );
+    assert_eq!(
+        inst.set_boolean(&[vr("ground_contact")], &[true]),
+        Status::Ok
+    );
+    assert_eq!(
+        inst.exit_initialization_mode(),
+        Status::Ok,
+        "every value set is valid"
+    );
+}
+
+#[test]
+fn an_invalid_parameter_combination_is_refused_at_initialization() {
+    let (mut inst, log) = instance();
+    // Each value is within its range; together they are not a wing.
+    assert_eq!(inst.set_real(&[vr("r1_hat")], &[0.7]), Status::Ok);
+    assert_eq!(inst.set_real(&[vr("r2_hat")], &[0.6]), Status::Ok);
+    assert_eq!(inst.exit_initialization_mode(), Status::Error);
+    assert!(log.lock().unwrap().last().unwrap().contains("r1_hat"));
+    // Starting below the ground with ground contact on is refused too.
+    let (mut inst, log) = instance();
+    assert_eq!(
+        inst.set_boolean(&[vr("ground_contact")], &[true]),
+        Status::Ok
+    );
+    assert_eq!(inst.set_real(&[vr("ground_altitude")], &[1.0]), Status::Ok);
     assert_eq!(inst.exit_initialization_mode(), Status::Error);
     assert!(log
         .lock()
         .unwrap()
         .last()
         .unwrap()
-        .contains("aero_coefficients"));
+        .contains("ground_altitude"));
+}
+
+#[test]
+fn the_coefficient_set_and_ground_contact_reach_the_physics() {
+    let fall = |setup: &dyn Fn(&mut Instance<PlantFmu>)| {
+        let (mut inst, _) = instance();
+        setup(&mut inst);
+        assert_eq!(inst.exit_initialization_mode(), Status::Ok);
+        hold(&mut inst, 60.0, 100);
+        get(&mut inst, "altitude")
+    };
+    let wang = fall(&|_| {});
+    let robobee =
+        fall(&|i| assert_eq!(i.set_integer(&[vr("aero_coefficients")], &[2]), Status::Ok));
+    assert!(
+        robobee > wang + 0.1,
+        "RoboBee's fit lifts more: {robobee} vs {wang}"
+    );
+    let grounded = fall(&|i| {
+        assert_eq!(i.set_real(&[vr("mass")], &[0.08]), Status::Ok);
+        assert_eq!(i.set_boolean(&[vr("ground_contact")], &[true]), Status::Ok);
+    });
+    assert_eq!(grounded, 0.0, "a heavy vehicle stays on the ground");
 }
 
 #[test]

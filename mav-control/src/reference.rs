@@ -1,8 +1,36 @@
 //! Altitude reference signals: the paper's six test references, and the training-only
 //! shapes the tuner uses (ramps, chirps, steps of other sizes).
 
+use crate::named::named_enum;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
+
+named_enum! {
+    /// Which reference a controller follows: an external signal, or one of the shapes of the
+    /// paper's six test references (the controller FMU's `reference` parameter; its other
+    /// `ref_*` parameters set levels, amplitudes, frequencies and the step time).
+    pub enum ReferenceChoice: "reference" {
+        /// A value set from outside at every step (the FMU's `altitude_ref` input).
+        Input = 0, "input", "the altitude_ref input";
+        Constant = 1, "constant", "constant: ref_level";
+        Sine = 2, "sine", "sine: ref_offset + ref_amplitude sin(2 pi ref_sine_frequency t)";
+        Square = 3, "square",
+            "square: ref_offset + ref_amplitude, then - ref_amplitude, at ref_square_frequency";
+        /// The paper's 10u(t-20).
+        Step = 4, "step", "10u(t-T): 0 m, then 10 m from T = ref_step_time";
+        /// The paper's 5u(t)+5u(t-20).
+        Staircase = 5, "staircase", "5u(t)+5u(t-T): 5 m, then 10 m from T = ref_step_time";
+        /// The paper's -5u(t)+10u(t-20).
+        Crossing = 6, "crossing", "-5u(t)+10u(t-T): -5 m, then 5 m from T = ref_step_time";
+    }
+}
+
+impl ReferenceChoice {
+    /// The paper's reference of this shape (Table 2 order, 0-based), None for the input.
+    pub fn paper_index(self) -> Option<usize> {
+        (self != ReferenceChoice::Input).then(|| self.code() as usize - 1)
+    }
+}
 
 /// An altitude reference z_ref(t), m. Time starts at 0 at the beginning of a run.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -165,5 +193,37 @@ impl Reference {
         if let Reference::External { value } = self {
             *value = v;
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn each_choice_but_the_input_is_the_shape_of_its_paper_reference() {
+        assert_eq!(ReferenceChoice::Input.paper_index(), None);
+        for &choice in &ReferenceChoice::ALL[1..] {
+            let paper = Reference::paper(choice.paper_index().unwrap()).unwrap();
+            let steps = |before, after| matches!(paper, Reference::Step { before: b, after: a, .. } if (b, a) == (before, after));
+            let same = match choice {
+                ReferenceChoice::Input => false,
+                ReferenceChoice::Constant => matches!(paper, Reference::Constant { .. }),
+                ReferenceChoice::Sine => matches!(paper, Reference::Sine { .. }),
+                ReferenceChoice::Square => matches!(paper, Reference::Square { .. }),
+                ReferenceChoice::Step => steps(0.0, 10.0),
+                ReferenceChoice::Staircase => steps(5.0, 10.0),
+                ReferenceChoice::Crossing => steps(-5.0, 5.0),
+            };
+            assert!(same, "{choice}: {paper:?}");
+            assert_eq!(ReferenceChoice::from_slug(choice.slug()), Ok(choice));
+            let json = serde_json::to_string(&choice).unwrap();
+            assert_eq!(
+                json,
+                format!("\"{}\"", choice.slug()),
+                "serde and slug agree"
+            );
+        }
+        assert_eq!(ReferenceChoice::ALL.len(), PAPER_REFERENCE_NAMES.len() + 1);
     }
 }

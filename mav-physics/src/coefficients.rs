@@ -25,11 +25,29 @@ pub struct Coefficients {
 }
 
 impl CoefficientSet {
+    /// Every fit, in code order.
+    pub const ALL: [CoefficientSet; 3] = [Self::Wang2004, Self::Dickinson1999, Self::RoboBee];
+
     /// Decodes the f64 switch used in `PlantParams::aero_coefficients` (0, 1, 2).
     pub fn from_code(code: f64) -> Option<Self> {
-        [Self::Wang2004, Self::Dickinson1999, Self::RoboBee]
-            .into_iter()
-            .find(|s| s.code() == code)
+        Self::ALL.into_iter().find(|s| s.code() == code)
+    }
+
+    /// snake_case, for files and the FMU's Enumeration items.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Wang2004 => "wang_2004",
+            Self::Dickinson1999 => "dickinson_1999",
+            Self::RoboBee => "robobee",
+        }
+    }
+
+    pub fn label(self) -> &'static str {
+        match self {
+            Self::Wang2004 => "Wang, Birch & Dickinson (2004): C_L = 1.2 sin 2a",
+            Self::Dickinson1999 => "Dickinson, Lehmann & Sane (1999)",
+            Self::RoboBee => "RoboBee fit (Wood group): C_L = 1.8 sin 2a",
+        }
     }
 
     pub fn code(self) -> f64 {
@@ -105,11 +123,7 @@ mod tests {
 
     #[test]
     fn slopes_match_finite_differences() {
-        for set in [
-            CoefficientSet::Wang2004,
-            CoefficientSet::Dickinson1999,
-            CoefficientSet::RoboBee,
-        ] {
+        for set in CoefficientSet::ALL {
             for a_deg in [10.0, 30.0, 45.0, 60.0] {
                 let a = f64::to_radians(a_deg);
                 let d = 1e-6;

@@ -50,7 +50,7 @@ pub mod rigid_body;
 pub use aero::{AeroModel, PhaseFactors, Wrench};
 pub use coefficients::{Aerofoil, CoefficientSet};
 pub use error::PhysicsError;
-pub use params::{ParamSpec, PlantParams, PARAMS};
+pub use params::{ParamKind, ParamSpec, PlantParams, PARAMS};
 pub use plant::{
     hover_amplitude_cycle_averaged, AeroMode, Plant, PlantInputs, PlantOutputs, StepReport,
     AMPLITUDE_LIMIT_DEG, MAX_SUBSTEPS,

@@ -163,6 +163,18 @@ impl Default for PlantParams {
     }
 }
 
+/// How a front end presents a parameter. Every field is an f64, so that one table covers them
+/// all; a switch holds 0 or 1 and a choice the code of one of its values, which the FMU shows
+/// as a Boolean and an Enumeration instead of a number.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ParamKind {
+    Number,
+    /// Off (0) or on (1).
+    Switch,
+    /// A [`CoefficientSet`], by its code.
+    CoefficientSet,
+}
+
 /// Metadata of one parameter, for building an FMU's parameter list generically.
 #[derive(Clone, Copy, Debug)]
 pub struct ParamSpec {
@@ -175,18 +187,23 @@ pub struct ParamSpec {
     /// Inclusive validity range, enforced by [`PlantParams::validate`].
     pub min: f64,
     pub max: f64,
+    pub kind: ParamKind,
     pub get: fn(&PlantParams) -> f64,
     pub set: fn(&mut PlantParams, f64),
 }
 
 macro_rules! spec {
     ($field:ident, $unit:expr, $min:expr, $max:expr, $desc:expr) => {
+        spec!($field, $unit, $min, $max, $desc, Number)
+    };
+    ($field:ident, $unit:expr, $min:expr, $max:expr, $desc:expr, $kind:ident) => {
         ParamSpec {
             name: stringify!($field),
             unit: $unit,
             description: $desc,
             min: $min,
             max: $max,
+            kind: ParamKind::$kind,
             get: |p: &PlantParams| p.$field,
             set: |p: &mut PlantParams, v: f64| p.$field = v,
         }
@@ -276,7 +293,8 @@ pub const PARAMS: &[ParamSpec] = &[
         "",
         0.0,
         2.0,
-        "Coefficient set: 0 Wang 2004, 1 Dickinson 1999, 2 RoboBee"
+        "Lift and drag coefficient fit",
+        CoefficientSet
     ),
     spec!(
         cop_x_front,
@@ -371,7 +389,8 @@ pub const PARAMS: &[ParamSpec] = &[
         "",
         0.0,
         1.0,
-        "Ground contact switch: 0 off, 1 on"
+        "Ground contact: an inelastic ground at ground_altitude (off: free flight below it)",
+        Switch
     ),
     spec!(
         ground_altitude,
@@ -511,6 +530,24 @@ mod tests {
     fn serde_json_like(p: &PlantParams) -> Vec<String> {
         let s = format!("{p:?}");
         s.split(", ").map(|x| x.to_string()).collect()
+    }
+
+    #[test]
+    fn a_switch_or_a_choice_spans_exactly_its_codes() {
+        for s in PARAMS {
+            let codes: Vec<f64> = match s.kind {
+                ParamKind::Number => continue,
+                ParamKind::Switch => vec![0.0, 1.0],
+                ParamKind::CoefficientSet => CoefficientSet::ALL.map(|c| c.code()).to_vec(),
+            };
+            assert_eq!(
+                (s.min, s.max),
+                (codes[0], codes[codes.len() - 1]),
+                "{}",
+                s.name
+            );
+            assert!(codes.windows(2).all(|w| w[1] == w[0] + 1.0), "{}", s.name);
+        }
     }
 
     #[test]

@@ -28,6 +28,38 @@ pub enum AeroMode {
     CycleAveraged,
 }
 
+impl AeroMode {
+    /// Every mode, in code order.
+    pub const ALL: [AeroMode; 2] = [AeroMode::Instantaneous, AeroMode::CycleAveraged];
+
+    /// The code of the plant FMU's `aero` parameter.
+    pub fn code(self) -> i32 {
+        match self {
+            AeroMode::Instantaneous => 0,
+            AeroMode::CycleAveraged => 1,
+        }
+    }
+
+    pub fn from_code(code: i32) -> Option<Self> {
+        Self::ALL.into_iter().find(|m| m.code() == code)
+    }
+
+    /// snake_case, for files and the FMU's Enumeration items.
+    pub fn name(self) -> &'static str {
+        match self {
+            AeroMode::Instantaneous => "instantaneous",
+            AeroMode::CycleAveraged => "cycle_averaged",
+        }
+    }
+
+    pub fn label(self) -> &'static str {
+        match self {
+            AeroMode::Instantaneous => "instantaneous: the wingbeat resolved by internal sub-steps",
+            AeroMode::CycleAveraged => "cycle-averaged: the exact wingbeat mean of the same forces",
+        }
+    }
+}
+
 /// Inputs, held constant over one `step`.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct PlantInputs {

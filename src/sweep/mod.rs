@@ -94,8 +94,13 @@ fn simulate(fmus: &Fmus, spec: &Spec, run: &BTreeMap<String, Value>) -> anyhow::
             "controller" => (&mut c, controller),
             _ => continue,
         };
+        // An Enumeration is an Integer at the C API.
         let is_integer = description.import_variable(name).is_some_and(|v| {
-            matches!(v.elem, fmi::fmi2::schema::ScalarVariableElement::Integer(_))
+            matches!(
+                v.elem,
+                fmi::fmi2::schema::ScalarVariableElement::Integer(_)
+                    | fmi::fmi2::schema::ScalarVariableElement::Enumeration
+            )
         });
         match value {
             Value::Number(x) if is_integer => {

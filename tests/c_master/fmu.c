@@ -139,8 +139,9 @@ static VarType type_of(const char *element) {
     static const struct {
         const char *name;
         VarType type;
-    } types[] = {{"Real", VAR_REAL}, {"Integer", VAR_INTEGER}, {"Boolean", VAR_BOOLEAN},
-                 {"String", VAR_STRING}};
+    } types[] = {{"Real", VAR_REAL}, {"Integer", VAR_INTEGER},
+                 {"Enumeration", VAR_INTEGER}, /* read and set with fmi2Get/SetInteger */
+                 {"Boolean", VAR_BOOLEAN}, {"String", VAR_STRING}};
     for (size_t i = 0; i < sizeof types / sizeof types[0]; i++) {
         size_t n = strlen(types[i].name);
         if (strncmp(element, types[i].name, n) == 0 && strchr(" \t\r\n/>", element[n]))
