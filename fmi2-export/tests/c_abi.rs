@@ -1,9 +1,7 @@
 //! The layer through its C ABI, as a master calls it, on the test-only `Trivial` model.
 
-mod common;
-
-use common::*;
 use fmi2_export::abi::*;
+use fmi2_export::testing::*;
 use fmi2_export::trivial::{self, Trivial};
 use std::ffi::{c_char, CStr};
 use std::ptr::{null, null_mut};

@@ -1,9 +1,7 @@
 //! Alone in its process, so that other tests' allocations do not move the resident size.
 
-mod common;
-
-use common::*;
 use fmi2_export::abi::*;
+use fmi2_export::testing::*;
 use fmi2_export::trivial::{self, Trivial};
 use std::ptr::null_mut;
 

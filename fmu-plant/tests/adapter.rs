@@ -1,40 +1,22 @@
 //! The plant adapter on the layer's safe Rust API (the C ABI around it is tested in fmi2-export
 //! and on the packaged FMU).
 
-use fmi2_export::{Description, Instance, Logger, Model, Sink, Status};
+use fmi2_export::testing::{self, last, Log};
+use fmi2_export::{Instance, Logger, Status};
 use fmu_plant::PlantFmu;
 use std::path::{Path, PathBuf};
-use std::sync::{Arc, Mutex, OnceLock};
-
-fn desc() -> &'static Description {
-    static D: OnceLock<Description> = OnceLock::new();
-    D.get_or_init(|| Description::new(PlantFmu::info()).unwrap())
-}
+use std::sync::Arc;
 
 fn vr(name: &str) -> u32 {
-    desc()
-        .variable_by_name(name)
-        .unwrap_or_else(|| panic!("{name}"))
-        .vr
+    testing::vr::<PlantFmu>(name)
 }
 
 fn resources() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("resources")
 }
 
-fn capture() -> (Logger, Arc<Mutex<Vec<String>>>) {
-    let log = Arc::new(Mutex::new(Vec::new()));
-    let l = log.clone();
-    let sink: Sink = Box::new(move |_, _, m| l.lock().unwrap().push(m.to_owned()));
-    (Logger::new(Some(sink), false), log)
-}
-
-fn instance() -> (Instance<PlantFmu>, Arc<Mutex<Vec<String>>>) {
-    let (logger, log) = capture();
-    let mut inst = Instance::new(desc(), "plant", Some(resources()), logger).unwrap();
-    assert_eq!(inst.setup_experiment(0.0, None), Status::Ok);
-    assert_eq!(inst.enter_initialization_mode(), Status::Ok);
-    (inst, log)
+fn instance() -> (Instance<PlantFmu>, Arc<Log>) {
+    testing::instance(Some(resources()))
 }
 
 fn get(inst: &mut Instance<PlantFmu>, name: &str) -> f64 {
@@ -100,22 +82,18 @@ fn a_missing_or_malformed_model_file_is_refused_with_the_reason() {
             Status::Ok
         );
         assert_eq!(inst.exit_initialization_mode(), Status::Error);
-        assert!(
-            log.lock().unwrap().last().unwrap().contains(why),
-            "{:?}",
-            log.lock().unwrap()
-        );
+        assert!(last(&log).contains(why), "{:?}", log.lock().unwrap());
     }
     // A shipped model that is damaged refuses instantiation.
     std::fs::write(dir.join(fmu_plant::DEFAULT_MODEL_FILE), "not json").unwrap();
-    let (logger, _) = capture();
-    let err = Instance::<PlantFmu>::new(desc(), "p", Some(dir.clone()), logger)
+    let quiet = || Logger::new(None, false);
+    let desc = testing::description::<PlantFmu>();
+    let err = Instance::<PlantFmu>::new(desc, "p", Some(dir.clone()), quiet())
         .err()
         .unwrap();
     assert!(err.contains("not JSON"), "{err}");
-    let (logger, _) = capture();
     assert!(
-        Instance::<PlantFmu>::new(desc(), "p", None, logger).is_err(),
+        Instance::<PlantFmu>::new(desc, "p", None, quiet()).is_err(),
         "no resources"
     );
 }
@@ -144,7 +122,6 @@ fn parameters_reach_the_physics_and_outputs_start_from_them() {
 #[test]
 fn a_value_outside_its_range_or_items_is_refused_at_the_set_call() {
     let (mut inst, log) = instance();
-    let last = |log: &Arc<Mutex<Vec<String>>>| log.lock().unwrap().last().cloned().unwrap();
     assert_eq!(inst.set_real(&[vr("mass")], &[-1.0]), Status::Error);
     assert!(
         last(&log).contains("mass: value -1 is outside [0.0001, 10]"),
@@ -195,7 +172,7 @@ fn an_invalid_parameter_combination_is_refused_at_initialization() {
     assert_eq!(inst.set_real(&[vr("r1_hat")], &[0.7]), Status::Ok);
     assert_eq!(inst.set_real(&[vr("r2_hat")], &[0.6]), Status::Ok);
     assert_eq!(inst.exit_initialization_mode(), Status::Error);
-    assert!(log.lock().unwrap().last().unwrap().contains("r1_hat"));
+    assert!(last(&log).contains("r1_hat"));
     // Starting below the ground with ground contact on is refused too.
     let (mut inst, log) = instance();
     assert_eq!(

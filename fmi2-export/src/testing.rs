@@ -1,21 +1,46 @@
-//! A minimal C-style master over the layer's ABI functions, shared by the integration tests.
-#![allow(dead_code)]
+//! Test helpers for models on the layer, shared by the layer's tests and the FMU crates' (feature
+//! `testing`): a minimal C-style master over the ABI functions ([`Fmu`]), and instances on the
+//! safe API with a captured log ([`instance`]).
 
-use fmi2_export::abi::*;
-use fmi2_export::trivial::Trivial;
-use fmi2_export::{Context, Description, Model, ModelInfo, StepError, Values};
+use crate::abi::*;
+use crate::trivial::Trivial;
+use crate::{Context, Description, Instance, Logger, Model, ModelInfo, Sink, StepError, Values};
 use serde::{Deserialize, Serialize};
+use std::any::TypeId;
 use std::ffi::{c_char, c_int, c_void, CStr, CString};
+use std::path::PathBuf;
 use std::ptr::null;
-use std::sync::{Arc, Mutex, OnceLock};
+use std::sync::{Arc, Mutex};
 
 pub const OK: c_int = 0;
 pub const DISCARD: c_int = 2;
 pub const ERROR: c_int = 3;
 
+/// The checked description of `M`, made once per model type and kept for the process (the ABI
+/// functions take it as `&'static`, as the exported ones do).
+pub fn description<M: Model>() -> &'static Description {
+    static ALL: Mutex<Vec<(TypeId, &'static Description)>> = Mutex::new(Vec::new());
+    let mut all = ALL.lock().unwrap_or_else(|e| e.into_inner());
+    if let Some((_, d)) = all.iter().find(|(t, _)| *t == TypeId::of::<M>()) {
+        return d;
+    }
+    let d: &'static Description = Box::leak(Box::new(
+        Description::new(M::info()).unwrap_or_else(|e| panic!("invalid description: {e}")),
+    ));
+    all.push((TypeId::of::<M>(), d));
+    d
+}
+
+/// The value reference of the variable `name` of `M`.
+pub fn vr<M: Model>(name: &str) -> u32 {
+    description::<M>()
+        .variable_by_name(name)
+        .unwrap_or_else(|| panic!("{} has no variable {name:?}", M::info().model_identifier))
+        .vr
+}
+
 pub fn describe() -> &'static Description {
-    static D: OnceLock<Description> = OnceLock::new();
-    D.get_or_init(|| Description::new(Trivial::info()).unwrap())
+    description::<Trivial>()
 }
 
 /// Trivial again, under another identifier and needing resources.
@@ -42,8 +67,7 @@ impl Model for NeedsResources {
 }
 
 pub fn describe_needs_resources() -> &'static Description {
-    static D: OnceLock<Description> = OnceLock::new();
-    D.get_or_init(|| Description::new(NeedsResources::info()).unwrap())
+    description::<NeedsResources>()
 }
 
 pub type Log = Mutex<Vec<String>>;
@@ -131,31 +155,15 @@ pub fn try_instantiate<M: Model>(
     (c, log)
 }
 
+impl Default for Fmu<Trivial> {
+    fn default() -> Self {
+        Fmu::new()
+    }
+}
+
 impl Fmu<Trivial> {
     pub fn new() -> Self {
-        let log = Arc::new(Log::default());
-        let functions = Box::new(callbacks(&log));
-        let (name, guid) = (cstr("inst"), cstr(&describe().guid));
-        let c = unsafe {
-            instantiate::<Trivial>(
-                describe,
-                name.as_ptr(),
-                1,
-                guid.as_ptr(),
-                null(),
-                &*functions,
-                0,
-                0,
-            )
-        };
-        assert!(!c.is_null());
-        Fmu {
-            c,
-            log,
-            desc: describe(),
-            _functions: functions,
-            _m: std::marker::PhantomData,
-        }
+        Fmu::instantiate(None).expect("Trivial instantiates")
     }
 
     /// Instantiated, experiment set up from 0 without stop time, initialized.
@@ -169,14 +177,48 @@ impl Fmu<Trivial> {
 }
 
 impl<M: Model> Fmu<M> {
+    /// An instance of `M` named `inst` with its own GUID and `resources` (a URI) as the
+    /// fmuResourceLocation, or None when fmi2Instantiate refuses.
+    pub fn instantiate(resources: Option<&str>) -> Option<Self> {
+        let log = Arc::new(Log::default());
+        let functions = Box::new(callbacks(&log));
+        let desc = description::<M>();
+        let (name, guid) = (cstr("inst"), cstr(&desc.guid));
+        let res = resources.map(cstr);
+        let c = unsafe {
+            instantiate::<M>(
+                description::<M>,
+                name.as_ptr(),
+                1,
+                guid.as_ptr(),
+                res.as_ref().map_or(null(), |r| r.as_ptr()),
+                &*functions,
+                0,
+                0,
+            )
+        };
+        (!c.is_null()).then(|| Fmu {
+            c,
+            log,
+            desc,
+            _functions: functions,
+            _m: std::marker::PhantomData,
+        })
+    }
+}
+
+impl<M: Model> Fmu<M> {
     pub fn setup(&self, stop: Option<f64>) -> c_int {
+        self.setup_from(0.0, stop)
+    }
+    pub fn setup_from(&self, start: f64, stop: Option<f64>) -> c_int {
         unsafe {
             setup_experiment::<M>(
                 self.desc,
                 self.c,
                 0,
                 0.0,
-                0.0,
+                start,
                 stop.is_some() as c_int,
                 stop.unwrap_or(0.0),
             )
@@ -196,6 +238,14 @@ impl<M: Model> Fmu<M> {
     }
     pub fn set_int(&self, vr: u32, x: i32) -> c_int {
         unsafe { set_integer::<M>(self.desc, self.c, &vr, 1, &x) }
+    }
+    pub fn set_bool(&self, vr: u32, x: bool) -> c_int {
+        let x = fmi2Boolean::from(x);
+        unsafe { set_boolean::<M>(self.desc, self.c, &vr, 1, &x) }
+    }
+    /// fmi2SetString of one value, as the master passes it (NULL or any bytes).
+    pub fn set_str(&self, vr: u32, x: *const c_char) -> c_int {
+        unsafe { set_string::<M>(self.desc, self.c, &vr, 1, &x) }
     }
     pub fn get(&self, vr: u32) -> f64 {
         let mut x = f64::NAN;
@@ -224,4 +274,27 @@ impl<M: Model> Drop for Fmu<M> {
     fn drop(&mut self) {
         unsafe { free_instance::<M>(self.desc, self.c) };
     }
+}
+
+/// An instance of `M` on the safe API, experiment set up from 0 and in initialization mode, with
+/// `resources` as its resources directory, and its log.
+pub fn instance<M: Model>(resources: Option<PathBuf>) -> (Instance<M>, Arc<Log>) {
+    let log = Arc::new(Log::default());
+    let lines = log.clone();
+    let sink: Sink = Box::new(move |_, _, m| lines.lock().unwrap().push(m.to_owned()));
+    let mut inst = Instance::new(
+        description::<M>(),
+        "inst",
+        resources,
+        Logger::new(Some(sink), false),
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(inst.setup_experiment(0.0, None), crate::Status::Ok);
+    assert_eq!(inst.enter_initialization_mode(), crate::Status::Ok);
+    (inst, log)
+}
+
+/// The last line of a captured log.
+pub fn last(log: &Log) -> String {
+    log.lock().unwrap().last().cloned().unwrap_or_default()
 }
