@@ -2,7 +2,7 @@
 #ifndef FWMAVPLANT_VALUE_REFERENCES_H
 #define FWMAVPLANT_VALUE_REFERENCES_H
 
-#define FWMAVPLANT_GUID "{e12bae05-300f-57ab-a7a2-29540869b015}"
+#define FWMAVPLANT_GUID "{8cbba96c-ee06-5beb-8ac9-6131a6305d9e}"
 
 /* Real input [deg]: Flapping amplitude (peak-to-peak) of wing 1 (front-left); negative reverses the stroke phase and the lift; clamped to [-90, 90] */
 #define FWMAVPLANT_VR_AMP_1 1u

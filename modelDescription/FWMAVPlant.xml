@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="FWMAVPlant" guid="{e12bae05-300f-57ab-a7a2-29540869b015}" description="Four-wing flapping-wing micro air vehicle: quasi-steady blade-element aerodynamics on a 6-DOF rigid body" author="fwmav" version="0.1.0" generationTool="fwmav fmi2-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="FWMAVPlant" guid="{8cbba96c-ee06-5beb-8ac9-6131a6305d9e}" description="Four-wing flapping-wing micro air vehicle: quasi-steady blade-element aerodynamics on a 6-DOF rigid body" author="fwmav" version="0.1.0" generationTool="fwmav fmi2-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="FWMAVPlant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Hz">
@@ -71,7 +71,7 @@
     <Category name="logStatusFatal" description="Calls that returned fmi2Fatal"/>
     <Category name="logCalls" description="Every FMI function call with its arguments"/>
   </LogCategories>
-  <DefaultExperiment startTime="0" stopTime="60.0" stepSize="0.01"/>
+  <DefaultExperiment startTime="0" stopTime="40.0" stepSize="0.01"/>
   <ModelVariables>
     <!-- Index 1 -->
     <ScalarVariable name="amp_1" valueReference="1" description="Flapping amplitude (peak-to-peak) of wing 1 (front-left); negative reverses the stroke phase and the lift; clamped to [-90, 90]" causality="input" variability="continuous">

@@ -1,5 +1,6 @@
 //! `dist/AltitudeLoop.ssp`: an SSP 1.0 package of the closed loop, the two FMUs with every
-//! same-named output and input connected, for SSP tools and FMPy's `simulate_ssp`.
+//! same-named output and input connected, for SSP tools and FMPy's `simulate_ssp`, with the
+//! FMUs' default experiment.
 
 use fmi2_export::{Causality, Description, VarType};
 use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
@@ -22,6 +23,10 @@ const NS: [(&str, &str); 3] = [
     ),
 ];
 
+/// The annotation of the SSD's DefaultExperiment that carries the communication step.
+pub const STEP_ANNOTATION: &str = "fwmav.CommunicationStep";
+const STEP_NAMESPACE: &str = "urn:fwmav:ssp";
+
 /// Is `v` of `from` connected to a same-named variable of the other description?
 fn connected(v: &fmi2_export::Variable, other: &Description) -> bool {
     let wanted = match v.causality {
@@ -35,10 +40,29 @@ fn connected(v: &fmi2_export::Variable, other: &Description) -> bool {
             .is_some_and(|w| w.causality == wanted && w.var_type == v.var_type)
 }
 
+/// The loop's experiment (stop time, communication step), s: the one both FMUs declare.
+pub fn default_experiment(
+    plant: &Description,
+    controller: &Description,
+) -> Result<(f64, f64), String> {
+    let of = |d: &Description| (d.info.default_stop_time, d.info.default_step_size);
+    if of(plant) != of(controller) {
+        return Err(format!(
+            "the FMUs declare different default experiments: {} (stop, step) {:?}, {} {:?}",
+            plant.model_identifier(),
+            of(plant),
+            controller.model_identifier(),
+            of(controller)
+        ));
+    }
+    Ok(of(plant))
+}
+
 /// The SSD of the loop: components `plant` and `controller` with their Real outputs and their
 /// connected Real inputs. Unconnected inputs are left out: FMPy 0.3.32's `get_connections`
 /// wires an input without a connection to the previous connection's source.
-pub fn system_structure(plant: &Description, controller: &Description, stop_time: f64) -> String {
+pub fn system_structure(plant: &Description, controller: &Description) -> Result<String, String> {
+    let (stop_time, step) = default_experiment(plant, controller)?;
     let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
     let mut ev = |e: Event| w.write_event(e).expect("write to Vec");
     ev(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)));
@@ -116,14 +140,28 @@ pub fn system_structure(plant: &Description, controller: &Description, stop_time
     ev(Event::End(BytesEnd::new("ssd:Connections")));
     ev(Event::End(BytesEnd::new("ssd:System")));
     let stop = format!("{stop_time:?}");
-    ev(Event::Empty(
+    ev(Event::Start(
         BytesStart::new("ssd:DefaultExperiment")
             .with_attributes([("startTime", "0.0"), ("stopTime", stop.as_str())]),
     ));
+    // SSP 1.0's DefaultExperiment has no step; the FMUs' stepSize goes into an annotation
+    // (the standard's extension point) that a reader may use and any tool may ignore.
+    ev(Event::Start(BytesStart::new("ssd:Annotations")));
+    ev(Event::Start(
+        BytesStart::new("ssc:Annotation").with_attributes([("type", STEP_ANNOTATION)]),
+    ));
+    let step = format!("{step:?}");
+    ev(Event::Empty(
+        BytesStart::new("fwmav:CommunicationStep")
+            .with_attributes([("xmlns:fwmav", STEP_NAMESPACE), ("stepSize", step.as_str())]),
+    ));
+    ev(Event::End(BytesEnd::new("ssc:Annotation")));
+    ev(Event::End(BytesEnd::new("ssd:Annotations")));
+    ev(Event::End(BytesEnd::new("ssd:DefaultExperiment")));
     ev(Event::End(BytesEnd::new("ssd:SystemStructureDescription")));
     let mut text = String::from_utf8(w.into_inner()).expect("UTF-8");
     text.push('\n');
-    text
+    Ok(text)
 }
 
 /// Zip the SSD with the two packaged FMUs from `dist`.
@@ -134,7 +172,7 @@ pub fn package(
 ) -> Result<PathBuf, String> {
     let path = dist.join("AltitudeLoop.ssp");
     let partial = dist.join(".AltitudeLoop.ssp.partial");
-    let ssd = system_structure(plant, controller, 40.0);
+    let ssd = system_structure(plant, controller)?;
     let write = || -> Result<(), String> {
         let file = std::fs::File::create(&partial).map_err(|e| e.to_string())?;
         let mut zip = zip::ZipWriter::new(file);
@@ -161,4 +199,36 @@ pub fn package(
     std::fs::rename(&partial, &path)
         .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
     Ok(path)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn shipped() -> (Description, Description) {
+        let mut fmus = crate::fmus::shipped().into_iter().map(|f| f.description);
+        (fmus.next().unwrap(), fmus.next().unwrap())
+    }
+
+    #[test]
+    fn the_system_runs_the_fmus_default_experiment() {
+        let (plant, controller) = shipped();
+        assert_eq!(default_experiment(&plant, &controller), Ok((40.0, 0.01)));
+        let ssd = system_structure(&plant, &controller).unwrap();
+        assert!(ssd.contains(r#"<ssd:DefaultExperiment startTime="0.0" stopTime="40.0">"#));
+        assert!(ssd.contains(&format!(r#"<ssc:Annotation type="{STEP_ANNOTATION}">"#)));
+        assert!(ssd.contains(r#"stepSize="0.01""#), "{ssd}");
+    }
+
+    #[test]
+    fn fmus_that_disagree_on_the_experiment_make_no_system() {
+        let (plant, controller) = shipped();
+        let longer = Description::new(fmi2_export::ModelInfo {
+            default_stop_time: 60.0,
+            ..plant.info.clone()
+        })
+        .unwrap();
+        let e = system_structure(&longer, &controller).unwrap_err();
+        assert!(e.contains("different default experiments"), "{e}");
+    }
 }

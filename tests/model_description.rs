@@ -45,7 +45,11 @@ fn every_shipped_fmu_declares_a_co_simulation_interface() {
         let xml = d.xml();
         assert!(xml.contains(&format!("modelIdentifier=\"{}\"", d.model_identifier())));
         assert!(xml.contains(&format!("guid=\"{}\"", d.guid)));
-        assert!(xml.contains("stepSize=\"0.01\""));
+        assert!(
+            xml.contains(r#"<DefaultExperiment startTime="0" stopTime="40.0" stepSize="0.01"/>"#),
+            "{}: one default experiment for both FMUs (and the SSP)",
+            d.model_identifier()
+        );
         assert!(!xml.contains("<Derivatives"));
     }
 }

@@ -268,7 +268,8 @@ pub fn info() -> ModelInfo {
         variables: v,
         needs_resources: false,
         default_stop_time: 40.0,
-        default_step_size: 0.01,
+        // The step the shipped gains were tuned at (do_step warns once at another).
+        default_step_size: mav_control::tuned::tuned_step(),
     }
 }
 

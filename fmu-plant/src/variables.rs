@@ -163,7 +163,9 @@ pub fn info() -> ModelInfo {
         version: env!("CARGO_PKG_VERSION").into(),
         variables: v,
         needs_resources: true,
-        default_stop_time: 60.0,
+        // The closed loop's experiment (the controller's and the SSP's too): the paper's runs,
+        // at the step the controller was tuned at.
+        default_stop_time: 40.0,
         default_step_size: 0.01,
     }
 }

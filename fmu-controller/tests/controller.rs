@@ -1,0 +1,60 @@
+//! The controller adapter on the layer's API: its default experiment, its warnings and what it
+//! refuses (the C ABI around it is the layer's, exercised here through `fmi2_export::testing`).
+
+use fmi2_export::testing::{self, last, Log};
+use fmi2_export::{Instance, Status};
+use fmu_controller::ControllerFmu;
+use std::sync::Arc;
+
+fn instance() -> (Instance<ControllerFmu>, Arc<Log>) {
+    testing::instance(None)
+}
+
+fn warnings(log: &Log) -> usize {
+    log.lock()
+        .unwrap()
+        .iter()
+        .filter(|m| m.contains("the shipped gains were tuned at 0.01 s"))
+        .count()
+}
+
+#[test]
+fn the_default_experiment_is_the_tuned_step_and_the_paper_s_length() {
+    let info = &testing::description::<ControllerFmu>().info;
+    assert_eq!(info.default_step_size, 0.01);
+    assert_eq!(info.default_step_size, mav_control::tuned::tuned_step());
+    assert_eq!(info.default_stop_time, 40.0);
+}
+
+#[test]
+fn another_communication_step_is_warned_about_once_per_instance() {
+    // At the tuned step, and at a master's computed one (one ulp off), no warning.
+    let (mut inst, log) = instance();
+    assert_eq!(inst.exit_initialization_mode(), Status::Ok);
+    let mut t = 0.0;
+    for h in [0.01, 0.009999999999999998, 0.01] {
+        assert_eq!(inst.do_step(t, h), Status::Ok, "h = {h}");
+        t += h;
+    }
+    assert_eq!(warnings(&log), 0, "{:?}", log.lock().unwrap());
+
+    let (mut inst, log) = instance();
+    assert_eq!(inst.exit_initialization_mode(), Status::Ok);
+    assert_eq!(inst.do_step(0.0, 0.02), Status::Warning);
+    assert!(
+        last(&log).contains("communication step 0.02 s"),
+        "{}",
+        last(&log)
+    );
+    for k in 1..50 {
+        assert_eq!(inst.do_step(0.02 * k as f64, 0.02), Status::Ok, "step {k}");
+    }
+    assert_eq!(warnings(&log), 1);
+    // A reset instance is a new one: it warns again.
+    assert_eq!(inst.reset(), Status::Ok);
+    assert_eq!(inst.setup_experiment(0.0, None), Status::Ok);
+    assert_eq!(inst.enter_initialization_mode(), Status::Ok);
+    assert_eq!(inst.exit_initialization_mode(), Status::Ok);
+    assert_eq!(inst.do_step(0.0, 0.005), Status::Warning);
+    assert_eq!(warnings(&log), 2);
+}
