@@ -2,15 +2,15 @@
 #ifndef FWMAVPLANT_VALUE_REFERENCES_H
 #define FWMAVPLANT_VALUE_REFERENCES_H
 
-#define FWMAVPLANT_GUID "{8cbba96c-ee06-5beb-8ac9-6131a6305d9e}"
+#define FWMAVPLANT_GUID "{e1edb977-9081-5cf8-bd8c-c463d5474c03}"
 
-/* Real input [deg]: Flapping amplitude (peak-to-peak) of wing 1 (front-left); negative reverses the stroke phase and the lift; clamped to [-90, 90] */
+/* Real input [deg]: Flapping amplitude (peak-to-peak) of wing 1 (front-left); negative reverses the stroke phase and the lift; clamped to [-90, 90]; starts at the hover trim */
 #define FWMAVPLANT_VR_AMP_1 1u
-/* Real input [deg]: Flapping amplitude (peak-to-peak) of wing 2 (rear-left); negative reverses the stroke phase and the lift; clamped to [-90, 90] */
+/* Real input [deg]: Flapping amplitude (peak-to-peak) of wing 2 (rear-left); negative reverses the stroke phase and the lift; clamped to [-90, 90]; starts at the hover trim */
 #define FWMAVPLANT_VR_AMP_2 2u
-/* Real input [deg]: Flapping amplitude (peak-to-peak) of wing 3 (front-right); negative reverses the stroke phase and the lift; clamped to [-90, 90] */
+/* Real input [deg]: Flapping amplitude (peak-to-peak) of wing 3 (front-right); negative reverses the stroke phase and the lift; clamped to [-90, 90]; starts at the hover trim */
 #define FWMAVPLANT_VR_AMP_3 3u
-/* Real input [deg]: Flapping amplitude (peak-to-peak) of wing 4 (rear-right); negative reverses the stroke phase and the lift; clamped to [-90, 90] */
+/* Real input [deg]: Flapping amplitude (peak-to-peak) of wing 4 (rear-right); negative reverses the stroke phase and the lift; clamped to [-90, 90]; starts at the hover trim */
 #define FWMAVPLANT_VR_AMP_4 4u
 /* Real input [m/s]: Wind velocity, world frame (NED) x component */
 #define FWMAVPLANT_VR_WIND_X 5u

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="FWMAVPlant" guid="{8cbba96c-ee06-5beb-8ac9-6131a6305d9e}" description="Four-wing flapping-wing micro air vehicle: quasi-steady blade-element aerodynamics on a 6-DOF rigid body" author="fwmav" version="0.1.0" generationTool="fwmav fmi2-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="FWMAVPlant" guid="{e1edb977-9081-5cf8-bd8c-c463d5474c03}" description="Four-wing flapping-wing micro air vehicle: quasi-steady blade-element aerodynamics on a 6-DOF rigid body" author="fwmav" version="0.1.0" generationTool="fwmav fmi2-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="FWMAVPlant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Hz">
@@ -74,20 +74,20 @@
   <DefaultExperiment startTime="0" stopTime="40.0" stepSize="0.01"/>
   <ModelVariables>
     <!-- Index 1 -->
-    <ScalarVariable name="amp_1" valueReference="1" description="Flapping amplitude (peak-to-peak) of wing 1 (front-left); negative reverses the stroke phase and the lift; clamped to [-90, 90]" causality="input" variability="continuous">
-      <Real unit="deg" min="-90.0" max="90.0" start="0.0"/>
+    <ScalarVariable name="amp_1" valueReference="1" description="Flapping amplitude (peak-to-peak) of wing 1 (front-left); negative reverses the stroke phase and the lift; clamped to [-90, 90]; starts at the hover trim" causality="input" variability="continuous">
+      <Real unit="deg" min="-90.0" max="90.0" start="59.93729853309441"/>
     </ScalarVariable>
     <!-- Index 2 -->
-    <ScalarVariable name="amp_2" valueReference="2" description="Flapping amplitude (peak-to-peak) of wing 2 (rear-left); negative reverses the stroke phase and the lift; clamped to [-90, 90]" causality="input" variability="continuous">
-      <Real unit="deg" min="-90.0" max="90.0" start="0.0"/>
+    <ScalarVariable name="amp_2" valueReference="2" description="Flapping amplitude (peak-to-peak) of wing 2 (rear-left); negative reverses the stroke phase and the lift; clamped to [-90, 90]; starts at the hover trim" causality="input" variability="continuous">
+      <Real unit="deg" min="-90.0" max="90.0" start="59.93729853309441"/>
     </ScalarVariable>
     <!-- Index 3 -->
-    <ScalarVariable name="amp_3" valueReference="3" description="Flapping amplitude (peak-to-peak) of wing 3 (front-right); negative reverses the stroke phase and the lift; clamped to [-90, 90]" causality="input" variability="continuous">
-      <Real unit="deg" min="-90.0" max="90.0" start="0.0"/>
+    <ScalarVariable name="amp_3" valueReference="3" description="Flapping amplitude (peak-to-peak) of wing 3 (front-right); negative reverses the stroke phase and the lift; clamped to [-90, 90]; starts at the hover trim" causality="input" variability="continuous">
+      <Real unit="deg" min="-90.0" max="90.0" start="59.93729853309441"/>
     </ScalarVariable>
     <!-- Index 4 -->
-    <ScalarVariable name="amp_4" valueReference="4" description="Flapping amplitude (peak-to-peak) of wing 4 (rear-right); negative reverses the stroke phase and the lift; clamped to [-90, 90]" causality="input" variability="continuous">
-      <Real unit="deg" min="-90.0" max="90.0" start="0.0"/>
+    <ScalarVariable name="amp_4" valueReference="4" description="Flapping amplitude (peak-to-peak) of wing 4 (rear-right); negative reverses the stroke phase and the lift; clamped to [-90, 90]; starts at the hover trim" causality="input" variability="continuous">
+      <Real unit="deg" min="-90.0" max="90.0" start="59.93729853309441"/>
     </ScalarVariable>
     <!-- Index 5 -->
     <ScalarVariable name="wind_x" valueReference="5" description="Wind velocity, world frame (NED) x component" causality="input" variability="continuous">
@@ -295,7 +295,7 @@
     </ScalarVariable>
     <!-- Index 56 -->
     <ScalarVariable name="amplitude_0" valueReference="332" description="Initial amplitude state of all four actuators" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="deg" min="-90.0" max="90.0" start="0.0"/>
+      <Real unit="deg" min="-90.0" max="90.0" start="59.93729853309441"/>
     </ScalarVariable>
     <!-- Index 57 -->
     <ScalarVariable name="ground_contact" valueReference="333" description="Ground contact: an inelastic ground at ground_altitude (off: free flight below it)" causality="parameter" variability="fixed" initial="exact">

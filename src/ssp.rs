@@ -1,8 +1,10 @@
 //! `dist/AltitudeLoop.ssp`: an SSP 1.0 package of the closed loop, the two FMUs with every
 //! same-named output and input connected, for SSP tools and FMPy's `simulate_ssp`, with the
-//! FMUs' default experiment.
+//! FMUs' default experiment and the paper's protocol bound as a parameter set
+//! ([`PARAMETER_SET`]).
 
-use fmi2_export::{Causality, Description, VarType};
+use fmi2_export::{Causality, Description, Start, VarType};
+use mav_control::ReferenceChoice;
 use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
 use quick_xml::Writer;
 use std::io::Write as _;
@@ -22,6 +24,12 @@ const NS: [(&str, &str); 3] = [
         "http://ssp-standard.org/SSP1/SystemStructureParameterValues",
     ),
 ];
+
+/// The parameter set the SSD binds, in the package.
+pub const PARAMETER_SET: &str = "resources/PaperProtocol.ssv";
+
+/// The built-in reference the bound protocol flies: the paper's 5u(t)+5u(t-20).
+pub const PROTOCOL_REFERENCE: ReferenceChoice = ReferenceChoice::Staircase;
 
 /// The annotation of the SSD's DefaultExperiment that carries the communication step.
 pub const STEP_ANNOTATION: &str = "fwmav.CommunicationStep";
@@ -58,6 +66,71 @@ pub fn default_experiment(
     Ok(of(plant))
 }
 
+/// The paper's protocol (src/paper.rs) as an SSP parameter set: the plant starts in trim, its
+/// `amplitude_0` at the controller's `hover_amplitude`, and the controller flies
+/// [`PROTOCOL_REFERENCE`]. Names are `element.variable`, as a binding on the system reads them.
+///
+/// The reference is an `ssv:Integer` (its value), not an `ssv:Enumeration` (its item name):
+/// FMPy 0.3.32 sets an Enumeration parameter with `int(value)`, and every SSP tool sets an FMI
+/// Enumeration with fmi2SetInteger, so the value is what both understand.
+pub fn parameter_set(plant: &Description, controller: &Description) -> Result<String, String> {
+    let hover = match controller
+        .variable_by_name("hover_amplitude")
+        .and_then(|v| v.start.as_ref())
+    {
+        Some(Start::Real(x)) => *x,
+        _ => return Err("FWMAVController declares no Real hover_amplitude start".into()),
+    };
+    let values = [
+        (
+            "plant",
+            plant,
+            "amplitude_0",
+            "ssv:Real",
+            format!("{hover:?}"),
+        ),
+        (
+            "controller",
+            controller,
+            "reference",
+            "ssv:Integer",
+            PROTOCOL_REFERENCE.code().to_string(),
+        ),
+    ];
+    let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
+    let mut ev = |e: Event| w.write_event(e).expect("write to Vec");
+    ev(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)));
+    ev(Event::Start(
+        BytesStart::new("ssv:ParameterSet").with_attributes([
+            ("xmlns:ssv", NS[2].1),
+            ("version", "1.0"),
+            ("name", "PaperProtocol"),
+        ]),
+    ));
+    ev(Event::Start(BytesStart::new("ssv:Parameters")));
+    for (element, d, name, kind, value) in &values {
+        let parameter = d
+            .variable_by_name(name)
+            .is_some_and(|v| v.causality == Causality::Parameter);
+        if !parameter {
+            return Err(format!("{} has no parameter {name}", d.model_identifier()));
+        }
+        let full = format!("{element}.{name}");
+        ev(Event::Start(
+            BytesStart::new("ssv:Parameter").with_attributes([("name", full.as_str())]),
+        ));
+        ev(Event::Empty(
+            BytesStart::new(*kind).with_attributes([("value", value.as_str())]),
+        ));
+        ev(Event::End(BytesEnd::new("ssv:Parameter")));
+    }
+    ev(Event::End(BytesEnd::new("ssv:Parameters")));
+    ev(Event::End(BytesEnd::new("ssv:ParameterSet")));
+    let mut text = String::from_utf8(w.into_inner()).expect("UTF-8");
+    text.push('\n');
+    Ok(text)
+}
+
 /// The SSD of the loop: components `plant` and `controller` with their Real outputs and their
 /// connected Real inputs. Unconnected inputs are left out: FMPy 0.3.32's `get_connections`
 /// wires an input without a connection to the previous connection's source.
@@ -76,6 +149,11 @@ pub fn system_structure(plant: &Description, controller: &Description) -> Result
     ev(Event::Start(
         BytesStart::new("ssd:System").with_attributes([("name", "AltitudeLoop")]),
     ));
+    ev(Event::Start(BytesStart::new("ssd:ParameterBindings")));
+    ev(Event::Empty(
+        BytesStart::new("ssd:ParameterBinding").with_attributes([("source", PARAMETER_SET)]),
+    ));
+    ev(Event::End(BytesEnd::new("ssd:ParameterBindings")));
     ev(Event::Start(BytesStart::new("ssd:Elements")));
     let components = [("plant", plant), ("controller", controller)];
     for (i, (name, d)) in components.iter().enumerate() {
@@ -173,6 +251,7 @@ pub fn package(
     let path = dist.join("AltitudeLoop.ssp");
     let partial = dist.join(".AltitudeLoop.ssp.partial");
     let ssd = system_structure(plant, controller)?;
+    let ssv = parameter_set(plant, controller)?;
     let write = || -> Result<(), String> {
         let file = std::fs::File::create(&partial).map_err(|e| e.to_string())?;
         let mut zip = zip::ZipWriter::new(file);
@@ -181,6 +260,9 @@ pub fn package(
         zip.start_file("SystemStructure.ssd", options)
             .map_err(|e| e.to_string())?;
         zip.write_all(ssd.as_bytes()).map_err(|e| e.to_string())?;
+        zip.start_file(PARAMETER_SET, options)
+            .map_err(|e| e.to_string())?;
+        zip.write_all(ssv.as_bytes()).map_err(|e| e.to_string())?;
         for d in [plant, controller] {
             let id = d.model_identifier();
             let bytes = std::fs::read(dist.join(format!("{id}.fmu")))
@@ -218,6 +300,27 @@ mod tests {
         assert!(ssd.contains(r#"<ssd:DefaultExperiment startTime="0.0" stopTime="40.0">"#));
         assert!(ssd.contains(&format!(r#"<ssc:Annotation type="{STEP_ANNOTATION}">"#)));
         assert!(ssd.contains(r#"stepSize="0.01""#), "{ssd}");
+    }
+
+    #[test]
+    fn the_system_binds_the_paper_protocol() {
+        let (plant, controller) = shipped();
+        let ssd = system_structure(&plant, &controller).unwrap();
+        assert!(ssd.contains(&format!(
+            r#"<ssd:ParameterBinding source="{PARAMETER_SET}"/>"#
+        )));
+        let ssv = parameter_set(&plant, &controller).unwrap();
+        let hover = format!("{:?}", mav_control::DEFAULT_HOVER_AMPLITUDE_DEG);
+        for (name, value) in [
+            (
+                "plant.amplitude_0",
+                format!(r#"<ssv:Real value="{hover}"/>"#),
+            ),
+            ("controller.reference", r#"<ssv:Integer value="5"/>"#.into()),
+        ] {
+            let parameter = format!("<ssv:Parameter name=\"{name}\">\n      {value}");
+            assert!(ssv.contains(&parameter), "{parameter} in\n{ssv}");
+        }
     }
 
     #[test]

@@ -2,7 +2,10 @@
 
 use crate::ModelKind;
 use fmi2_export::{Enumeration, ModelInfo, Start, VarType, Variable};
-use mav_physics::{AeroMode, CoefficientSet, ParamKind, ParamSpec, PlantParams, PARAMS};
+use mav_physics::{
+    hover_amplitude_cycle_averaged, AeroMode, CoefficientSet, ParamKind, ParamSpec, PlantParams,
+    PARAMS,
+};
 
 pub mod vr {
     pub const AMPS: [u32; 4] = [1, 2, 3, 4];
@@ -96,16 +99,27 @@ fn param_variable(i: usize, spec: &ParamSpec, defaults: &PlantParams) -> Variabl
     v.describe(spec.description)
 }
 
+/// The parameters the FMU starts from: the physics' defaults with the wings at the hover trim, so
+/// that its default experiment hovers at rest instead of falling from wings at 0 deg.
+pub fn fmu_defaults() -> PlantParams {
+    let params = PlantParams::default();
+    PlantParams {
+        amplitude_0: hover_amplitude_cycle_averaged(&params),
+        ..params
+    }
+}
+
 pub fn info() -> ModelInfo {
+    let defaults = fmu_defaults();
     let mut v = Vec::new();
     let wings = ["front-left", "rear-left", "front-right", "rear-right"];
     for (i, (&vr, wing)) in vr::AMPS.iter().zip(wings).enumerate() {
         v.push(
-            Variable::input(&format!("amp_{}", i + 1), vr, Start::Real(0.0))
+            Variable::input(&format!("amp_{}", i + 1), vr, Start::Real(defaults.amplitude_0))
                 .unit("deg")
                 .range(-90.0, 90.0)
                 .describe(&format!(
-                    "Flapping amplitude (peak-to-peak) of wing {} ({wing}); negative reverses the stroke phase and the lift; clamped to [-90, 90]",
+                    "Flapping amplitude (peak-to-peak) of wing {} ({wing}); negative reverses the stroke phase and the lift; clamped to [-90, 90]; starts at the hover trim",
                     i + 1
                 )),
         );
@@ -151,7 +165,6 @@ pub fn info() -> ModelInfo {
         .enumeration(aero_modes())
         .describe("The force model of the physics (model = physics)"),
     );
-    let defaults = PlantParams::default();
     for (i, spec) in PARAMS.iter().enumerate() {
         v.push(param_variable(i, spec, &defaults));
     }

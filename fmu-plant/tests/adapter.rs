@@ -251,3 +251,27 @@ fn both_aero_modes_climb_at_full_amplitude() {
         );
     }
 }
+
+#[test]
+fn left_at_its_start_values_the_plant_hovers_through_its_default_experiment() {
+    let info = &testing::description::<PlantFmu>().info;
+    let trim = mav_physics::hover_amplitude_cycle_averaged(&mav_physics::PlantParams::default());
+    for name in ["amplitude_0", "amp_1", "amp_2", "amp_3", "amp_4"] {
+        let v = info.variables.iter().find(|v| v.name == name).unwrap();
+        assert_eq!(v.start, Some(fmi2_export::Start::Real(trim)), "{name}");
+    }
+    for model in [0, 1] {
+        let (mut inst, _) = instance();
+        assert_eq!(inst.set_integer(&[vr("model")], &[model]), Status::Ok);
+        assert_eq!(inst.exit_initialization_mode(), Status::Ok);
+        let steps = (info.default_stop_time / info.default_step_size).round() as usize;
+        for k in 0..steps {
+            assert_eq!(inst.do_step(k as f64 * 0.01, 0.01), Status::Ok);
+        }
+        // Before the wings started at the trim, the physics fell 296 m in 10 s.
+        for name in ["altitude", "roll", "pitch", "v_bz"] {
+            let x = get(&mut inst, name);
+            assert!(x.abs() < 1e-9, "model {model}: {name} = {x} after 40 s");
+        }
+    }
+}
