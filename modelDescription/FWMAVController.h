@@ -2,7 +2,7 @@
 #ifndef FWMAVCONTROLLER_VALUE_REFERENCES_H
 #define FWMAVCONTROLLER_VALUE_REFERENCES_H
 
-#define FWMAVCONTROLLER_GUID "{3b42c4c7-77c6-5fb1-bb8e-876323aeeaac}"
+#define FWMAVCONTROLLER_GUID "{ba13c15d-0f51-57c8-8d97-5b900d3f3469}"
 
 /* Real input [m]: Altitude reference, used when reference = 0 */
 #define FWMAVCONTROLLER_VR_ALTITUDE_REF 1u
@@ -26,11 +26,11 @@
 #define FWMAVCONTROLLER_VR_AMP_3 102u
 /* Real output [deg]: Flapping amplitude command of wing 4 (rear-right) */
 #define FWMAVCONTROLLER_VR_AMP_4 103u
-/* Real output [m]: e = z_ref - z */
+/* Real output [m]: e = z_ref - z at the start of the step, what the law acted on */
 #define FWMAVCONTROLLER_VR_ERROR 104u
 /* Real output [m/s]: de/dt from the plumbing's measurement stage: a filtered derivative of the error (plain), the reference rate minus the observer's climb rate (shared) */
 #define FWMAVCONTROLLER_VR_ERROR_RATE 105u
-/* Real output [m]: The altitude reference in use */
+/* Real output [m]: The altitude reference at the end of the step (r(t + h)), the time the plant's altitude after the same step refers to; after initialization r(0). With reference = input: the altitude_ref input the step held */
 #define FWMAVCONTROLLER_VR_REFERENCE_VALUE 106u
 /* Enumeration parameter: The altitude law; its gains are the parameters <law>.<plumbing>.* */
 #define FWMAVCONTROLLER_VR_LAW 200u

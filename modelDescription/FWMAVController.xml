@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="FWMAVController" guid="{3b42c4c7-77c6-5fb1-bb8e-876323aeeaac}" description="Altitude controller of the four-wing flapping MAV: FCM-based adaptive fuzzy, PID, fixed fuzzy, ADRC or the paper&apos;s fuzzy law, on plain or shared plumbing, with attitude hold and mixer" author="fwmav" version="0.1.0" generationTool="fwmav fmi2-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="FWMAVController" guid="{ba13c15d-0f51-57c8-8d97-5b900d3f3469}" description="Altitude controller of the four-wing flapping MAV: FCM-based adaptive fuzzy, PID, fixed fuzzy, ADRC or the paper&apos;s fuzzy law, on plain or shared plumbing, with attitude hold and mixer" author="fwmav" version="0.1.0" generationTool="fwmav fmi2-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="FWMAVController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1/m">
@@ -125,7 +125,7 @@
       <Real unit="deg"/>
     </ScalarVariable>
     <!-- Index 12 -->
-    <ScalarVariable name="error" valueReference="104" description="e = z_ref - z" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="error" valueReference="104" description="e = z_ref - z at the start of the step, what the law acted on" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
     <!-- Index 13 -->
@@ -133,7 +133,7 @@
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- Index 14 -->
-    <ScalarVariable name="reference_value" valueReference="106" description="The altitude reference in use" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="reference_value" valueReference="106" description="The altitude reference at the end of the step (r(t + h)), the time the plant&apos;s altitude after the same step refers to; after initialization r(0). With reference = input: the altitude_ref input the step held" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
     <!-- Index 15 -->

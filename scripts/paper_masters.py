@@ -29,8 +29,9 @@ ssp     fmpy.ssp.simulation.simulate_ssp on dist/AltitudeLoop.ssp: also Jacobi, 
         run_fmpy(times="accumulated", zero_first_inputs=True) reproduces simulate_ssp exactly.
 
 Each run gives rows t, reference, altitude, amp_1..4, roll, pitch as the Rust runs/*.csv do: the row
-of t_k holds r(t_k) (the controller's reference_value after its step from t_k) and the other values
-at t_k (before the step from t_k); RMSE is over k = 0..N-1, N = round(duration / h).
+of t_k holds every output read at t_k, before the step from t_k (reference_value is r(t_k), the
+reference at the end of the step that ended at t_k, as altitude is z(t_k)); RMSE is over
+k = 0..N-1, N = round(duration / h).
 """
 
 from __future__ import annotations
@@ -127,15 +128,19 @@ class Models:
         return out
 
 
-def align(raw: np.ndarray, steps: int) -> np.ndarray:
+def align(raw: np.ndarray, steps: int, reference=None) -> np.ndarray:
     """raw[k] = PROBES at t_k (raw[0] after initialization) -> rows of COLUMNS for k = 0..N-1.
 
-    reference_value read after the step from t_k is r(t_k): it moves up one row (as in paper.rs).
+    Every probe read at t_k refers to t_k: reference_value is the reference at the end of the
+    step that ended there, as altitude is. A reference the master feeds to altitude_ref
+    (`reference`, a function of t) is the master's own, as src/closed_loop.rs takes it: the
+    controller's reference_value only repeats the input it held over the step before.
     """
     rows = np.empty((steps, len(COLUMNS)))
     rows[:, 0] = np.arange(steps) * STEP
-    rows[:, 1] = raw[1:steps + 1, 0]
-    rows[:, 2:] = raw[:steps, 1:]
+    rows[:, 1:] = raw[:steps]
+    if reference is not None:
+        rows[:, 1] = [reference(t) for t in rows[:, 0]]
     return rows
 
 

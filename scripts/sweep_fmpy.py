@@ -284,7 +284,8 @@ def simulate(models: pm.Models, unzipped: list, duration: float, run: dict, tabl
             except Exception:
                 pass
     import numpy as np
-    rows = pm.align(np.array(raw), n).tolist()
+    fed = None if table is None else (lambda t: interpolate(table, t, times))
+    rows = pm.align(np.array(raw), n, reference=fed).tolist()
     if any(not math.isfinite(r[2]) for r in rows):
         raise RuntimeError("the closed loop diverged (non-finite altitude)")
     return rows

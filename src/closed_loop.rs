@@ -100,7 +100,8 @@ pub struct LoopSpec<'a> {
     pub drive: &'a mut dyn Drive,
 }
 
-/// Run the controller FMU against the plant FMU and return the rows t = 0, h, ..., T - h.
+/// Run the controller FMU against the plant FMU and return the rows t = 0, h, ..., T - h:
+/// every signal at t_k.
 pub fn closed_loop(plant: &Fmu, controller: &Fmu, spec: LoopSpec) -> anyhow::Result<Vec<Row>> {
     let mut lp = Loop::new(
         plant,
@@ -112,14 +113,18 @@ pub fn closed_loop(plant: &Fmu, controller: &Fmu, spec: LoopSpec) -> anyhow::Res
     let signals = Signals::new(&lp)?;
     let h = spec.step;
     let steps = (spec.duration / h).round() as usize;
-    let samples = lp.run_with(h, steps, spec.drive, |lp| signals.read(lp))?;
-    // reference_value after the step from t holds r(t): realign it with z(t).
-    let rows: Vec<Row> = (0..steps)
-        .map(|k| {
-            let (now, next) = (&samples[k], &samples[k + 1]);
+    let samples = lp.run_with(h, steps, &mut *spec.drive, |lp| signals.read(lp))?;
+    // Every signal read at t_k refers to t_k: reference_value is the reference at the end of
+    // the step that ended there, as altitude is. Only a reference the master feeds is its own:
+    // the controller's reference_value then repeats the input it held over the step before.
+    let rows: Vec<Row> = samples[..steps]
+        .iter()
+        .enumerate()
+        .map(|(k, now)| {
+            let t = k as f64 * h;
             Row {
-                t: k as f64 * h,
-                reference: next.reference_value,
+                t,
+                reference: spec.drive.reference(t).unwrap_or(now.reference_value),
                 altitude: now.altitude,
                 amp: now.amp,
                 roll: now.roll,

@@ -339,6 +339,11 @@ pub trait Drive {
     fn transfer(&mut self, _name: &str, value: f64) -> f64 {
         value
     }
+    /// The altitude reference at `t`, when the master feeds it (to `altitude_ref`): the
+    /// controller's `reference_value` then only repeats the input of the step before.
+    fn reference(&self, _t: f64) -> Option<f64> {
+        None
+    }
 }
 
 /// The plain loop.

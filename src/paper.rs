@@ -201,6 +201,9 @@ impl Drive for TableReference<'_> {
     fn inputs(&mut self, t: f64, out: &mut Vec<(Probe, f64)>) {
         out.push((self.input, interpolate(self.samples, t)));
     }
+    fn reference(&self, t: f64) -> Option<f64> {
+        Some(interpolate(self.samples, t))
+    }
 }
 
 pub fn interpolate(samples: &[(f64, f64)], t: f64) -> f64 {

@@ -62,14 +62,16 @@ def fly(args, unpack: str) -> list[tuple[float, float, float, float]]:
                    plumbing=args.plumbing, reference=args.reference)
     rows = []
     for k in range(round(args.duration / H)):
+        # Every output refers to t_k: the plant's altitude z(t_k) and the controller's
+        # reference_value r(t_k), the reference at the end of the step that ended at t_k.
         y = plant.getReal([pv[n] for n in SENSORS])
         u = ctl.getReal([cv[n] for n in AMPS])
+        [r] = ctl.getReal([cv["reference_value"]])
+        rows.append((k * H, r, y[0], u[0]))
         ctl.setReal([cv[n] for n in SENSORS], y)
         plant.setReal([pv[n] for n in AMPS], u)
         ctl.doStep(currentCommunicationPoint=k * H, communicationStepSize=H)
         plant.doStep(currentCommunicationPoint=k * H, communicationStepSize=H)
-        # The controller's step from t_k reports the reference it followed, r(t_k).
-        rows.append((k * H, ctl.getReal([cv["reference_value"]])[0], y[0], u[0]))
     for fmu in (ctl, plant):
         fmu.terminate()
         fmu.freeInstance()

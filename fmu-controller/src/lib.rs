@@ -1,7 +1,8 @@
 //! `FWMAVController`: the altitude controllers of `mav-control` behind the FMI 2.0 layer.
 //!
 //! Outputs are computed in `fmi2DoStep` from the inputs at the start of the step (so they do
-//! not feed through within a step: `dependencies=""`). The FMU state is the whole controller,
+//! not feed through within a step: `dependencies=""`); `reference_value` is the reference at
+//! its end, the time the plant's outputs refer to when both have stepped. The FMU state is the whole controller,
 //! including everything the adaptive laws learned.
 
 mod variables;
@@ -167,8 +168,9 @@ impl Model for ControllerFmu {
                  (this warning is given once per instance)"
             ));
         }
-        let r = running.reference_at(t, io);
-        let command = running.controller.step(&measurement(io), r, h);
+        let command = running
+            .controller
+            .step(&measurement(io), running.reference_at(t, io), h);
         if running.controller.diverged() {
             return Err(StepError::Error(format!(
                 "the controller's signals are not finite after a step of {h} s from t = {t} \
@@ -176,7 +178,9 @@ impl Model for ControllerFmu {
                  range); its state is lost: restore a saved FMU state, or reset"
             )));
         }
-        write(io, &command, r);
+        // The reference at the end of the step, the time the plant's altitude refers to after
+        // the same step (an input reference is held over the step).
+        write(io, &command, running.reference_at(t + h, io));
         Ok(())
     }
 }

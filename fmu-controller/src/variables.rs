@@ -139,7 +139,7 @@ pub fn info() -> ModelInfo {
     v.push(
         Variable::output("error", vr::ERROR, VarType::Real)
             .unit("m")
-            .describe("e = z_ref - z"),
+            .describe("e = z_ref - z at the start of the step, what the law acted on"),
     );
     v.push(
         Variable::output("error_rate", vr::ERROR_RATE, VarType::Real)
@@ -149,7 +149,7 @@ pub fn info() -> ModelInfo {
     v.push(
         Variable::output("reference_value", vr::REFERENCE_VALUE, VarType::Real)
             .unit("m")
-            .describe("The altitude reference in use"),
+            .describe("The altitude reference at the end of the step (r(t + h)), the time the plant's altitude after the same step refers to; after initialization r(0). With reference = input: the altitude_ref input the step held"),
     );
     v.push(
         Variable::parameter("law", vr::LAW, Start::Integer(Law::default().code()))

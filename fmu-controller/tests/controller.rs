@@ -58,3 +58,45 @@ fn another_communication_step_is_warned_about_once_per_instance() {
     assert_eq!(inst.do_step(0.0, 0.005), Status::Warning);
     assert_eq!(warnings(&log), 2);
 }
+
+fn read(inst: &mut Instance<ControllerFmu>, name: &str) -> f64 {
+    let mut x = [f64::NAN];
+    assert_eq!(
+        inst.get_real(&[testing::vr::<ControllerFmu>(name)], &mut x),
+        Status::Ok
+    );
+    x[0]
+}
+
+#[test]
+fn reference_value_is_the_reference_at_the_end_of_the_step_and_error_the_one_at_its_start() {
+    let square = mav_control::ReferenceChoice::Square.code();
+    let (mut inst, _) = instance();
+    let reference = testing::vr::<ControllerFmu>("reference");
+    assert_eq!(inst.set_integer(&[reference], &[square]), Status::Ok);
+    assert_eq!(inst.exit_initialization_mode(), Status::Ok);
+    assert_eq!(read(&mut inst, "reference_value"), 1.0, "r(0)");
+    // The 1 m, 0.1 Hz square wave falls at t = 5 s: the step from 4.99 s ends on it.
+    let h = 0.01;
+    for k in 0..499 {
+        assert_eq!(inst.do_step(k as f64 * h, h), Status::Ok);
+    }
+    assert_eq!(read(&mut inst, "reference_value"), 1.0, "r(4.99)");
+    assert_eq!(inst.do_step(499.0 * h, h), Status::Ok);
+    assert_eq!(
+        read(&mut inst, "reference_value"),
+        -1.0,
+        "r(5.00), the end of the step"
+    );
+    // The law acted on r(4.99) = 1 at the altitude input, 0.
+    assert_eq!(read(&mut inst, "error"), 1.0, "e at the start of the step");
+
+    // An input reference is held over the step: the reference_value is the input the step used.
+    let (mut inst, _) = instance();
+    assert_eq!(inst.exit_initialization_mode(), Status::Ok);
+    let input = testing::vr::<ControllerFmu>("altitude_ref");
+    assert_eq!(inst.set_real(&[input], &[2.5]), Status::Ok);
+    assert_eq!(inst.do_step(0.0, h), Status::Ok);
+    assert_eq!(read(&mut inst, "reference_value"), 2.5);
+    assert_eq!(read(&mut inst, "error"), 2.5);
+}

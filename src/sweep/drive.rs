@@ -114,13 +114,16 @@ impl Drive for Disturbances<'_> {
             };
             out.push((g.input, w));
         }
-        if let Some(r) = &self.reference {
-            let value = match &r.values {
-                Fed::Table(samples) => crate::paper::interpolate(samples, t),
-                Fed::Shape(shape) => shape.value(t),
-            };
+        if let (Some(r), Some(value)) = (&self.reference, self.reference(t)) {
             out.push((r.input, value));
         }
+    }
+
+    fn reference(&self, t: f64) -> Option<f64> {
+        self.reference.as_ref().map(|r| match &r.values {
+            Fed::Table(samples) => crate::paper::interpolate(samples, t),
+            Fed::Shape(shape) => shape.value(t),
+        })
     }
 
     fn transfer(&mut self, name: &str, value: f64) -> f64 {

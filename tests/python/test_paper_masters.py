@@ -17,9 +17,11 @@ ssp    Jacobi too, but every connector starts at 0.0: the plant's first 0.01 s r
        amp_1..4 = 0 (the controller's with altitude etc. = 0, as they are anyway), and time is
        accumulated (t += h). The lost lift delays the climb: altitude 0.067..0.068 m off around
        t = 1.2..1.4 s for each controller, asserted within 0.1 m, decaying to 2.8e-4 m (the
-       paper's law; 2e-8 PID) on the last row, asserted within 8e-4 m; RMSE 0.0122..0.0123 m
-       higher, asserted within 0.037 m; reference identical, asserted exact. Exactly the FMPy
-       loop with zero first inputs and accumulated time.
+       paper's law; 2e-8 PID) on the last row, asserted within 8e-4 m; RMSE 0.0059..0.0060 m
+       higher (measured at the commit that moved reference_value to the end of the step: row 0
+       holds the connectors' initial 0.0, the reference's too, as simulate_ssp never reads
+       r(0)), asserted within 0.018 m; reference identical from row 1 on, asserted exact.
+       Exactly the FMPy loop with zero first inputs and accumulated time.
 """
 
 from __future__ import annotations
@@ -109,10 +111,11 @@ def test_simulate_ssp_close_to_rust(rust_runs, controller):
     ours = pm.run_ssp(experiment(controller))
     rust = rust_runs[controller]
     assert ours.shape == rust.shape
-    assert_close(ours, rust, "reference", 0.0, "simulate_ssp")
+    # Row 0 of simulate_ssp holds its connectors' initial 0.0: it never reads r(0).
+    assert_close(ours[1:], rust[1:], "reference", 0.0, "simulate_ssp")
     assert_close(ours, rust, "altitude", 0.1, "simulate_ssp")
     assert abs(ours[-1, 2] - rust[-1, 2]) <= 8e-4, "simulate_ssp: the first-step difference did not decay"
-    assert abs(pm.rmse(ours) - pm.rmse(rust)) <= 0.037, (pm.rmse(ours), pm.rmse(rust))
+    assert abs(pm.rmse(ours) - pm.rmse(rust)) <= 0.018, (pm.rmse(ours), pm.rmse(rust))
     # The difference is the first step's zero inputs (and accumulated time): the FMPy loop doing
     # the same is the same run from t = h on (row 0 of simulate_ssp holds its initial 0.0).
     same = pm.run_fmpy(experiment(controller), times="accumulated", zero_first_inputs=True)
