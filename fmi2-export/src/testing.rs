@@ -255,6 +255,22 @@ impl<M: Model> Fmu<M> {
         );
         x
     }
+    pub fn get_int(&self, vr: u32) -> i32 {
+        let mut x = i32::MIN;
+        assert_eq!(
+            unsafe { get_integer::<M>(self.desc, self.c, &vr, 1, &mut x) },
+            OK
+        );
+        x
+    }
+    pub fn get_bool(&self, vr: u32) -> bool {
+        let mut x: fmi2Boolean = -1;
+        assert_eq!(
+            unsafe { get_boolean::<M>(self.desc, self.c, &vr, 1, &mut x) },
+            OK
+        );
+        x != 0
+    }
     pub fn get_status(&self, vr: u32) -> c_int {
         let mut x = 0.0;
         unsafe { get_real::<M>(self.desc, self.c, &vr, 1, &mut x) }

@@ -4,23 +4,13 @@
 //! `null`). A step whose result is not finite must be refused, and every state the FMU hands
 //! out must deserialize.
 
-use fmi2_export::{Description, FsmState, Instance, Logger, Model, Sink, Status};
+use fmi2_export::testing::{self, Log};
+use fmi2_export::{FsmState, Instance, Status};
 use fmu_controller::ControllerFmu;
-use std::sync::{Arc, Mutex, OnceLock};
+use std::sync::Arc;
 
-fn desc() -> &'static Description {
-    static D: OnceLock<Description> = OnceLock::new();
-    D.get_or_init(|| Description::new(ControllerFmu::info()).unwrap())
-}
-
-fn instance() -> (Instance<ControllerFmu>, Arc<Mutex<Vec<String>>>) {
-    let log = Arc::new(Mutex::new(Vec::new()));
-    let l = log.clone();
-    let sink: Sink = Box::new(move |_, _, m| l.lock().unwrap().push(m.to_owned()));
-    let mut inst = Instance::new(desc(), "controller", None, Logger::new(Some(sink), false))
-        .expect("instantiate");
-    assert_eq!(inst.setup_experiment(0.0, None), Status::Ok);
-    assert_eq!(inst.enter_initialization_mode(), Status::Ok);
+fn instance() -> (Instance<ControllerFmu>, Arc<Log>) {
+    let (mut inst, log) = testing::instance(None);
     assert_eq!(inst.exit_initialization_mode(), Status::Ok);
     (inst, log)
 }

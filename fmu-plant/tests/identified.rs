@@ -1,7 +1,8 @@
 //! The identified plant (`model = 1`) reads the model file it is given in `model_file`, and
 //! flies that model, not the one shipped in resources/.
 
-use fmi2_export::{Description, Instance, Logger, Model, Status};
+use fmi2_export::testing;
+use fmi2_export::Status;
 use fmu_plant::identified::{INPUTS, OUTPUTS};
 use fmu_plant::PlantFmu;
 use std::path::{Path, PathBuf};
@@ -54,28 +55,15 @@ fn climbing_model(dir: &Path) -> PathBuf {
     path
 }
 
-fn desc() -> &'static Description {
-    static D: std::sync::OnceLock<Description> = std::sync::OnceLock::new();
-    D.get_or_init(|| Description::new(PlantFmu::info()).unwrap())
-}
-
 fn vr(name: &str) -> u32 {
-    desc().variable_by_name(name).unwrap().vr
+    testing::vr::<PlantFmu>(name)
 }
 
 /// Altitude, x, y, roll, pitch and yaw after `steps` of 0.01 s at `amp` on all four wings,
 /// from rest at 60 deg, on the identified plant read from `model_file` ("" = the shipped one).
 fn fly(model_file: &str, amp: f64, steps: usize) -> [f64; 6] {
     let resources = Path::new(env!("CARGO_MANIFEST_DIR")).join("resources");
-    let mut inst = Instance::<PlantFmu>::new(
-        desc(),
-        "identified",
-        Some(resources),
-        Logger::new(None, false),
-    )
-    .unwrap();
-    assert_eq!(inst.setup_experiment(0.0, None), Status::Ok);
-    assert_eq!(inst.enter_initialization_mode(), Status::Ok);
+    let (mut inst, _) = testing::instance::<PlantFmu>(Some(resources));
     assert_eq!(inst.set_integer(&[vr("model")], &[1]), Status::Ok);
     assert_eq!(
         inst.set_string(&[vr("model_file")], &[model_file]),
@@ -126,15 +114,8 @@ fn a_custom_model_file_is_the_model_flown() {
 /// more than 1e7 sub-steps; the identified one refuses it too, at once, by name.
 #[test]
 fn a_step_of_more_samples_than_the_physics_allows_is_refused_at_once() {
-    let mut inst = Instance::<PlantFmu>::new(
-        desc(),
-        "identified",
-        Some(Path::new(env!("CARGO_MANIFEST_DIR")).join("resources")),
-        Logger::new(None, false),
-    )
-    .unwrap();
-    assert_eq!(inst.setup_experiment(0.0, None), Status::Ok);
-    assert_eq!(inst.enter_initialization_mode(), Status::Ok);
+    let resources = Path::new(env!("CARGO_MANIFEST_DIR")).join("resources");
+    let (mut inst, _) = testing::instance::<PlantFmu>(Some(resources));
     assert_eq!(inst.set_integer(&[vr("model")], &[1]), Status::Ok);
     assert_eq!(inst.exit_initialization_mode(), Status::Ok);
     let started = std::time::Instant::now();
