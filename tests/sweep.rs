@@ -68,6 +68,10 @@ fn bad_specs_are_refused_naming_the_key() {
         ("[grid]\nreference = [7]\n", "reference"),
         ("[grid]\n\"plant.mass\" = [-1.0]\n", "plant.mass"),
         ("[grid]\n\"plant.model\" = [0.5]\n", "plant.model"),
+        (
+            "[grid]\n\"plant.aero_coefficients\" = [3]\n",
+            "plant.aero_coefficients = 3 is not one of 0 = wang_2004",
+        ),
         ("[grid]\nlaw = []\n", "empty"),
         (
             "[zip]\n\"plant.mass\" = [0.03]\n\"plant.flap_frequency\" = [21.0, 22.0]\n",

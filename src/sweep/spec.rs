@@ -237,7 +237,14 @@ fn check(
                 (VarType::String, Value::Text(_)) => Ok(()),
                 (VarType::Real, Value::Number(x)) => in_range(key, *x, v.min, v.max),
                 (VarType::Integer, Value::Number(x)) if x.fract() == 0.0 => {
-                    in_range(key, *x, v.min, v.max)
+                    match &v.enumeration {
+                        // The FMU would refuse it at the set call; say so before the sweep (a
+                        // value beyond i32 saturates, to no item).
+                        Some(e) if e.item(*x as i32).is_none() => {
+                            Err(anyhow!("{key} = {x} is not one of {}", e.allowed()))
+                        }
+                        _ => in_range(key, *x, v.min, v.max),
+                    }
                 }
                 _ => Err(anyhow!(
                     "{key} = {value}: expected a {}",
