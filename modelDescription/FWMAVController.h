@@ -2,7 +2,7 @@
 #ifndef FWMAVCONTROLLER_VALUE_REFERENCES_H
 #define FWMAVCONTROLLER_VALUE_REFERENCES_H
 
-#define FWMAVCONTROLLER_GUID "{ba13c15d-0f51-57c8-8d97-5b900d3f3469}"
+#define FWMAVCONTROLLER_GUID "{9dcd4351-3a45-5ba5-90c8-4b6d90c2eef0}"
 
 /* Real input [m]: Altitude reference, used when reference = 0 */
 #define FWMAVCONTROLLER_VR_ALTITUDE_REF 1u

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="FWMAVController" guid="{ba13c15d-0f51-57c8-8d97-5b900d3f3469}" description="Altitude controller of the four-wing flapping MAV: FCM-based adaptive fuzzy, PID, fixed fuzzy, ADRC or the paper&apos;s fuzzy law, on plain or shared plumbing, with attitude hold and mixer" author="fwmav" version="0.1.0" generationTool="fwmav fmi2-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="FWMAVController" guid="{9dcd4351-3a45-5ba5-90c8-4b6d90c2eef0}" description="Altitude controller of the four-wing flapping MAV: FCM-based adaptive fuzzy, PID, fixed fuzzy, ADRC or the paper&apos;s fuzzy law, on plain or shared plumbing, with attitude hold and mixer" author="fwmav" version="0.1.0" generationTool="fwmav fmi2-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="FWMAVController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1/m">
@@ -162,11 +162,11 @@
     </ScalarVariable>
     <!-- Index 21 -->
     <ScalarVariable name="ref_sine_frequency" valueReference="302" description="Frequency of the sine reference" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="Hz" start="1.0"/>
+      <Real unit="Hz" min="0.0" max="50.0" start="1.0"/>
     </ScalarVariable>
     <!-- Index 22 -->
     <ScalarVariable name="ref_square_frequency" valueReference="303" description="Frequency of the square reference" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="Hz" start="0.1"/>
+      <Real unit="Hz" min="0.0" max="50.0" start="0.1"/>
     </ScalarVariable>
     <!-- Index 23 -->
     <ScalarVariable name="ref_offset" valueReference="304" description="Offset of the sine and square references" causality="parameter" variability="fixed" initial="exact">
@@ -174,7 +174,7 @@
     </ScalarVariable>
     <!-- Index 24 -->
     <ScalarVariable name="ref_step_time" valueReference="305" description="Step time T of the step, staircase and crossing references" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" start="20.0"/>
+      <Real unit="s" min="0.0" start="20.0"/>
     </ScalarVariable>
     <!-- Index 25 -->
     <ScalarVariable name="hover_amplitude" valueReference="400" description="Hover-trim feedforward: the collective amplitude that holds the vehicle at rest" causality="parameter" variability="fixed" initial="exact">

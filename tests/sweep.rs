@@ -70,7 +70,7 @@ fn bad_specs_are_refused_naming_the_key() {
         ("[grid]\n\"plant.model\" = [0.5]\n", "plant.model"),
         (
             "[grid]\n\"plant.aero_coefficients\" = [3]\n",
-            "plant.aero_coefficients = 3 is not one of 0 = wang_2004",
+            "plant.aero_coefficients: 3 is not one of 0 = wang_2004",
         ),
         ("[grid]\nlaw = []\n", "empty"),
         (

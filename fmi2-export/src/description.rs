@@ -175,9 +175,18 @@ fn check(info: &ModelInfo) -> Result<(), String> {
             }
         }
         if let (Some(lo), Some(hi)) = (v.min, v.max) {
-            if lo > hi {
-                return Err(format!("{name}: min {lo} is above max {hi}"));
+            if lo > hi || (v.min_exclusive && lo == hi) {
+                return Err(format!("{name}: the range {} is empty", v.range_text()));
             }
+        }
+        if v.min_exclusive && v.min.is_none() {
+            return Err(format!("{name}: an exclusive minimum needs a minimum"));
+        }
+        // A parameter's start is what a set call would take (an Enumeration's: below).
+        if let (Causality::Parameter, Some(Start::Real(x)), None) =
+            (v.causality, &v.start, &v.enumeration)
+        {
+            v.admits(*x).map_err(|e| format!("{name}: start {e}"))?;
         }
         if let Some(e) = &v.enumeration {
             check_enumeration(v, e)?;
@@ -306,6 +315,37 @@ mod tests {
         let e = Enumeration::new("t.Mode", "", &both, |(v, n)| (v, n, ""));
         let real = Variable::parameter("gain", 1, Start::Real(0.0)).enumeration(e);
         assert!(with(real).is_err(), "only an Integer is an Enumeration");
+    }
+
+    #[test]
+    fn a_range_admits_what_a_set_call_takes_and_the_start_lies_in_it() {
+        let gain = |start| Variable::parameter("gain", 1, Start::Real(start)).range(0.0, 10.0);
+        let open = gain(1.0).min_exclusive();
+        assert_eq!(open.range_text(), "(0, 10]");
+        assert!(open
+            .admits(0.0)
+            .unwrap_err()
+            .contains("value 0 is outside (0, 10]"));
+        assert!(gain(1.0).admits(0.0).is_ok(), "a closed minimum is in");
+        assert!(open.admits(10.0).is_ok() && open.admits(10.5).is_err());
+        let unbounded = Variable::parameter("t", 1, Start::Real(0.0)).min(0.0);
+        assert_eq!(unbounded.range_text(), "[0, inf)");
+        let e = selector(0, &[(0, "off"), (1, "on")]);
+        assert!(e.admits(1.0).is_ok());
+        assert!(e
+            .admits(0.5)
+            .unwrap_err()
+            .contains("not one of 0 = off, 1 = on"));
+        assert!(e.admits(1e12).is_err());
+        assert!(with(gain(1.0)).is_ok());
+        assert!(with(gain(11.0)).is_err(), "a start outside the range");
+        assert!(
+            with(gain(0.0).min_exclusive()).is_err(),
+            "a start on the excluded minimum"
+        );
+        let exclusive_without_min =
+            Variable::parameter("gain", 1, Start::Real(1.0)).min_exclusive();
+        assert!(with(exclusive_without_min).is_err());
     }
 
     #[test]

@@ -95,7 +95,10 @@ pub fn interface(d: &Description) -> String {
                 v.causality.xml_name(),
                 v.variability.xml_name(),
                 cell(v.unit.as_deref().unwrap_or("")),
-                number(v.min, integer),
+                match v.min {
+                    Some(_) if v.min_exclusive => cell(&format!("> {}", number(v.min, integer))),
+                    _ => number(v.min, integer),
+                },
                 number(v.max, integer),
                 cell(&start(v)),
                 cell(&v.description)

@@ -338,11 +338,10 @@ impl<M: Model> Instance<M> {
                 VarType::Integer,
                 vrs,
                 values,
-                |v, x| match &v.enumeration {
-                    Some(e) if e.item(x).is_none() => {
-                        Err(format!("{x} is not one of {}", e.allowed()))
-                    }
-                    _ => in_range(v, f64::from(x)),
+                // An Enumeration's items hold for inputs too.
+                |v, x| match v.enumeration {
+                    Some(_) => v.admits(f64::from(x)),
+                    None => in_range(v, f64::from(x)),
                 },
             )
             .map(|_| {
@@ -562,12 +561,5 @@ fn in_range(v: &Variable, x: f64) -> Result<(), String> {
     if v.causality != Causality::Parameter {
         return Ok(());
     }
-    if v.min.is_some_and(|lo| x < lo) || v.max.is_some_and(|hi| x > hi) {
-        return Err(format!(
-            "value {x} is outside [{}, {}]",
-            v.min.unwrap_or(f64::NEG_INFINITY),
-            v.max.unwrap_or(f64::INFINITY)
-        ));
-    }
-    Ok(())
+    v.admits(x)
 }

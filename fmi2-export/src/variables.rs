@@ -124,6 +124,9 @@ pub struct Variable {
     pub unit: Option<String>,
     pub min: Option<f64>,
     pub max: Option<f64>,
+    /// `min` itself is not allowed (a strictly positive gain). FMI 2.0's min is inclusive, so
+    /// the XML says `min`; the layer refuses `min` at the set call and the docs say `> min`.
+    pub min_exclusive: bool,
     pub description: String,
     /// Only meaningful for outputs.
     pub dependencies: Dependencies,
@@ -214,6 +217,7 @@ impl Variable {
             unit: None,
             min: None,
             max: None,
+            min_exclusive: false,
             description: String::new(),
             dependencies: Dependencies::None,
             enumeration: None,
@@ -264,6 +268,50 @@ impl Variable {
     pub fn min(mut self, min: f64) -> Self {
         self.min = min.is_finite().then_some(min);
         self
+    }
+
+    /// Excludes the minimum from the range (`(min, max]`); [`Variable::range`] sets it.
+    pub fn min_exclusive(mut self) -> Self {
+        self.min_exclusive = true;
+        self
+    }
+
+    /// Is `x` within the declared range (its minimum excluded when it is exclusive) and, for an
+    /// Enumeration, one of its items? The message says what is accepted.
+    pub fn admits(&self, x: f64) -> Result<(), String> {
+        if let Some(e) = &self.enumeration {
+            let item = (x.fract() == 0.0 && x.abs() <= f64::from(i32::MAX))
+                .then(|| e.item(x as i32))
+                .flatten();
+            return match item {
+                Some(_) => Ok(()),
+                None => Err(format!("{x} is not one of {}", e.allowed())),
+            };
+        }
+        let below = self
+            .min
+            .is_some_and(|lo| x < lo || (self.min_exclusive && x == lo));
+        if below || self.max.is_some_and(|hi| x > hi) {
+            return Err(format!("value {x} is outside {}", self.range_text()));
+        }
+        Ok(())
+    }
+
+    /// The range as a message or the docs write it: `[0, 90]`, `(0, 10000]`, `[-1, inf)`.
+    pub fn range_text(&self) -> String {
+        let (open, close) = (
+            if self.min_exclusive || self.min.is_none() {
+                "("
+            } else {
+                "["
+            },
+            if self.max.is_none() { ")" } else { "]" },
+        );
+        format!(
+            "{open}{}, {}{close}",
+            self.min.unwrap_or(f64::NEG_INFINITY),
+            self.max.unwrap_or(f64::INFINITY)
+        )
     }
 
     pub fn describe(mut self, description: &str) -> Self {

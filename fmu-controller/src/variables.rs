@@ -72,10 +72,15 @@ pub fn gain_starts(config: &ControllerConfig) -> Vec<(String, f64)> {
 }
 
 fn knob_parameter(name: &str, vr: u32, knob: &Knob, start: f64, description: &str) -> Variable {
-    Variable::parameter(name, vr, Start::Real(start))
+    let v = Variable::parameter(name, vr, Start::Real(start))
         .unit(knob.unit)
         .range(knob.min, knob.max)
-        .describe(description)
+        .describe(description);
+    if knob.min_open {
+        v.min_exclusive()
+    } else {
+        v
+    }
 }
 
 fn laws() -> Enumeration {
@@ -178,57 +183,63 @@ pub fn info() -> ModelInfo {
         .enumeration(references())
         .describe("The altitude reference the controller follows"),
     );
-    let refs: [(&str, u32, f64, &str, &str); 6] = [
-        (
+    // A frequency is above 0 and at most the 50 Hz Nyquist frequency of the tuned 0.01 s step;
+    // the step time is when the reference steps, within a run.
+    let nyquist = 0.5 / mav_control::tuned::tuned_step();
+    let shape = |name: &str, vr: u32, start: f64, unit: &str, description: &str| {
+        Variable::parameter(name, vr, Start::Real(start))
+            .unit(unit)
+            .describe(description)
+    };
+    v.extend([
+        shape(
             "ref_level",
             vr::REF_LEVEL,
             10.0,
             "m",
             "Level of the constant reference",
         ),
-        (
+        shape(
             "ref_amplitude",
             vr::REF_AMPLITUDE,
             1.0,
             "m",
             "Amplitude of the sine and square references",
         ),
-        (
+        shape(
             "ref_sine_frequency",
             vr::REF_SINE_FREQUENCY,
             1.0,
             "Hz",
             "Frequency of the sine reference",
-        ),
-        (
+        )
+        .range(0.0, nyquist)
+        .min_exclusive(),
+        shape(
             "ref_square_frequency",
             vr::REF_SQUARE_FREQUENCY,
             0.1,
             "Hz",
             "Frequency of the square reference",
-        ),
-        (
+        )
+        .range(0.0, nyquist)
+        .min_exclusive(),
+        shape(
             "ref_offset",
             vr::REF_OFFSET,
             0.0,
             "m",
             "Offset of the sine and square references",
         ),
-        (
+        shape(
             "ref_step_time",
             vr::REF_STEP_TIME,
             20.0,
             "s",
             "Step time T of the step, staircase and crossing references",
-        ),
-    ];
-    for (name, r, start, unit, description) in refs {
-        v.push(
-            Variable::parameter(name, r, Start::Real(start))
-                .unit(unit)
-                .describe(description),
-        );
-    }
+        )
+        .min(0.0),
+    ]);
     let defaults = ControllerConfig::default();
     for (i, k) in GENERAL_KNOBS.iter().enumerate() {
         v.push(knob_parameter(

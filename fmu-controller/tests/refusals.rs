@@ -1,5 +1,5 @@
 //! What the controller FMU refuses, through the C ABI as a master calls it: values that are no
-//! item, a configuration that does not hold, bad experiment times, Boolean and String calls it
+//! item or outside their range, a configuration that does not hold, bad experiment times, Boolean and String calls it
 //! cannot take, and a NULL component. Each refusal is fmi2Error, with a log line that says why
 //! whenever there is an instance to log it, and changes nothing.
 
@@ -70,25 +70,52 @@ fn a_law_plumbing_or_reference_that_is_no_item_is_refused_at_the_set_call() {
 }
 
 #[test]
+fn a_real_outside_its_range_is_refused_at_the_set_call_its_minimum_too_when_excluded() {
+    let f = initializing();
+    for (name, bad, range) in [
+        ("hover_amplitude", 0.0, "(0, 90]"),
+        ("hover_amplitude", 90.5, "(0, 90]"),
+        ("pid.plain.kp", 0.0, "(0, 10000]"),
+        ("ref_square_frequency", 0.0, "(0, 50]"),
+        ("ref_sine_frequency", -1.0, "(0, 50]"),
+        ("ref_step_time", -0.5, "[0, inf)"),
+    ] {
+        let before = f.get(vr(name));
+        assert_eq!(f.set(vr(name), bad), ERROR, "{name} = {bad}");
+        let said = f.last_log();
+        assert!(
+            said.contains(&format!(
+                "fmi2SetReal: {name}: value {bad} is outside {range}"
+            )),
+            "{said}"
+        );
+        assert_eq!(
+            f.get(vr(name)),
+            before,
+            "{name}: a refused value is not written"
+        );
+    }
+    assert_eq!(
+        f.set(vr("ref_square_frequency"), 50.0),
+        OK,
+        "the maximum is in"
+    );
+    assert_eq!(f.exit(), OK);
+}
+
+#[test]
 fn a_configuration_that_does_not_hold_is_refused_at_initialization_and_can_be_corrected() {
     let f = initializing();
-    // Within the declared [0, 90], but the hover trim must be above 0.
-    assert_eq!(f.set(vr("hover_amplitude"), 0.0), OK);
+    // Each within its range, but the hover trim must lie inside the actuator range.
+    assert_eq!(f.set(vr("amplitude_limit"), 50.0), OK);
     assert_eq!(f.exit(), ERROR);
     let said = f.last_log();
     assert!(
-        said.contains("fmi2ExitInitializationMode") && said.contains("hover_amplitude"),
+        said.contains("fmi2ExitInitializationMode") && said.contains("amplitude_limit"),
         "{said}"
     );
-    // A gain of the selected law is named as the FMU parameter, not the library's knob path.
-    assert_eq!(f.set(vr("hover_amplitude"), 59.9), OK);
-    assert_eq!(f.set_int(vr("law"), 1), OK);
-    assert_eq!(f.set_int(vr("plumbing"), 0), OK);
-    assert_eq!(f.set(vr("pid.plain.kp"), 0.0), OK);
-    assert_eq!(f.exit(), ERROR);
-    assert!(f.last_log().contains("pid.plain.kp"), "{}", f.last_log());
     assert_eq!(f.step(0.0, 0.01), ERROR, "still in initialization mode");
-    assert_eq!(f.set(vr("pid.plain.kp"), 40.0), OK);
+    assert_eq!(f.set(vr("amplitude_limit"), 80.0), OK);
     assert_eq!(f.exit(), OK, "corrected");
     assert_eq!(f.step(0.0, 0.01), OK);
 }

@@ -235,16 +235,13 @@ fn check(
             }
             match (v.var_type, value) {
                 (VarType::String, Value::Text(_)) => Ok(()),
-                (VarType::Real, Value::Number(x)) => in_range(key, *x, v.min, v.max),
+                // What the FMU's set call would refuse (a range, an Enumeration's items),
+                // refused before the sweep, in its words.
+                (VarType::Real, Value::Number(x)) => {
+                    v.admits(*x).map_err(|e| anyhow!("{key}: {e}"))
+                }
                 (VarType::Integer, Value::Number(x)) if x.fract() == 0.0 => {
-                    match &v.enumeration {
-                        // The FMU would refuse it at the set call; say so before the sweep (a
-                        // value beyond i32 saturates, to no item).
-                        Some(e) if e.item(*x as i32).is_none() => {
-                            Err(anyhow!("{key} = {x} is not one of {}", e.allowed()))
-                        }
-                        _ => in_range(key, *x, v.min, v.max),
-                    }
+                    v.admits(*x).map_err(|e| anyhow!("{key}: {e}"))
                 }
                 _ => Err(anyhow!(
                     "{key} = {value}: expected a {}",
@@ -253,17 +250,6 @@ fn check(
             }
         }
     }
-}
-
-fn in_range(key: &str, x: f64, min: Option<f64>, max: Option<f64>) -> anyhow::Result<()> {
-    if min.is_some_and(|lo| x < lo) || max.is_some_and(|hi| x > hi) {
-        return Err(anyhow!(
-            "{key} = {x} is outside [{}, {}]",
-            min.unwrap_or(f64::NEG_INFINITY),
-            max.unwrap_or(f64::INFINITY)
-        ));
-    }
-    Ok(())
 }
 
 fn list(key: &str, v: &toml::Value) -> anyhow::Result<Vec<Value>> {
