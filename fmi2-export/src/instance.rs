@@ -333,9 +333,17 @@ impl<M: Model> Instance<M> {
     pub fn set_integer(&mut self, vrs: &[ValueRef], values: &[i32]) -> Status {
         self.trace(|| format!("fmi2SetInteger({vrs:?}, {values:?})"));
         let r = self
-            .check_set("fmi2SetInteger", VarType::Integer, vrs, values, |v, x| {
-                in_range(v, f64::from(x))
-            })
+            .check_set(
+                "fmi2SetInteger",
+                VarType::Integer,
+                vrs,
+                values,
+                // An Enumeration's items hold for inputs too.
+                |v, x| match v.enumeration {
+                    Some(_) => v.admits(f64::from(x)),
+                    None => in_range(v, f64::from(x)),
+                },
+            )
             .map(|_| {
                 for (&vr, &x) in vrs.iter().zip(values) {
                     self.now.values.set_integer(vr, x);
@@ -553,12 +561,5 @@ fn in_range(v: &Variable, x: f64) -> Result<(), String> {
     if v.causality != Causality::Parameter {
         return Ok(());
     }
-    if v.min.is_some_and(|lo| x < lo) || v.max.is_some_and(|hi| x > hi) {
-        return Err(format!(
-            "value {x} is outside [{}, {}]",
-            v.min.unwrap_or(f64::NEG_INFINITY),
-            v.max.unwrap_or(f64::INFINITY)
-        ));
-    }
-    Ok(())
+    v.admits(x)
 }

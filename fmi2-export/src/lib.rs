@@ -17,6 +17,8 @@ mod instance;
 mod logger;
 mod model;
 mod state_blob;
+#[cfg(feature = "testing")]
+pub mod testing;
 pub mod trivial;
 mod units;
 pub mod uri;
@@ -31,7 +33,8 @@ pub use model::{Context, Model, StepError};
 pub use units::{lookup as unit, UnitDef};
 pub use values::Values;
 pub use variables::{
-    items_text, Causality, Dependencies, Initial, Start, ValueRef, VarType, Variability, Variable,
+    Causality, Dependencies, Enumeration, Initial, Item, Start, ValueRef, VarType, Variability,
+    Variable,
 };
 
 /// fmi2Status.

@@ -124,23 +124,79 @@ pub struct Variable {
     pub unit: Option<String>,
     pub min: Option<f64>,
     pub max: Option<f64>,
+    /// `min` itself is not allowed (a strictly positive gain). FMI 2.0's min is inclusive, so
+    /// the XML says `min`; the layer refuses `min` at the set call and the docs say `> min`.
+    pub min_exclusive: bool,
     pub description: String,
     /// Only meaningful for outputs.
     pub dependencies: Dependencies,
-    /// The named values of an Integer that selects one of a few alternatives, every value from
-    /// min to max. FMI 2.0 would declare an Enumeration type; a plain Integer keeps every
-    /// master's start-value handling simple, so the names go into the description (see
-    /// [`items_text`]) and the generated documentation instead of the XML's type definitions.
-    pub items: Vec<(i32, String)>,
+    /// For an Integer that selects one of a few alternatives: its FMI 2.0 Enumeration type. The
+    /// variable is then an `<Enumeration>` in modelDescription.xml (a menu in a tool, not a
+    /// slider), still read and written with fmi2Get/SetInteger, and the layer refuses any value
+    /// that is not one of the items at the set call.
+    pub enumeration: Option<Enumeration>,
 }
 
-/// `0 = physics; 1 = identified`: the items of a selector as its description spells them.
-pub fn items_text<S: AsRef<str>>(items: &[(i32, S)]) -> String {
-    items
-        .iter()
-        .map(|(value, name)| format!("{value} = {}", name.as_ref()))
-        .collect::<Vec<_>>()
-        .join("; ")
+/// An FMI 2.0 Enumeration type (`TypeDefinitions/SimpleType/Enumeration`): named integers.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Enumeration {
+    /// The SimpleType's name. Qualified by the crate of the Rust enum it comes from
+    /// (`mav_control.Law`), so it names the source and cannot be confused with a variable.
+    pub name: String,
+    pub description: String,
+    /// In increasing value order.
+    pub items: Vec<Item>,
+}
+
+/// One named value of an [`Enumeration`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct Item {
+    pub value: i32,
+    /// A short identifier (`adaptive_fuzzy`): what a master shows and a C header defines.
+    pub name: String,
+    pub description: String,
+}
+
+impl Enumeration {
+    /// The enumeration of the values of a Rust enum (`Law::ALL`), each mapped by `item` to
+    /// its code, name and description, so the items are derived from the enum itself.
+    pub fn new<'a, T: Copy>(
+        name: &str,
+        description: &str,
+        values: &[T],
+        item: impl Fn(T) -> (i32, &'a str, &'a str),
+    ) -> Self {
+        let mut items: Vec<Item> = values
+            .iter()
+            .map(|&x| {
+                let (value, name, description) = item(x);
+                Item {
+                    value,
+                    name: name.to_owned(),
+                    description: description.to_owned(),
+                }
+            })
+            .collect();
+        items.sort_by_key(|i| i.value);
+        Enumeration {
+            name: name.to_owned(),
+            description: description.to_owned(),
+            items,
+        }
+    }
+
+    pub fn item(&self, value: i32) -> Option<&Item> {
+        self.items.iter().find(|i| i.value == value)
+    }
+
+    /// `0 = physics, 1 = identified`: the allowed values, for messages.
+    pub fn allowed(&self) -> String {
+        self.items
+            .iter()
+            .map(|i| format!("{} = {}", i.value, i.name))
+            .collect::<Vec<_>>()
+            .join(", ")
+    }
 }
 
 impl Variable {
@@ -161,9 +217,10 @@ impl Variable {
             unit: None,
             min: None,
             max: None,
+            min_exclusive: false,
             description: String::new(),
             dependencies: Dependencies::None,
-            items: Vec::new(),
+            enumeration: None,
         }
     }
 
@@ -213,19 +270,68 @@ impl Variable {
         self
     }
 
+    /// Excludes the minimum from the range (`(min, max]`); [`Variable::range`] sets it.
+    pub fn min_exclusive(mut self) -> Self {
+        self.min_exclusive = true;
+        self
+    }
+
+    /// Is `x` within the declared range (its minimum excluded when it is exclusive) and, for an
+    /// Enumeration, one of its items? The message says what is accepted.
+    pub fn admits(&self, x: f64) -> Result<(), String> {
+        if let Some(e) = &self.enumeration {
+            let item = (x.fract() == 0.0 && x.abs() <= f64::from(i32::MAX))
+                .then(|| e.item(x as i32))
+                .flatten();
+            return match item {
+                Some(_) => Ok(()),
+                None => Err(format!("{x} is not one of {}", e.allowed())),
+            };
+        }
+        let below = self
+            .min
+            .is_some_and(|lo| x < lo || (self.min_exclusive && x == lo));
+        if below || self.max.is_some_and(|hi| x > hi) {
+            return Err(format!("value {x} is outside {}", self.range_text()));
+        }
+        Ok(())
+    }
+
+    /// The range as a message or the docs write it: `[0, 90]`, `(0, 10000]`, `[-1, inf)`.
+    pub fn range_text(&self) -> String {
+        let (open, close) = (
+            if self.min_exclusive || self.min.is_none() {
+                "("
+            } else {
+                "["
+            },
+            if self.max.is_none() { ")" } else { "]" },
+        );
+        format!(
+            "{open}{}, {}{close}",
+            self.min.unwrap_or(f64::NEG_INFINITY),
+            self.max.unwrap_or(f64::INFINITY)
+        )
+    }
+
     pub fn describe(mut self, description: &str) -> Self {
         self.description = description.to_owned();
         self
     }
 
-    /// Names the values of a selector (an Integer parameter); [`crate::Description::new`]
-    /// checks that they are exactly min..=max.
-    pub fn items<S: AsRef<str>>(mut self, items: &[(i32, S)]) -> Self {
-        self.items = items
-            .iter()
-            .map(|(value, name)| (*value, name.as_ref().to_owned()))
-            .collect();
+    /// Makes an Integer variable an Enumeration of this type; [`crate::Description::new`]
+    /// checks that its start value is one of the items.
+    pub fn enumeration(mut self, enumeration: Enumeration) -> Self {
+        self.enumeration = Some(enumeration);
         self
+    }
+
+    /// The element of the variable's type in modelDescription.xml.
+    pub fn xml_type(&self) -> &'static str {
+        match self.enumeration {
+            Some(_) => "Enumeration",
+            None => self.var_type.xml_name(),
+        }
     }
 
     pub fn depends_on(mut self, dependencies: Dependencies) -> Self {

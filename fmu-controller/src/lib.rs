@@ -1,7 +1,8 @@
 //! `FWMAVController`: the altitude controllers of `mav-control` behind the FMI 2.0 layer.
 //!
 //! Outputs are computed in `fmi2DoStep` from the inputs at the start of the step (so they do
-//! not feed through within a step: `dependencies=""`). The FMU state is the whole controller,
+//! not feed through within a step: `dependencies=""`); `reference_value` is the reference at
+//! its end, the time the plant's outputs refer to when both have stepped. The FMU state is the whole controller,
 //! including everything the adaptive laws learned.
 
 mod variables;
@@ -10,6 +11,7 @@ use fmi2_export::{Context, Model, ModelInfo, StepError, Values};
 use mav_control::controller::GENERAL_KNOBS;
 use mav_control::{
     AltitudeController, Command, ControllerConfig, Law, Measurement, Plumbing, Reference,
+    ReferenceChoice,
 };
 use serde::{Deserialize, Serialize};
 use variables::vr;
@@ -67,33 +69,31 @@ fn reference_from(io: &Values) -> Result<Option<Reference>, String> {
         io.real(vr::REF_OFFSET),
         io.real(vr::REF_STEP_TIME),
     );
-    Ok(Some(match io.integer(vr::REFERENCE) {
-        0 => return Ok(None),
-        1 => Reference::Constant {
+    let choice = ReferenceChoice::from_code(io.integer(vr::REFERENCE))?;
+    Ok(Some(match choice {
+        ReferenceChoice::Input => return Ok(None),
+        ReferenceChoice::Constant => Reference::Constant {
             level: io.real(vr::REF_LEVEL),
         },
-        2 => Reference::Sine {
+        ReferenceChoice::Sine => Reference::Sine {
             amplitude,
             frequency: io.real(vr::REF_SINE_FREQUENCY),
             offset,
         },
-        3 => Reference::Square {
+        ReferenceChoice::Square => Reference::Square {
             amplitude,
             frequency: io.real(vr::REF_SQUARE_FREQUENCY),
             offset,
         },
-        k @ 4..=6 => match Reference::paper(k as usize - 1) {
-            Some(Reference::Step { before, after, .. }) => Reference::Step {
-                time,
-                before,
-                after,
-            },
-            _ => unreachable!("paper references 4..6 are steps"),
-        },
-        other => {
-            return Err(format!(
-                "reference = {other}: use 0 (the altitude_ref input) or 1..6"
-            ))
+        ReferenceChoice::Step | ReferenceChoice::Staircase | ReferenceChoice::Crossing => {
+            match choice.paper_index().and_then(Reference::paper) {
+                Some(Reference::Step { before, after, .. }) => Reference::Step {
+                    time,
+                    before,
+                    after,
+                },
+                other => unreachable!("{choice} is a step of the paper's, not {other:?}"),
+            }
         }
     }))
 }
@@ -168,8 +168,9 @@ impl Model for ControllerFmu {
                  (this warning is given once per instance)"
             ));
         }
-        let r = running.reference_at(t, io);
-        let command = running.controller.step(&measurement(io), r, h);
+        let command = running
+            .controller
+            .step(&measurement(io), running.reference_at(t, io), h);
         if running.controller.diverged() {
             return Err(StepError::Error(format!(
                 "the controller's signals are not finite after a step of {h} s from t = {t} \
@@ -177,7 +178,9 @@ impl Model for ControllerFmu {
                  range); its state is lost: restore a saved FMU state, or reset"
             )));
         }
-        write(io, &command, r);
+        // The reference at the end of the step, the time the plant's altitude refers to after
+        // the same step (an input reference is held over the step).
+        write(io, &command, running.reference_at(t + h, io));
         Ok(())
     }
 }

@@ -1,40 +1,22 @@
 //! The plant adapter on the layer's safe Rust API (the C ABI around it is tested in fmi2-export
 //! and on the packaged FMU).
 
-use fmi2_export::{Description, Instance, Logger, Model, Sink, Status};
+use fmi2_export::testing::{self, last, Log};
+use fmi2_export::{Instance, Logger, Status};
 use fmu_plant::PlantFmu;
 use std::path::{Path, PathBuf};
-use std::sync::{Arc, Mutex, OnceLock};
-
-fn desc() -> &'static Description {
-    static D: OnceLock<Description> = OnceLock::new();
-    D.get_or_init(|| Description::new(PlantFmu::info()).unwrap())
-}
+use std::sync::Arc;
 
 fn vr(name: &str) -> u32 {
-    desc()
-        .variable_by_name(name)
-        .unwrap_or_else(|| panic!("{name}"))
-        .vr
+    testing::vr::<PlantFmu>(name)
 }
 
 fn resources() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("resources")
 }
 
-fn capture() -> (Logger, Arc<Mutex<Vec<String>>>) {
-    let log = Arc::new(Mutex::new(Vec::new()));
-    let l = log.clone();
-    let sink: Sink = Box::new(move |_, _, m| l.lock().unwrap().push(m.to_owned()));
-    (Logger::new(Some(sink), false), log)
-}
-
-fn instance() -> (Instance<PlantFmu>, Arc<Mutex<Vec<String>>>) {
-    let (logger, log) = capture();
-    let mut inst = Instance::new(desc(), "plant", Some(resources()), logger).unwrap();
-    assert_eq!(inst.setup_experiment(0.0, None), Status::Ok);
-    assert_eq!(inst.enter_initialization_mode(), Status::Ok);
-    (inst, log)
+fn instance() -> (Instance<PlantFmu>, Arc<Log>) {
+    testing::instance(Some(resources()))
 }
 
 fn get(inst: &mut Instance<PlantFmu>, name: &str) -> f64 {
@@ -100,22 +82,18 @@ fn a_missing_or_malformed_model_file_is_refused_with_the_reason() {
             Status::Ok
         );
         assert_eq!(inst.exit_initialization_mode(), Status::Error);
-        assert!(
-            log.lock().unwrap().last().unwrap().contains(why),
-            "{:?}",
-            log.lock().unwrap()
-        );
+        assert!(last(&log).contains(why), "{:?}", log.lock().unwrap());
     }
     // A shipped model that is damaged refuses instantiation.
     std::fs::write(dir.join(fmu_plant::DEFAULT_MODEL_FILE), "not json").unwrap();
-    let (logger, _) = capture();
-    let err = Instance::<PlantFmu>::new(desc(), "p", Some(dir.clone()), logger)
+    let quiet = || Logger::new(None, false);
+    let desc = testing::description::<PlantFmu>();
+    let err = Instance::<PlantFmu>::new(desc, "p", Some(dir.clone()), quiet())
         .err()
         .unwrap();
     assert!(err.contains("not JSON"), "{err}");
-    let (logger, _) = capture();
     assert!(
-        Instance::<PlantFmu>::new(desc(), "p", None, logger).is_err(),
+        Instance::<PlantFmu>::new(desc, "p", None, quiet()).is_err(),
         "no resources"
     );
 }
@@ -142,29 +120,96 @@ fn parameters_reach_the_physics_and_outputs_start_from_them() {
 }
 
 #[test]
-fn an_invalid_parameter_combination_is_refused_at_initialization() {
+fn a_value_outside_its_range_or_items_is_refused_at_the_set_call() {
     let (mut inst, log) = instance();
-    assert_eq!(
-        inst.set_real(&[vr("mass")], &[-1.0]),
-        Status::Error,
-        "below the declared min"
+    assert_eq!(inst.set_real(&[vr("mass")], &[-1.0]), Status::Error);
+    assert!(
+        last(&log).contains("mass: value -1 is outside [0.0001, 10]"),
+        "{}",
+        last(&log)
     );
+    for (name, bad, allowed) in [
+        ("aero", 7, "0 = instantaneous, 1 = cycle_averaged"),
+        ("model", 2, "0 = physics, 1 = identified"),
+        (
+            "aero_coefficients",
+            3,
+            "0 = wang_2004, 1 = dickinson_1999, 2 = robobee",
+        ),
+    ] {
+        assert_eq!(
+            inst.set_integer(&[vr(name)], &[bad]),
+            Status::Error,
+            "{name}"
+        );
+        let message = last(&log);
+        assert!(
+            message.contains(&format!(
+                "fmi2SetInteger: {name}: {bad} is not one of {allowed}"
+            )),
+            "{message}"
+        );
+    }
     assert_eq!(
-        inst.set_integer(&[vr("aero")], &[7]),
-        Status::Error,
-        "outside [0, 1]"
-    );
-    assert_eq!(
-        inst.set_real(&[vr("aero_coefficients")], &[0.5]),
+        inst.set_integer(&[vr("aero_coefficients")], &[2]),
         Status::Ok
     );
+    assert_eq!(
+        inst.set_boolean(&[vr("ground_contact")], &[true]),
+        Status::Ok
+    );
+    assert_eq!(
+        inst.exit_initialization_mode(),
+        Status::Ok,
+        "every value set is valid"
+    );
+}
+
+#[test]
+fn an_invalid_parameter_combination_is_refused_at_initialization() {
+    let (mut inst, log) = instance();
+    // Each value is within its range; together they are not a wing.
+    assert_eq!(inst.set_real(&[vr("r1_hat")], &[0.7]), Status::Ok);
+    assert_eq!(inst.set_real(&[vr("r2_hat")], &[0.6]), Status::Ok);
+    assert_eq!(inst.exit_initialization_mode(), Status::Error);
+    assert!(last(&log).contains("r1_hat"));
+    // Starting below the ground with ground contact on is refused too.
+    let (mut inst, log) = instance();
+    assert_eq!(
+        inst.set_boolean(&[vr("ground_contact")], &[true]),
+        Status::Ok
+    );
+    assert_eq!(inst.set_real(&[vr("ground_altitude")], &[1.0]), Status::Ok);
     assert_eq!(inst.exit_initialization_mode(), Status::Error);
     assert!(log
         .lock()
         .unwrap()
         .last()
         .unwrap()
-        .contains("aero_coefficients"));
+        .contains("ground_altitude"));
+}
+
+#[test]
+fn the_coefficient_set_and_ground_contact_reach_the_physics() {
+    let fall = |setup: &dyn Fn(&mut Instance<PlantFmu>)| {
+        let (mut inst, _) = instance();
+        setup(&mut inst);
+        assert_eq!(inst.exit_initialization_mode(), Status::Ok);
+        hold(&mut inst, 60.0, 100);
+        get(&mut inst, "altitude")
+    };
+    let wang = fall(&|_| {});
+    let robobee =
+        fall(&|i| assert_eq!(i.set_integer(&[vr("aero_coefficients")], &[2]), Status::Ok));
+    assert!(
+        robobee > wang + 0.1,
+        "RoboBee's fit lifts more: {robobee} vs {wang}"
+    );
+    let grounded = fall(&|i| {
+        assert_eq!(i.set_real(&[vr("mass")], &[0.08]), Status::Ok);
+        assert_eq!(i.set_boolean(&[vr("ground_contact")], &[true]), Status::Ok);
+    });
+    assert_eq!(grounded, 0.0, "a heavy vehicle stays on the ground");
 }
 
 #[test]
@@ -204,5 +249,29 @@ fn both_aero_modes_climb_at_full_amplitude() {
             get(&mut inst, "v_bz") < 0.0,
             "climbing is negative body z (FRD)"
         );
+    }
+}
+
+#[test]
+fn left_at_its_start_values_the_plant_hovers_through_its_default_experiment() {
+    let info = &testing::description::<PlantFmu>().info;
+    let trim = mav_physics::hover_amplitude_cycle_averaged(&mav_physics::PlantParams::default());
+    for name in ["amplitude_0", "amp_1", "amp_2", "amp_3", "amp_4"] {
+        let v = info.variables.iter().find(|v| v.name == name).unwrap();
+        assert_eq!(v.start, Some(fmi2_export::Start::Real(trim)), "{name}");
+    }
+    for model in [0, 1] {
+        let (mut inst, _) = instance();
+        assert_eq!(inst.set_integer(&[vr("model")], &[model]), Status::Ok);
+        assert_eq!(inst.exit_initialization_mode(), Status::Ok);
+        let steps = (info.default_stop_time / info.default_step_size).round() as usize;
+        for k in 0..steps {
+            assert_eq!(inst.do_step(k as f64 * 0.01, 0.01), Status::Ok);
+        }
+        // Before the wings started at the trim, the physics fell 296 m in 10 s.
+        for name in ["altitude", "roll", "pitch", "v_bz"] {
+            let x = get(&mut inst, name);
+            assert!(x.abs() < 1e-9, "model {model}: {name} = {x} after 40 s");
+        }
     }
 }
