@@ -232,10 +232,16 @@ fn check_written_seeds() {
     let base = fwmav_fuzz::files::seeds("reference_csv");
     each("sweep_spec", &|p| {
         let text = std::fs::read_to_string(p).unwrap();
-        Spec::parse(&text, base.clone(), plant, controller).map(|_| ())
+        Spec::parse(&text, base.clone(), plant, controller)
+            .map(|_| ())
+            .map_err(|e| e.to_string())
     });
     each("reference_csv", &|p| {
-        ReferenceSource::from_csv(p).map(|_| ())
+        ReferenceSource::from_csv(p)
+            .map(|_| ())
+            .map_err(|e| e.to_string())
     });
-    each("identify_config", &|p| Config::load(p).map(|_| ()));
+    each("identify_config", &|p| {
+        Config::load(p).map(|_| ()).map_err(|e| e.to_string())
+    });
 }

@@ -214,7 +214,14 @@ impl<M: Model> Run<'_, M> {
                 _ => 0,
             },
             1 => i32::from(b.u8() % 10) - 2,
-            2 => v.and_then(|v| v.max).unwrap_or(0.0) as i32 + 1,
+            // One past the largest allowed value: the declared max, or an Enumeration's last
+            // item (which has no max).
+            2 => {
+                v.map_or(0, |v| {
+                    let last = v.enumeration.as_ref().and_then(|e| e.items.last());
+                    last.map_or(v.max.unwrap_or(0.0) as i32, |i| i.value)
+                }) + 1
+            }
             _ => b.u32() as i32,
         }
     }
