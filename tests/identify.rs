@@ -4,13 +4,14 @@ use fwmav::identify::{self, config::Config};
 use std::process::Command;
 
 fn vaf(id: &identify::Identified, output: &str, model: &str) -> f64 {
+    validation_vaf(id, output, model, "free-run")
+}
+
+fn validation_vaf(id: &identify::Identified, output: &str, model: &str, mode: &str) -> f64 {
     id.rows
         .iter()
         .find(|r| {
-            r.output == output
-                && r.model == model
-                && r.split == "validation"
-                && r.mode == "free-run"
+            r.output == output && r.model == model && r.split == "validation" && r.mode == mode
         })
         .and_then(|r| r.vaf)
         .unwrap_or(f64::NEG_INFINITY)
@@ -38,9 +39,15 @@ fn the_default_identification_reaches_the_documented_quality() {
     );
     assert_eq!(
         id.rows.len(),
-        6 * 2 * 2 * 2,
+        6 * 2 * 2 * 3,
         "output x model x split x mode"
     );
+    // Flown by the safety pilot, both models follow the physics plant's climb and sink on the
+    // held-out flight (95.2 % for TS, 95.6 % for ARX today).
+    for model in ["ts", "arx"] {
+        let cl = validation_vaf(&id, "v_bz", model, "closed-loop");
+        assert!(cl >= 90.0, "{model}: closed-loop VAF of v_bz is {cl} %");
+    }
     // Fitted at rest at the trim, both models hover where the physics plant does, in a free
     // run of all six outputs (tilt and the other outputs included).
     let trims = identify::hover_trims(&id, Config::default().step).unwrap();

@@ -5,13 +5,17 @@
 //! it level and inside the test volume: the attitude-hold PD of `mav-control` plus a weak
 //! altitude loop are added to the excitation, and the amplitudes actually commanded are what
 //! is recorded as the inputs (closed-loop identification: the model learns the plant, not the
-//! pilot). Training excitation: a collective sum of sines around hover, clipped to [-90, 90],
+//! pilot). The same pilot flies an identified model on the same excitation for the
+//! closed-loop validation. Training excitation: a collective sum of sines around hover, clipped to [-90, 90],
 //! plus roll, pitch and yaw sines at other frequencies. Validation: seeded random steps.
 
 use super::config::Excitation;
+use fmu_plant::identified::{IdentifiedPlant, PlantModel};
 use fuzzy::SplitMix64;
 use mav_control::{AttitudeCommand, AttitudeConfig, AttitudeHold, Measurement, Mixer};
-use mav_physics::{hover_amplitude_cycle_averaged, AeroMode, Plant, PlantInputs, PlantParams};
+use mav_physics::{
+    hover_amplitude_cycle_averaged, AeroMode, Plant, PlantInputs, PlantParams, Pose,
+};
 use nalgebra::DMatrix;
 
 pub const INPUTS: [&str; 4] = ["amp_1", "amp_2", "amp_3", "amp_4"];
@@ -80,23 +84,119 @@ fn random_steps(e: &Excitation, seed: u64, n: usize, h: f64) -> Schedule {
     Schedule { rows }
 }
 
-/// Fly `duration` s at sample time `h` (cycle-averaged aerodynamics: the wingbeat is not
-/// resolved by a 0.01 s sample and would only alias into the data).
+/// What the safety pilot reads off a vehicle, and what a flight records of it.
+pub struct Sensed {
+    pub v_b: [f64; 3],
+    pub w_b: [f64; 3],
+    pub altitude: f64,
+    pub roll: f64,
+    pub pitch: f64,
+}
+
+/// A vehicle the safety pilot can fly: the physics plant, or an identified model of it.
+pub trait Vehicle {
+    fn sensed(&self) -> Sensed;
+    fn step(&mut self, amp_deg: [f64; 4], h: f64) -> anyhow::Result<()>;
+}
+
+impl Vehicle for Plant {
+    fn sensed(&self) -> Sensed {
+        let o = self.outputs();
+        Sensed {
+            v_b: o.v_b,
+            w_b: o.w_b,
+            altitude: o.altitude,
+            roll: o.roll,
+            pitch: o.pitch,
+        }
+    }
+
+    fn step(&mut self, amp_deg: [f64; 4], h: f64) -> anyhow::Result<()> {
+        let inputs = PlantInputs {
+            amp_deg,
+            wind: [0.0; 3],
+            payload: 0.0,
+        };
+        Plant::step(self, &inputs, h)?;
+        Ok(())
+    }
+}
+
+impl Vehicle for IdentifiedPlant {
+    fn sensed(&self) -> Sensed {
+        let (roll, pitch, _) = self.pose().euler();
+        Sensed {
+            v_b: self.v_b(),
+            w_b: self.w_b(),
+            altitude: self.pose().altitude(),
+            roll,
+            pitch,
+        }
+    }
+
+    fn step(&mut self, amp_deg: [f64; 4], h: f64) -> anyhow::Result<()> {
+        IdentifiedPlant::step(self, amp_deg, h).map_err(anyhow::Error::msg)
+    }
+}
+
+fn schedule(signal: &Signal, n: usize, h: f64) -> Schedule {
+    match *signal {
+        Signal::Sweep(e) => sweep(e, n, h),
+        Signal::RandomSteps(e, seed) => random_steps(e, seed, n, h),
+    }
+}
+
+fn excitation<'a>(signal: &Signal<'a>) -> &'a Excitation {
+    match *signal {
+        Signal::Sweep(e) | Signal::RandomSteps(e, _) => e,
+    }
+}
+
+/// The hover trim the flight test is flown around: the physics plant's, deg.
+pub fn hover() -> f64 {
+    hover_amplitude_cycle_averaged(&PlantParams::default())
+}
+
+/// Fly the physics plant `duration` s at sample time `h` (cycle-averaged aerodynamics: the
+/// wingbeat is not resolved by a 0.01 s sample and would only alias into the data).
 pub fn fly(signal: Signal, duration: f64, h: f64) -> anyhow::Result<Flight> {
-    let n = (duration / h).round() as usize;
-    let (schedule, e) = match signal {
-        Signal::Sweep(e) => (sweep(e, n, h), e),
-        Signal::RandomSteps(e, seed) => (random_steps(e, seed, n, h), e),
-    };
-    let params = PlantParams::default();
-    let hover = hover_amplitude_cycle_averaged(&params);
+    let hover = hover();
     let mut plant = Plant::new(
         PlantParams {
             amplitude_0: hover,
-            ..params
+            ..PlantParams::default()
         },
         AeroMode::CycleAveraged,
     )?;
+    fly_vehicle(&mut plant, &signal, duration, h, hover)
+}
+
+/// Fly an identified model from rest, at the trim, with the same pilot and excitation as
+/// [`fly`] flies the physics plant: the closed-loop validation.
+pub fn fly_model(
+    model: &PlantModel,
+    signal: Signal,
+    duration: f64,
+    h: f64,
+) -> anyhow::Result<Flight> {
+    let hover = hover();
+    let pose = Pose::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+    let mut plant = IdentifiedPlant::new(model.clone(), pose, hover).map_err(anyhow::Error::msg)?;
+    fly_vehicle(&mut plant, &signal, duration, h, hover)
+}
+
+/// The safety pilot (attitude hold and a weak altitude loop) flies `vehicle` with the
+/// excitation added; the amplitudes it commands are recorded as the inputs.
+fn fly_vehicle(
+    vehicle: &mut dyn Vehicle,
+    signal: &Signal,
+    duration: f64,
+    h: f64,
+    hover: f64,
+) -> anyhow::Result<Flight> {
+    let n = (duration / h).round() as usize;
+    let schedule = schedule(signal, n, h);
+    let e = excitation(signal);
     let pilot = AttitudeHold::new(AttitudeConfig::default());
     let mixer = Mixer::default();
     let mut u = DMatrix::zeros(n, 4);
@@ -104,7 +204,7 @@ pub fn fly(signal: Signal, duration: f64, h: f64) -> anyhow::Result<Flight> {
     let mut altitude = Vec::with_capacity(n);
     let mut last_altitude = 0.0;
     for (k, ex) in schedule.rows.iter().enumerate() {
-        let o = plant.outputs();
+        let o = vehicle.sensed();
         let meas = Measurement {
             altitude: o.altitude,
             roll: o.roll,
@@ -134,14 +234,7 @@ pub fn fly(signal: Signal, duration: f64, h: f64) -> anyhow::Result<Flight> {
             y[(k, 3 + j)] = o.w_b[j];
         }
         altitude.push(o.altitude);
-        plant.step(
-            &PlantInputs {
-                amp_deg: amps,
-                wind: [0.0; 3],
-                payload: 0.0,
-            },
-            h,
-        )?;
+        vehicle.step(amps, h)?;
     }
     Ok(Flight {
         u,

@@ -9,10 +9,11 @@ pub mod flight;
 use crate::plot::{self, Series, COLORS};
 use anyhow::anyhow;
 use config::Config;
-use flight::{fly, Flight, Signal, INPUTS, OUTPUTS};
+use flight::{fly, fly_model, Flight, Signal, INPUTS, OUTPUTS};
+use fmu_plant::identified::PlantModel;
 use fuzzy::{
-    Collapse, FcmOptions, LsMethod, LsOptions, NarxModel, NarxStructure, NormKind, SignalNames,
-    TsFitOptions,
+    Collapse, FcmOptions, LsMethod, LsOptions, Metrics, NarxModel, NarxStructure, NormKind,
+    SignalNames, TsFitOptions,
 };
 use std::path::{Path, PathBuf};
 
@@ -33,6 +34,9 @@ pub struct Identified {
     pub validation: Flight,
     pub ts_free_run: nalgebra::DMatrix<f64>,
     pub arx_free_run: nalgebra::DMatrix<f64>,
+    /// The validation flight of each model flown by the safety pilot.
+    pub ts_closed_loop: Flight,
+    pub arx_closed_loop: Flight,
 }
 
 /// How well one model predicts one output on one run (a row of metrics.csv).
@@ -43,7 +47,8 @@ pub struct MetricRow {
     pub model: &'static str,
     /// `training` or `validation`.
     pub split: &'static str,
-    /// `one-step` or `free-run`.
+    /// `one-step`, `free-run` (driven by the recorded amplitudes) or `closed-loop` (flown by
+    /// the safety pilot on the same excitation as the physics plant).
     pub mode: &'static str,
     /// None where the measure is undefined (a constant output).
     pub rmse: Option<f64>,
@@ -219,8 +224,48 @@ pub fn identify(config: &Config) -> anyhow::Result<Identified> {
         ts_models.push(ts);
         arx_models.push(arx);
     }
+    let mut closed_loop = Vec::new();
+    for (label, models) in [("ts", &ts_models), ("arx", &arx_models)] {
+        let plant = PlantModel {
+            sample_time: config.step,
+            models: models.clone(),
+        };
+        for (split, signal, flight) in [
+            ("training", Signal::Sweep(e), &train),
+            (
+                "validation",
+                Signal::RandomSteps(e, config.seed),
+                &validation,
+            ),
+        ] {
+            let flown = fly_model(&plant, signal, config.duration, config.step)?;
+            // Scored from the first sample a model predicts, as the free run is.
+            let m = Metrics::compute(&flight.y, &flown.y, 1)?;
+            for (o, name) in OUTPUTS.iter().enumerate() {
+                rows.push(MetricRow {
+                    output: name.to_string(),
+                    model: label,
+                    split,
+                    mode: "closed-loop",
+                    rmse: m.rmse[o],
+                    nrmse: m.nrmse[o],
+                    vaf: m.vaf[o],
+                });
+            }
+            if split == "validation" {
+                closed_loop.push(flown);
+            }
+        }
+    }
+    let arx_closed_loop = closed_loop.pop().expect("flown above");
+    let ts_closed_loop = closed_loop.pop().expect("flown above");
     // Rows grouped as the CSV reads best: by model, split, mode, then output.
-    let order = |r: &MetricRow| (r.model != "ts", r.split != "training", r.mode != "one-step");
+    let mode = |m: &str| {
+        ["one-step", "free-run", "closed-loop"]
+            .iter()
+            .position(|x| *x == m)
+    };
+    let order = |r: &MetricRow| (r.model != "ts", r.split != "training", mode(r.mode));
     rows.sort_by_key(|r| order(r));
     Ok(Identified {
         ts: ts_models,
@@ -230,6 +275,8 @@ pub fn identify(config: &Config) -> anyhow::Result<Identified> {
         validation,
         ts_free_run,
         arx_free_run,
+        ts_closed_loop,
+        arx_closed_loop,
     })
 }
 
@@ -280,12 +327,12 @@ pub fn run(config: &Config, out: &Path, install: bool, plots: bool) -> anyhow::R
         println!("{note}");
     }
     println!(
-        "\n{:<6} {:<4} {:<10} {:<8} {:>10} {:>8} {:>9}",
+        "\n{:<6} {:<5} {:<10} {:<11} {:>10} {:>8} {:>9}",
         "output", "model", "split", "mode", "rmse", "nrmse", "vaf %"
     );
     for r in &id.rows {
         println!(
-            "{:<6} {:<5} {:<10} {:<8} {:>10} {:>8} {:>9}",
+            "{:<6} {:<5} {:<10} {:<11} {:>10} {:>8} {:>9}",
             r.output,
             r.model,
             r.split,
