@@ -378,39 +378,65 @@ pub fn hover_trims(id: &Identified, step: f64) -> anyhow::Result<Vec<(&'static s
     Ok(out)
 }
 
-/// Like the paper's Figs. 3-4: each output on the validation run, simulated by the plant and
-/// predicted in free run by both models.
+/// Like the paper's Figs. 4-5: each output on the validation run, measured on the physics plant
+/// against both models, one PNG per output and mode in `<out>/<mode>/<output>.png`: the free
+/// run driven by the recorded amplitudes, and the closed loop flown by the safety pilot.
 fn plot_outputs(out: &Path, id: &Identified, h: f64) -> anyhow::Result<()> {
-    for (o, name) in OUTPUTS.iter().enumerate() {
-        let series = |m: &nalgebra::DMatrix<f64>| -> Vec<(f64, f64)> {
-            (0..m.nrows()).map(|k| (k as f64 * h, m[(k, o)])).collect()
-        };
-        let truth = series(&id.validation.y);
-        let ts = series(&id.ts_free_run);
-        let arx = series(&id.arx_free_run);
-        plot::lines(
-            &out.join(format!("{name}.png")),
-            &format!("{name}: validation run, free-run simulation"),
-            "time (s)",
-            name,
-            &[
-                Series {
-                    name: "physics plant",
-                    points: &truth,
-                    color: COLORS[0],
-                },
-                Series {
-                    name: "TS fuzzy model",
-                    points: &ts,
-                    color: COLORS[1],
-                },
-                Series {
-                    name: "linear ARX",
-                    points: &arx,
-                    color: COLORS[2],
-                },
-            ],
-        )?;
+    let runs = [
+        (
+            "free-run",
+            "free run on the recorded amplitudes",
+            &id.ts_free_run,
+            &id.arx_free_run,
+        ),
+        (
+            "closed-loop",
+            "closed loop, flown by the safety pilot",
+            &id.ts_closed_loop.y,
+            &id.arx_closed_loop.y,
+        ),
+    ];
+    for (mode, says, ts, arx) in runs {
+        let dir = out.join(mode);
+        std::fs::create_dir_all(&dir)
+            .map_err(|e| anyhow!("cannot create {}: {e}", dir.display()))?;
+        for (o, name) in OUTPUTS.iter().enumerate() {
+            let series = |m: &nalgebra::DMatrix<f64>| -> Vec<(f64, f64)> {
+                (0..m.nrows()).map(|k| (k as f64 * h, m[(k, o)])).collect()
+            };
+            let (truth, ts, arx) = (series(&id.validation.y), series(ts), series(arx));
+            plot::lines(
+                &dir.join(format!("{name}.png")),
+                &format!("{name}: validation flight, {says}"),
+                "time (s)",
+                &format!("{name} ({})", unit(name)),
+                &[
+                    Series {
+                        name: "physics plant (measured)",
+                        points: &truth,
+                        color: COLORS[0],
+                    },
+                    Series {
+                        name: "TS fuzzy model",
+                        points: &ts,
+                        color: COLORS[1],
+                    },
+                    Series {
+                        name: "linear ARX",
+                        points: &arx,
+                        color: COLORS[2],
+                    },
+                ],
+            )?;
+        }
     }
     Ok(())
+}
+
+fn unit(output: &str) -> &'static str {
+    if output.starts_with('v') {
+        "m/s"
+    } else {
+        "rad/s"
+    }
 }
