@@ -3,6 +3,7 @@
 //! validate both on a held-out run with a different excitation, and write the metrics, the
 //! models and the plots.
 
+pub mod climb;
 pub mod config;
 pub mod flight;
 
@@ -313,6 +314,27 @@ pub fn run(config: &Config, out: &Path, install: bool, plots: bool) -> anyhow::R
             ]
         }),
     )?;
+    let climbs = climbs(&id, config.step)?;
+    let physics = climbs[0].1;
+    crate::csv_file::write(
+        &out.join("climb.csv"),
+        &[
+            "model",
+            "top_climb_rate",
+            "altitude_2s",
+            "top_rate_ratio",
+            "altitude_2s_ratio",
+        ],
+        climbs.iter().map(|(model, c)| {
+            [
+                model.to_string(),
+                format!("{}", c.top_rate),
+                format!("{}", c.altitude_2s),
+                format!("{}", c.top_rate / physics.top_rate),
+                format!("{}", c.altitude_2s / physics.altitude_2s),
+            ]
+        }),
+    )?;
     if install {
         let path = installed_model_path();
         std::fs::write(&path, &ts_json)
@@ -350,13 +372,36 @@ pub fn run(config: &Config, out: &Path, install: bool, plots: bool) -> anyhow::R
         "\nhover trim (equal amplitude holding altitude), deg: {}",
         shown.join(", ")
     );
+    println!("\nfull-amplitude climb from hover:");
+    for (m, c) in &climbs {
+        println!(
+            "  {m:<8} top climb rate {:.3} m/s ({:+.1} %), altitude after 2 s {:.3} m ({:+.1} %)",
+            c.top_rate,
+            100.0 * (c.top_rate / physics.top_rate - 1.0),
+            c.altitude_2s,
+            100.0 * (c.altitude_2s / physics.altitude_2s - 1.0)
+        );
+    }
     println!(
-        "\nwrote {}/metrics.csv, trim.csv, ts_model.json, arx_model.json{} in {:.1} s",
+        "\nwrote {}/metrics.csv, trim.csv, climb.csv, ts_model.json, arx_model.json{} in {:.1} s",
         out.display(),
         if plots { " and the plots" } else { "" },
         started.elapsed().as_secs_f64()
     );
     Ok(())
+}
+
+/// The full-amplitude climb of the physics plant and of both identified models.
+pub fn climbs(id: &Identified, step: f64) -> anyhow::Result<Vec<(&'static str, climb::Climb)>> {
+    let mut out = vec![("physics", climb::physics(step)?)];
+    for (name, models) in [("ts", &id.ts), ("arx", &id.arx)] {
+        let model = PlantModel {
+            sample_time: step,
+            models: models.clone(),
+        };
+        out.push((name, climb::model(&model)?));
+    }
+    Ok(out)
 }
 
 /// The hover trim of the physics plant the data came from and of both identified models.
