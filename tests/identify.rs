@@ -113,6 +113,18 @@ fn the_model_shipped_in_the_plant_fmu_is_what_identify_produces() {
 }
 
 #[test]
+fn the_named_configurations_load() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/identify");
+    let mut n = 0;
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        Config::load(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        n += 1;
+    }
+    assert!(n > 0, "no configurations in {}", dir.display());
+}
+
+#[test]
 fn impossible_settings_are_refused_with_the_key() {
     let mut c = Config::default();
     c.model.clusters = 1;
@@ -129,6 +141,13 @@ fn impossible_settings_are_refused_with_the_key() {
         ..Config::default()
     };
     assert!(c.validate().unwrap_err().to_string().contains("duration"));
+    let mut c = Config::default();
+    c.excitation.full_climb_hold = c.excitation.full_climb_period;
+    assert!(c
+        .validate()
+        .unwrap_err()
+        .to_string()
+        .contains("full_climb_hold"));
 }
 
 fn fwmav(args: &[&str]) -> (bool, String) {

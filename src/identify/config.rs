@@ -32,6 +32,11 @@ pub struct Excitation {
     pub altitude_hold: [f64; 2],
     /// Validation: random steps held between these times, s.
     pub step_hold: [f64; 2],
+    /// Training: full climbs, every `full_climb_period` s for `full_climb_hold` s the pilot
+    /// commands full collective amplitude, so the data covers the saturated regime up to the
+    /// top climb rate. 0 = none (the sweep alone reaches full amplitude only at its crests).
+    pub full_climb_hold: f64,
+    pub full_climb_period: f64,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -80,6 +85,8 @@ impl Default for Excitation {
             differential_frequencies: [0.43, 0.61, 0.29],
             altitude_hold: [5.0, 10.0],
             step_hold: [0.3, 2.0],
+            full_climb_hold: 0.0,
+            full_climb_period: 20.0,
         }
     }
 }
@@ -182,6 +189,15 @@ impl Config {
         {
             return Err(anyhow!(
                 "excitation.step_hold = [min, max] with 0 < min <= max"
+            ));
+        }
+        if !(e.full_climb_hold.is_finite()
+            && e.full_climb_hold >= 0.0
+            && e.full_climb_period.is_finite()
+            && e.full_climb_period > e.full_climb_hold)
+        {
+            return Err(anyhow!(
+                "excitation.full_climb_hold must be >= 0 and below excitation.full_climb_period"
             ));
         }
         Ok(())

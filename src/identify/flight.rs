@@ -15,6 +15,7 @@ use fuzzy::SplitMix64;
 use mav_control::{AttitudeCommand, AttitudeConfig, AttitudeHold, Measurement, Mixer};
 use mav_physics::{
     hover_amplitude_cycle_averaged, AeroMode, Plant, PlantInputs, PlantParams, Pose,
+    AMPLITUDE_LIMIT_DEG,
 };
 use nalgebra::DMatrix;
 
@@ -35,9 +36,11 @@ pub enum Signal<'a> {
     RandomSteps(&'a Excitation, u64),
 }
 
-/// (collective increment, roll, pitch, yaw) of the excitation over time.
+/// (collective increment, roll, pitch, yaw) of the excitation over time, and when the pilot
+/// commands full collective instead (a full climb).
 struct Schedule {
     rows: Vec<[f64; 4]>,
+    full: Vec<bool>,
 }
 
 fn sweep(e: &Excitation, n: usize, h: f64) -> Schedule {
@@ -59,7 +62,11 @@ fn sweep(e: &Excitation, n: usize, h: f64) -> Schedule {
             [c, d(0), d(1), d(2)]
         })
         .collect();
-    Schedule { rows }
+    let (hold, period) = (e.full_climb_hold, e.full_climb_period);
+    let full = (0..n)
+        .map(|k| hold > 0.0 && (k as f64 * h) % period >= period - hold)
+        .collect();
+    Schedule { rows, full }
 }
 
 fn random_steps(e: &Excitation, seed: u64, n: usize, h: f64) -> Schedule {
@@ -81,7 +88,10 @@ fn random_steps(e: &Excitation, seed: u64, n: usize, h: f64) -> Schedule {
         }
         rows.push(level);
     }
-    Schedule { rows }
+    Schedule {
+        rows,
+        full: vec![false; n],
+    }
 }
 
 /// What the safety pilot reads off a vehicle, and what a flight records of it.
@@ -223,8 +233,11 @@ fn fly_vehicle(
             pitch: hold.pitch + ex[2],
             yaw: hold.yaw + ex[3],
         };
-        let collective =
-            hover + ex[0] - e.altitude_hold[0] * o.altitude - e.altitude_hold[1] * climb;
+        let collective = if schedule.full[k] {
+            AMPLITUDE_LIMIT_DEG
+        } else {
+            hover + ex[0] - e.altitude_hold[0] * o.altitude - e.altitude_hold[1] * climb
+        };
         let amps = mixer.mix(collective, &att);
         for j in 0..4 {
             u[(k, j)] = amps[j];
