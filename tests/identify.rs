@@ -113,6 +113,22 @@ fn the_model_shipped_in_the_plant_fmu_is_what_identify_produces() {
 }
 
 #[test]
+fn with_the_attitude_as_input_the_lateral_velocities_follow_in_closed_loop() {
+    let mut c = Config::default();
+    c.model.attitude_inputs = vec!["v_bx".into(), "v_by".into()];
+    let id = identify::identify(&c).unwrap();
+    // 92.6 % today for TS (0.4 % without the attitude), 89.9 % for ARX.
+    let ts = validation_vaf(&id, "v_by", "ts", "closed-loop");
+    assert!(ts >= 85.0, "closed-loop VAF of v_by is {ts} %");
+    // The plant FMU reads such a model, and flies it.
+    let text = fmu_plant::identified::bundle(&id.ts, c.step).unwrap();
+    let model = fmu_plant::identified::PlantModel::from_json(&text).unwrap();
+    assert_eq!(model.models[1].input_names.len(), 6);
+    let trim = model.hover_amplitude(0.0, 90.0).unwrap().unwrap();
+    assert!((trim - identify::flight::hover()).abs() < 0.05, "{trim}");
+}
+
+#[test]
 fn the_named_configurations_load() {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/identify");
     let mut n = 0;

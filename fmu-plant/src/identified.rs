@@ -5,7 +5,9 @@
 //! File format (JSON): `{"format": "fwmav-identified-plant", "version": 1, "sample_time": h,
 //! "inputs": ["amp_1", ..], "outputs": ["v_bx", .., "w_bz"], "models": [<fuzzy model>, ..]}`,
 //! each model in the `fuzzy` crate's versioned format with the four amplitudes as inputs and
-//! its output alone.
+//! its output alone. A model may also take the attitude, roll and pitch (rad, read off the
+//! pose the plant integrates), after the amplitudes: the lateral velocities integrate the
+//! tilt, which no output carries.
 
 use fuzzy::{NarxModel, NarxSimulator};
 use mav_physics::Pose;
@@ -15,6 +17,15 @@ pub const FORMAT: &str = "fwmav-identified-plant";
 pub const VERSION: u64 = 1;
 pub const INPUTS: [&str; 4] = ["amp_1", "amp_2", "amp_3", "amp_4"];
 pub const OUTPUTS: [&str; 6] = ["v_bx", "v_by", "v_bz", "w_bx", "w_by", "w_bz"];
+/// The attitude a model may take as inputs besides the amplitudes, rad.
+pub const ATTITUDE: [&str; 2] = ["roll", "pitch"];
+
+/// The inputs a model may have: the amplitudes, or the amplitudes and the attitude.
+fn allowed_inputs(names: &[String]) -> bool {
+    let all = INPUTS.iter().chain(&ATTITUDE);
+    (names.len() == INPUTS.len() || names.len() == INPUTS.len() + ATTITUDE.len())
+        && names.iter().zip(all).all(|(n, w)| n == w)
+}
 
 /// The six models of a plant file, checked.
 #[derive(Clone, Debug)]
@@ -81,7 +92,7 @@ impl PlantModel {
         for (value, name) in list.iter().zip(OUTPUTS) {
             let m = NarxModel::from_json(&value.to_string())
                 .map_err(|e| format!("model of {name}: {e}"))?;
-            if m.input_names != INPUTS || m.output_names != [name] {
+            if !allowed_inputs(&m.input_names) || m.output_names != [name] {
                 return Err(format!(
                     "model of {name} has inputs {:?} and outputs {:?}",
                     m.input_names, m.output_names
@@ -141,10 +152,14 @@ pub struct IdentifiedPlant {
 impl IdentifiedPlant {
     /// At rest at the given pose, with the input history at `amp0` on all wings.
     pub fn new(model: PlantModel, pose: Pose, amp0: f64) -> Result<Self, String> {
+        let u0 = inputs([amp0; 4], &pose);
         let sims = model
             .models
             .into_iter()
-            .map(|m| NarxSimulator::new(m, &[0.0], &[amp0; 4]).map_err(|e| e.to_string()))
+            .map(|m| {
+                let n = m.structure.n_inputs();
+                NarxSimulator::new(m, &[0.0], &u0[..n]).map_err(|e| e.to_string())
+            })
             .collect::<Result<_, _>>()?;
         Ok(IdentifiedPlant {
             sample_time: model.sample_time,
@@ -162,9 +177,11 @@ impl IdentifiedPlant {
     /// Advance by `h`, a whole number of sample times, with the amplitudes held.
     pub fn step(&mut self, amp_deg: [f64; 4], h: f64) -> Result<(), String> {
         for _ in 0..samples(h, self.sample_time)? {
+            let u = inputs(amp_deg, &self.pose);
             let mut y = [0.0; 6];
             for (o, sim) in self.sims.iter_mut().enumerate() {
-                y[o] = sim.step(&amp_deg)[0];
+                let n = sim.model().structure.n_inputs();
+                y[o] = sim.step(&u[..n])[0];
             }
             self.v_b = [y[0], y[1], y[2]];
             self.w_b = [y[3], y[4], y[5]];
@@ -184,6 +201,12 @@ impl IdentifiedPlant {
     pub fn pose(&self) -> &Pose {
         &self.pose
     }
+}
+
+/// Every input a model may take, in order: the amplitudes, then the attitude of `pose`.
+fn inputs(amp_deg: [f64; 4], pose: &Pose) -> [f64; 6] {
+    let (roll, pitch, _) = pose.euler();
+    [amp_deg[0], amp_deg[1], amp_deg[2], amp_deg[3], roll, pitch]
 }
 
 /// The number of samples of `ts` in a step of `h`: a whole number, at least one and no more

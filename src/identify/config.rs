@@ -62,6 +62,9 @@ pub struct ModelSettings {
     /// amplitudes at the trim, every output 0), a constraint on the least squares. Without it
     /// (the paper's plain least squares) the models hover several degrees off the trim.
     pub rest_at_trim: bool,
+    /// Outputs whose models also take the attitude (roll and pitch, rad) as inputs, e.g.
+    /// ["v_bx", "v_by"]: the lateral velocities integrate the tilt. None in the paper's setting.
+    pub attitude_inputs: Vec<String>,
 }
 
 impl Default for Config {
@@ -105,6 +108,7 @@ impl Default for ModelSettings {
             least_squares: "local".into(),
             ridge: 1e-8,
             rest_at_trim: true,
+            attitude_inputs: Vec::new(),
         }
     }
 }
@@ -160,6 +164,16 @@ impl Config {
             return Err(anyhow!(
                 "model.least_squares = {:?}: use \"local\" or \"global\"",
                 m.least_squares
+            ));
+        }
+        if let Some(bad) = m
+            .attitude_inputs
+            .iter()
+            .find(|o| !super::flight::OUTPUTS.contains(&o.as_str()))
+        {
+            return Err(anyhow!(
+                "model.attitude_inputs: {bad:?} is not an output ({:?})",
+                super::flight::OUTPUTS
             ));
         }
         if !(m.ridge.is_finite() && m.ridge >= 0.0) {

@@ -19,14 +19,29 @@ use mav_physics::{
 };
 use nalgebra::DMatrix;
 
-pub const INPUTS: [&str; 4] = ["amp_1", "amp_2", "amp_3", "amp_4"];
-pub const OUTPUTS: [&str; 6] = ["v_bx", "v_by", "v_bz", "w_bx", "w_by", "w_bz"];
+pub use fmu_plant::identified::{ATTITUDE, INPUTS, OUTPUTS};
+
+impl Flight {
+    /// The inputs of a model: the amplitudes, and the attitude if it takes it.
+    pub fn inputs(&self, with_attitude: bool) -> DMatrix<f64> {
+        if !with_attitude {
+            return self.u.clone();
+        }
+        let mut u = DMatrix::zeros(self.u.nrows(), INPUTS.len() + ATTITUDE.len());
+        u.columns_mut(0, INPUTS.len()).copy_from(&self.u);
+        u.columns_mut(INPUTS.len(), ATTITUDE.len())
+            .copy_from(&self.attitude);
+        u
+    }
+}
 
 /// A recorded run: row k of `u` is applied over [k h, (k+1) h]; row k of `y` is measured at k h.
 pub struct Flight {
     pub u: DMatrix<f64>,
     pub y: DMatrix<f64>,
     pub altitude: Vec<f64>,
+    /// Roll and pitch, rad, measured at k h (inputs of the models that take the attitude).
+    pub attitude: DMatrix<f64>,
     /// The hover trim the safety pilot flies around, deg (every amplitude).
     pub hover: f64,
 }
@@ -212,6 +227,7 @@ fn fly_vehicle(
     let mut u = DMatrix::zeros(n, 4);
     let mut y = DMatrix::zeros(n, 6);
     let mut altitude = Vec::with_capacity(n);
+    let mut attitude = DMatrix::zeros(n, 2);
     let mut last_altitude = 0.0;
     for (k, ex) in schedule.rows.iter().enumerate() {
         let o = vehicle.sensed();
@@ -247,12 +263,15 @@ fn fly_vehicle(
             y[(k, 3 + j)] = o.w_b[j];
         }
         altitude.push(o.altitude);
+        attitude[(k, 0)] = o.roll;
+        attitude[(k, 1)] = o.pitch;
         vehicle.step(amps, h)?;
     }
     Ok(Flight {
         u,
         y,
         altitude,
+        attitude,
         hover,
     })
 }

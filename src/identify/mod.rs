@@ -10,7 +10,7 @@ pub mod flight;
 use crate::plot::{self, Series, COLORS};
 use anyhow::anyhow;
 use config::Config;
-use flight::{fly, fly_model, Flight, Signal, INPUTS, OUTPUTS};
+use flight::{fly, fly_model, Flight, Signal, ATTITUDE, INPUTS, OUTPUTS};
 use fmu_plant::identified::PlantModel;
 use fuzzy::{
     Collapse, FcmOptions, LsMethod, LsOptions, Metrics, NarxModel, NarxStructure, NormKind,
@@ -160,22 +160,32 @@ pub fn identify(config: &Config) -> anyhow::Result<Identified> {
         config.step,
     )?;
     let s = &config.model;
-    let structure = NarxStructure::uniform(1, s.output_lags, INPUTS.len(), s.input_lags);
     let n = validation.y.nrows();
     let mut ts_free_run = nalgebra::DMatrix::zeros(n, OUTPUTS.len());
     let mut arx_free_run = nalgebra::DMatrix::zeros(n, OUTPUTS.len());
     let (mut ts_models, mut arx_models, mut rows) = (Vec::new(), Vec::new(), Vec::new());
     let mut clustering_notes = paper_setting_check(config, &train)?;
-    let at_rest = fuzzy::SteadyState {
-        u: vec![train.hover; INPUTS.len()],
-        y: vec![0.0],
-    };
-    let steady = s.rest_at_trim.then_some(&at_rest);
     for (o, name) in OUTPUTS.iter().enumerate() {
-        let names = || SignalNames::new(INPUTS, [*name]);
+        let with_attitude = s.attitude_inputs.iter().any(|a| a == name);
+        let inputs: Vec<&str> = if with_attitude {
+            INPUTS.iter().chain(&ATTITUDE).copied().collect()
+        } else {
+            INPUTS.to_vec()
+        };
+        let structure = NarxStructure::uniform(1, s.output_lags, inputs.len(), s.input_lags);
+        let names = || SignalNames::new(inputs.iter().copied(), [*name]);
+        // At rest at the trim: every amplitude at it, level, every output 0.
+        let mut rest = vec![train.hover; INPUTS.len()];
+        rest.resize(inputs.len(), 0.0);
+        let at_rest = fuzzy::SteadyState {
+            u: rest,
+            y: vec![0.0],
+        };
+        let steady = s.rest_at_trim.then_some(&at_rest);
         let y = column(&train.y, o);
+        let train_u = train.inputs(with_attitude);
         let (mut ts, f) = NarxModel::fit_ts(
-            &train.u,
+            &train_u,
             &y,
             structure.clone(),
             names(),
@@ -191,7 +201,7 @@ pub fn identify(config: &Config) -> anyhow::Result<Identified> {
         }
         clustering_notes.push(note);
         let mut arx = NarxModel::fit_arx(
-            &train.u,
+            &train_u,
             &y,
             structure.clone(),
             names(),
@@ -204,7 +214,9 @@ pub fn identify(config: &Config) -> anyhow::Result<Identified> {
             ("arx", &mut arx, &mut arx_free_run),
         ] {
             for (split, flight) in [("training", &train), ("validation", &validation)] {
-                let ev = model.evaluate(&flight.u, &column(&flight.y, o))?;
+                // The attitude, where a model takes it, is the recorded one here: only the
+                // closed loop below feeds back the model's own.
+                let ev = model.evaluate(&flight.inputs(with_attitude), &column(&flight.y, o))?;
                 for (mode, m) in [("one-step", &ev.one_step), ("free-run", &ev.free_run)] {
                     rows.push(MetricRow {
                         output: name.to_string(),
