@@ -4,13 +4,14 @@ use fwmav::identify::{self, config::Config};
 use std::process::Command;
 
 fn vaf(id: &identify::Identified, output: &str, model: &str) -> f64 {
+    validation_vaf(id, output, model, "free-run")
+}
+
+fn validation_vaf(id: &identify::Identified, output: &str, model: &str, mode: &str) -> f64 {
     id.rows
         .iter()
         .find(|r| {
-            r.output == output
-                && r.model == model
-                && r.split == "validation"
-                && r.mode == "free-run"
+            r.output == output && r.model == model && r.split == "validation" && r.mode == mode
         })
         .and_then(|r| r.vaf)
         .unwrap_or(f64::NEG_INFINITY)
@@ -38,9 +39,15 @@ fn the_default_identification_reaches_the_documented_quality() {
     );
     assert_eq!(
         id.rows.len(),
-        6 * 2 * 2 * 2,
+        6 * 2 * 2 * 3,
         "output x model x split x mode"
     );
+    // Flown by the safety pilot, both models follow the physics plant's climb and sink on the
+    // held-out flight (95.2 % for TS, 95.6 % for ARX today).
+    for model in ["ts", "arx"] {
+        let cl = validation_vaf(&id, "v_bz", model, "closed-loop");
+        assert!(cl >= 90.0, "{model}: closed-loop VAF of v_bz is {cl} %");
+    }
     // Fitted at rest at the trim, both models hover where the physics plant does, in a free
     // run of all six outputs (tilt and the other outputs included).
     let trims = identify::hover_trims(&id, Config::default().step).unwrap();
@@ -106,6 +113,34 @@ fn the_model_shipped_in_the_plant_fmu_is_what_identify_produces() {
 }
 
 #[test]
+fn with_the_attitude_as_input_the_lateral_velocities_follow_in_closed_loop() {
+    let mut c = Config::default();
+    c.model.attitude_inputs = vec!["v_bx".into(), "v_by".into()];
+    let id = identify::identify(&c).unwrap();
+    // 92.6 % today for TS (0.4 % without the attitude), 89.9 % for ARX.
+    let ts = validation_vaf(&id, "v_by", "ts", "closed-loop");
+    assert!(ts >= 85.0, "closed-loop VAF of v_by is {ts} %");
+    // The plant FMU reads such a model, and flies it.
+    let text = fmu_plant::identified::bundle(&id.ts, c.step).unwrap();
+    let model = fmu_plant::identified::PlantModel::from_json(&text).unwrap();
+    assert_eq!(model.models[1].input_names.len(), 6);
+    let trim = model.hover_amplitude(0.0, 90.0).unwrap().unwrap();
+    assert!((trim - identify::flight::hover()).abs() < 0.05, "{trim}");
+}
+
+#[test]
+fn the_named_configurations_load() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/identify");
+    let mut n = 0;
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        Config::load(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        n += 1;
+    }
+    assert!(n > 0, "no configurations in {}", dir.display());
+}
+
+#[test]
 fn impossible_settings_are_refused_with_the_key() {
     let mut c = Config::default();
     c.model.clusters = 1;
@@ -122,6 +157,13 @@ fn impossible_settings_are_refused_with_the_key() {
         ..Config::default()
     };
     assert!(c.validate().unwrap_err().to_string().contains("duration"));
+    let mut c = Config::default();
+    c.excitation.full_climb_hold = c.excitation.full_climb_period;
+    assert!(c
+        .validate()
+        .unwrap_err()
+        .to_string()
+        .contains("full_climb_hold"));
 }
 
 fn fwmav(args: &[&str]) -> (bool, String) {

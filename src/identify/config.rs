@@ -32,6 +32,11 @@ pub struct Excitation {
     pub altitude_hold: [f64; 2],
     /// Validation: random steps held between these times, s.
     pub step_hold: [f64; 2],
+    /// Training: full climbs, every `full_climb_period` s for `full_climb_hold` s the pilot
+    /// commands full collective amplitude, so the data covers the saturated regime up to the
+    /// top climb rate. 0 = none (the sweep alone reaches full amplitude only at its crests).
+    pub full_climb_hold: f64,
+    pub full_climb_period: f64,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -57,6 +62,9 @@ pub struct ModelSettings {
     /// amplitudes at the trim, every output 0), a constraint on the least squares. Without it
     /// (the paper's plain least squares) the models hover several degrees off the trim.
     pub rest_at_trim: bool,
+    /// Outputs whose models also take the attitude (roll and pitch, rad) as inputs, e.g.
+    /// ["v_bx", "v_by"]: the lateral velocities integrate the tilt. None in the paper's setting.
+    pub attitude_inputs: Vec<String>,
 }
 
 impl Default for Config {
@@ -80,6 +88,8 @@ impl Default for Excitation {
             differential_frequencies: [0.43, 0.61, 0.29],
             altitude_hold: [5.0, 10.0],
             step_hold: [0.3, 2.0],
+            full_climb_hold: 0.0,
+            full_climb_period: 20.0,
         }
     }
 }
@@ -98,6 +108,7 @@ impl Default for ModelSettings {
             least_squares: "local".into(),
             ridge: 1e-8,
             rest_at_trim: true,
+            attitude_inputs: Vec::new(),
         }
     }
 }
@@ -155,6 +166,16 @@ impl Config {
                 m.least_squares
             ));
         }
+        if let Some(bad) = m
+            .attitude_inputs
+            .iter()
+            .find(|o| !super::flight::OUTPUTS.contains(&o.as_str()))
+        {
+            return Err(anyhow!(
+                "model.attitude_inputs: {bad:?} is not an output ({:?})",
+                super::flight::OUTPUTS
+            ));
+        }
         if !(m.ridge.is_finite() && m.ridge >= 0.0) {
             return Err(anyhow!("model.ridge = {} must be >= 0", m.ridge));
         }
@@ -182,6 +203,15 @@ impl Config {
         {
             return Err(anyhow!(
                 "excitation.step_hold = [min, max] with 0 < min <= max"
+            ));
+        }
+        if !(e.full_climb_hold.is_finite()
+            && e.full_climb_hold >= 0.0
+            && e.full_climb_period.is_finite()
+            && e.full_climb_period > e.full_climb_hold)
+        {
+            return Err(anyhow!(
+                "excitation.full_climb_hold must be >= 0 and below excitation.full_climb_period"
             ));
         }
         Ok(())

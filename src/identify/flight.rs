@@ -5,23 +5,43 @@
 //! it level and inside the test volume: the attitude-hold PD of `mav-control` plus a weak
 //! altitude loop are added to the excitation, and the amplitudes actually commanded are what
 //! is recorded as the inputs (closed-loop identification: the model learns the plant, not the
-//! pilot). Training excitation: a collective sum of sines around hover, clipped to [-90, 90],
+//! pilot). The same pilot flies an identified model on the same excitation for the
+//! closed-loop validation. Training excitation: a collective sum of sines around hover, clipped to [-90, 90],
 //! plus roll, pitch and yaw sines at other frequencies. Validation: seeded random steps.
 
 use super::config::Excitation;
+use fmu_plant::identified::{IdentifiedPlant, PlantModel};
 use fuzzy::SplitMix64;
 use mav_control::{AttitudeCommand, AttitudeConfig, AttitudeHold, Measurement, Mixer};
-use mav_physics::{hover_amplitude_cycle_averaged, AeroMode, Plant, PlantInputs, PlantParams};
+use mav_physics::{
+    hover_amplitude_cycle_averaged, AeroMode, Plant, PlantInputs, PlantParams, Pose,
+    AMPLITUDE_LIMIT_DEG,
+};
 use nalgebra::DMatrix;
 
-pub const INPUTS: [&str; 4] = ["amp_1", "amp_2", "amp_3", "amp_4"];
-pub const OUTPUTS: [&str; 6] = ["v_bx", "v_by", "v_bz", "w_bx", "w_by", "w_bz"];
+pub use fmu_plant::identified::{ATTITUDE, INPUTS, OUTPUTS};
+
+impl Flight {
+    /// The inputs of a model: the amplitudes, and the attitude if it takes it.
+    pub fn inputs(&self, with_attitude: bool) -> DMatrix<f64> {
+        if !with_attitude {
+            return self.u.clone();
+        }
+        let mut u = DMatrix::zeros(self.u.nrows(), INPUTS.len() + ATTITUDE.len());
+        u.columns_mut(0, INPUTS.len()).copy_from(&self.u);
+        u.columns_mut(INPUTS.len(), ATTITUDE.len())
+            .copy_from(&self.attitude);
+        u
+    }
+}
 
 /// A recorded run: row k of `u` is applied over [k h, (k+1) h]; row k of `y` is measured at k h.
 pub struct Flight {
     pub u: DMatrix<f64>,
     pub y: DMatrix<f64>,
     pub altitude: Vec<f64>,
+    /// Roll and pitch, rad, measured at k h (inputs of the models that take the attitude).
+    pub attitude: DMatrix<f64>,
     /// The hover trim the safety pilot flies around, deg (every amplitude).
     pub hover: f64,
 }
@@ -31,9 +51,11 @@ pub enum Signal<'a> {
     RandomSteps(&'a Excitation, u64),
 }
 
-/// (collective increment, roll, pitch, yaw) of the excitation over time.
+/// (collective increment, roll, pitch, yaw) of the excitation over time, and when the pilot
+/// commands full collective instead (a full climb).
 struct Schedule {
     rows: Vec<[f64; 4]>,
+    full: Vec<bool>,
 }
 
 fn sweep(e: &Excitation, n: usize, h: f64) -> Schedule {
@@ -55,7 +77,11 @@ fn sweep(e: &Excitation, n: usize, h: f64) -> Schedule {
             [c, d(0), d(1), d(2)]
         })
         .collect();
-    Schedule { rows }
+    let (hold, period) = (e.full_climb_hold, e.full_climb_period);
+    let full = (0..n)
+        .map(|k| hold > 0.0 && (k as f64 * h) % period >= period - hold)
+        .collect();
+    Schedule { rows, full }
 }
 
 fn random_steps(e: &Excitation, seed: u64, n: usize, h: f64) -> Schedule {
@@ -77,34 +103,134 @@ fn random_steps(e: &Excitation, seed: u64, n: usize, h: f64) -> Schedule {
         }
         rows.push(level);
     }
-    Schedule { rows }
+    Schedule {
+        rows,
+        full: vec![false; n],
+    }
 }
 
-/// Fly `duration` s at sample time `h` (cycle-averaged aerodynamics: the wingbeat is not
-/// resolved by a 0.01 s sample and would only alias into the data).
+/// What the safety pilot reads off a vehicle, and what a flight records of it.
+pub struct Sensed {
+    pub v_b: [f64; 3],
+    pub w_b: [f64; 3],
+    pub altitude: f64,
+    pub roll: f64,
+    pub pitch: f64,
+}
+
+/// A vehicle the safety pilot can fly: the physics plant, or an identified model of it.
+pub trait Vehicle {
+    fn sensed(&self) -> Sensed;
+    fn step(&mut self, amp_deg: [f64; 4], h: f64) -> anyhow::Result<()>;
+}
+
+impl Vehicle for Plant {
+    fn sensed(&self) -> Sensed {
+        let o = self.outputs();
+        Sensed {
+            v_b: o.v_b,
+            w_b: o.w_b,
+            altitude: o.altitude,
+            roll: o.roll,
+            pitch: o.pitch,
+        }
+    }
+
+    fn step(&mut self, amp_deg: [f64; 4], h: f64) -> anyhow::Result<()> {
+        let inputs = PlantInputs {
+            amp_deg,
+            wind: [0.0; 3],
+            payload: 0.0,
+        };
+        Plant::step(self, &inputs, h)?;
+        Ok(())
+    }
+}
+
+impl Vehicle for IdentifiedPlant {
+    fn sensed(&self) -> Sensed {
+        let (roll, pitch, _) = self.pose().euler();
+        Sensed {
+            v_b: self.v_b(),
+            w_b: self.w_b(),
+            altitude: self.pose().altitude(),
+            roll,
+            pitch,
+        }
+    }
+
+    fn step(&mut self, amp_deg: [f64; 4], h: f64) -> anyhow::Result<()> {
+        IdentifiedPlant::step(self, amp_deg, h).map_err(anyhow::Error::msg)
+    }
+}
+
+fn schedule(signal: &Signal, n: usize, h: f64) -> Schedule {
+    match *signal {
+        Signal::Sweep(e) => sweep(e, n, h),
+        Signal::RandomSteps(e, seed) => random_steps(e, seed, n, h),
+    }
+}
+
+fn excitation<'a>(signal: &Signal<'a>) -> &'a Excitation {
+    match *signal {
+        Signal::Sweep(e) | Signal::RandomSteps(e, _) => e,
+    }
+}
+
+/// The hover trim the flight test is flown around: the physics plant's, deg.
+pub fn hover() -> f64 {
+    hover_amplitude_cycle_averaged(&PlantParams::default())
+}
+
+/// Fly the physics plant `duration` s at sample time `h` (cycle-averaged aerodynamics: the
+/// wingbeat is not resolved by a 0.01 s sample and would only alias into the data).
 pub fn fly(signal: Signal, duration: f64, h: f64) -> anyhow::Result<Flight> {
-    let n = (duration / h).round() as usize;
-    let (schedule, e) = match signal {
-        Signal::Sweep(e) => (sweep(e, n, h), e),
-        Signal::RandomSteps(e, seed) => (random_steps(e, seed, n, h), e),
-    };
-    let params = PlantParams::default();
-    let hover = hover_amplitude_cycle_averaged(&params);
+    let hover = hover();
     let mut plant = Plant::new(
         PlantParams {
             amplitude_0: hover,
-            ..params
+            ..PlantParams::default()
         },
         AeroMode::CycleAveraged,
     )?;
+    fly_vehicle(&mut plant, &signal, duration, h, hover)
+}
+
+/// Fly an identified model from rest, at the trim, with the same pilot and excitation as
+/// [`fly`] flies the physics plant: the closed-loop validation.
+pub fn fly_model(
+    model: &PlantModel,
+    signal: Signal,
+    duration: f64,
+    h: f64,
+) -> anyhow::Result<Flight> {
+    let hover = hover();
+    let pose = Pose::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+    let mut plant = IdentifiedPlant::new(model.clone(), pose, hover).map_err(anyhow::Error::msg)?;
+    fly_vehicle(&mut plant, &signal, duration, h, hover)
+}
+
+/// The safety pilot (attitude hold and a weak altitude loop) flies `vehicle` with the
+/// excitation added; the amplitudes it commands are recorded as the inputs.
+fn fly_vehicle(
+    vehicle: &mut dyn Vehicle,
+    signal: &Signal,
+    duration: f64,
+    h: f64,
+    hover: f64,
+) -> anyhow::Result<Flight> {
+    let n = (duration / h).round() as usize;
+    let schedule = schedule(signal, n, h);
+    let e = excitation(signal);
     let pilot = AttitudeHold::new(AttitudeConfig::default());
     let mixer = Mixer::default();
     let mut u = DMatrix::zeros(n, 4);
     let mut y = DMatrix::zeros(n, 6);
     let mut altitude = Vec::with_capacity(n);
+    let mut attitude = DMatrix::zeros(n, 2);
     let mut last_altitude = 0.0;
     for (k, ex) in schedule.rows.iter().enumerate() {
-        let o = plant.outputs();
+        let o = vehicle.sensed();
         let meas = Measurement {
             altitude: o.altitude,
             roll: o.roll,
@@ -123,8 +249,11 @@ pub fn fly(signal: Signal, duration: f64, h: f64) -> anyhow::Result<Flight> {
             pitch: hold.pitch + ex[2],
             yaw: hold.yaw + ex[3],
         };
-        let collective =
-            hover + ex[0] - e.altitude_hold[0] * o.altitude - e.altitude_hold[1] * climb;
+        let collective = if schedule.full[k] {
+            AMPLITUDE_LIMIT_DEG
+        } else {
+            hover + ex[0] - e.altitude_hold[0] * o.altitude - e.altitude_hold[1] * climb
+        };
         let amps = mixer.mix(collective, &att);
         for j in 0..4 {
             u[(k, j)] = amps[j];
@@ -134,19 +263,15 @@ pub fn fly(signal: Signal, duration: f64, h: f64) -> anyhow::Result<Flight> {
             y[(k, 3 + j)] = o.w_b[j];
         }
         altitude.push(o.altitude);
-        plant.step(
-            &PlantInputs {
-                amp_deg: amps,
-                wind: [0.0; 3],
-                payload: 0.0,
-            },
-            h,
-        )?;
+        attitude[(k, 0)] = o.roll;
+        attitude[(k, 1)] = o.pitch;
+        vehicle.step(amps, h)?;
     }
     Ok(Flight {
         u,
         y,
         altitude,
+        attitude,
         hover,
     })
 }

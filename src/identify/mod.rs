@@ -3,16 +3,18 @@
 //! validate both on a held-out run with a different excitation, and write the metrics, the
 //! models and the plots.
 
+pub mod climb;
 pub mod config;
 pub mod flight;
 
 use crate::plot::{self, Series, COLORS};
 use anyhow::anyhow;
 use config::Config;
-use flight::{fly, Flight, Signal, INPUTS, OUTPUTS};
+use flight::{fly, fly_model, Flight, Signal, ATTITUDE, INPUTS, OUTPUTS};
+use fmu_plant::identified::PlantModel;
 use fuzzy::{
-    Collapse, FcmOptions, LsMethod, LsOptions, NarxModel, NarxStructure, NormKind, SignalNames,
-    TsFitOptions,
+    Collapse, FcmOptions, LsMethod, LsOptions, Metrics, NarxModel, NarxStructure, NormKind,
+    SignalNames, TsFitOptions,
 };
 use std::path::{Path, PathBuf};
 
@@ -33,6 +35,9 @@ pub struct Identified {
     pub validation: Flight,
     pub ts_free_run: nalgebra::DMatrix<f64>,
     pub arx_free_run: nalgebra::DMatrix<f64>,
+    /// The validation flight of each model flown by the safety pilot.
+    pub ts_closed_loop: Flight,
+    pub arx_closed_loop: Flight,
 }
 
 /// How well one model predicts one output on one run (a row of metrics.csv).
@@ -43,7 +48,8 @@ pub struct MetricRow {
     pub model: &'static str,
     /// `training` or `validation`.
     pub split: &'static str,
-    /// `one-step` or `free-run`.
+    /// `one-step`, `free-run` (driven by the recorded amplitudes) or `closed-loop` (flown by
+    /// the safety pilot on the same excitation as the physics plant).
     pub mode: &'static str,
     /// None where the measure is undefined (a constant output).
     pub rmse: Option<f64>,
@@ -154,22 +160,32 @@ pub fn identify(config: &Config) -> anyhow::Result<Identified> {
         config.step,
     )?;
     let s = &config.model;
-    let structure = NarxStructure::uniform(1, s.output_lags, INPUTS.len(), s.input_lags);
     let n = validation.y.nrows();
     let mut ts_free_run = nalgebra::DMatrix::zeros(n, OUTPUTS.len());
     let mut arx_free_run = nalgebra::DMatrix::zeros(n, OUTPUTS.len());
     let (mut ts_models, mut arx_models, mut rows) = (Vec::new(), Vec::new(), Vec::new());
     let mut clustering_notes = paper_setting_check(config, &train)?;
-    let at_rest = fuzzy::SteadyState {
-        u: vec![train.hover; INPUTS.len()],
-        y: vec![0.0],
-    };
-    let steady = s.rest_at_trim.then_some(&at_rest);
     for (o, name) in OUTPUTS.iter().enumerate() {
-        let names = || SignalNames::new(INPUTS, [*name]);
+        let with_attitude = s.attitude_inputs.iter().any(|a| a == name);
+        let inputs: Vec<&str> = if with_attitude {
+            INPUTS.iter().chain(&ATTITUDE).copied().collect()
+        } else {
+            INPUTS.to_vec()
+        };
+        let structure = NarxStructure::uniform(1, s.output_lags, inputs.len(), s.input_lags);
+        let names = || SignalNames::new(inputs.iter().copied(), [*name]);
+        // At rest at the trim: every amplitude at it, level, every output 0.
+        let mut rest = vec![train.hover; INPUTS.len()];
+        rest.resize(inputs.len(), 0.0);
+        let at_rest = fuzzy::SteadyState {
+            u: rest,
+            y: vec![0.0],
+        };
+        let steady = s.rest_at_trim.then_some(&at_rest);
         let y = column(&train.y, o);
+        let train_u = train.inputs(with_attitude);
         let (mut ts, f) = NarxModel::fit_ts(
-            &train.u,
+            &train_u,
             &y,
             structure.clone(),
             names(),
@@ -185,7 +201,7 @@ pub fn identify(config: &Config) -> anyhow::Result<Identified> {
         }
         clustering_notes.push(note);
         let mut arx = NarxModel::fit_arx(
-            &train.u,
+            &train_u,
             &y,
             structure.clone(),
             names(),
@@ -198,7 +214,9 @@ pub fn identify(config: &Config) -> anyhow::Result<Identified> {
             ("arx", &mut arx, &mut arx_free_run),
         ] {
             for (split, flight) in [("training", &train), ("validation", &validation)] {
-                let ev = model.evaluate(&flight.u, &column(&flight.y, o))?;
+                // The attitude, where a model takes it, is the recorded one here: only the
+                // closed loop below feeds back the model's own.
+                let ev = model.evaluate(&flight.inputs(with_attitude), &column(&flight.y, o))?;
                 for (mode, m) in [("one-step", &ev.one_step), ("free-run", &ev.free_run)] {
                     rows.push(MetricRow {
                         output: name.to_string(),
@@ -219,8 +237,48 @@ pub fn identify(config: &Config) -> anyhow::Result<Identified> {
         ts_models.push(ts);
         arx_models.push(arx);
     }
+    let mut closed_loop = Vec::new();
+    for (label, models) in [("ts", &ts_models), ("arx", &arx_models)] {
+        let plant = PlantModel {
+            sample_time: config.step,
+            models: models.clone(),
+        };
+        for (split, signal, flight) in [
+            ("training", Signal::Sweep(e), &train),
+            (
+                "validation",
+                Signal::RandomSteps(e, config.seed),
+                &validation,
+            ),
+        ] {
+            let flown = fly_model(&plant, signal, config.duration, config.step)?;
+            // Scored from the first sample a model predicts, as the free run is.
+            let m = Metrics::compute(&flight.y, &flown.y, 1)?;
+            for (o, name) in OUTPUTS.iter().enumerate() {
+                rows.push(MetricRow {
+                    output: name.to_string(),
+                    model: label,
+                    split,
+                    mode: "closed-loop",
+                    rmse: m.rmse[o],
+                    nrmse: m.nrmse[o],
+                    vaf: m.vaf[o],
+                });
+            }
+            if split == "validation" {
+                closed_loop.push(flown);
+            }
+        }
+    }
+    let arx_closed_loop = closed_loop.pop().expect("flown above");
+    let ts_closed_loop = closed_loop.pop().expect("flown above");
     // Rows grouped as the CSV reads best: by model, split, mode, then output.
-    let order = |r: &MetricRow| (r.model != "ts", r.split != "training", r.mode != "one-step");
+    let mode = |m: &str| {
+        ["one-step", "free-run", "closed-loop"]
+            .iter()
+            .position(|x| *x == m)
+    };
+    let order = |r: &MetricRow| (r.model != "ts", r.split != "training", mode(r.mode));
     rows.sort_by_key(|r| order(r));
     Ok(Identified {
         ts: ts_models,
@@ -230,6 +288,8 @@ pub fn identify(config: &Config) -> anyhow::Result<Identified> {
         validation,
         ts_free_run,
         arx_free_run,
+        ts_closed_loop,
+        arx_closed_loop,
     })
 }
 
@@ -266,6 +326,27 @@ pub fn run(config: &Config, out: &Path, install: bool, plots: bool) -> anyhow::R
             ]
         }),
     )?;
+    let climbs = climbs(&id, config.step)?;
+    let physics = climbs[0].1;
+    crate::csv_file::write(
+        &out.join("climb.csv"),
+        &[
+            "model",
+            "top_climb_rate",
+            "altitude_2s",
+            "top_rate_ratio",
+            "altitude_2s_ratio",
+        ],
+        climbs.iter().map(|(model, c)| {
+            [
+                model.to_string(),
+                format!("{}", c.top_rate),
+                format!("{}", c.altitude_2s),
+                format!("{}", c.top_rate / physics.top_rate),
+                format!("{}", c.altitude_2s / physics.altitude_2s),
+            ]
+        }),
+    )?;
     if install {
         let path = installed_model_path();
         std::fs::write(&path, &ts_json)
@@ -280,12 +361,12 @@ pub fn run(config: &Config, out: &Path, install: bool, plots: bool) -> anyhow::R
         println!("{note}");
     }
     println!(
-        "\n{:<6} {:<4} {:<10} {:<8} {:>10} {:>8} {:>9}",
+        "\n{:<6} {:<5} {:<10} {:<11} {:>10} {:>8} {:>9}",
         "output", "model", "split", "mode", "rmse", "nrmse", "vaf %"
     );
     for r in &id.rows {
         println!(
-            "{:<6} {:<5} {:<10} {:<8} {:>10} {:>8} {:>9}",
+            "{:<6} {:<5} {:<10} {:<11} {:>10} {:>8} {:>9}",
             r.output,
             r.model,
             r.split,
@@ -303,13 +384,36 @@ pub fn run(config: &Config, out: &Path, install: bool, plots: bool) -> anyhow::R
         "\nhover trim (equal amplitude holding altitude), deg: {}",
         shown.join(", ")
     );
+    println!("\nfull-amplitude climb from hover:");
+    for (m, c) in &climbs {
+        println!(
+            "  {m:<8} top climb rate {:.3} m/s ({:+.1} %), altitude after 2 s {:.3} m ({:+.1} %)",
+            c.top_rate,
+            100.0 * (c.top_rate / physics.top_rate - 1.0),
+            c.altitude_2s,
+            100.0 * (c.altitude_2s / physics.altitude_2s - 1.0)
+        );
+    }
     println!(
-        "\nwrote {}/metrics.csv, trim.csv, ts_model.json, arx_model.json{} in {:.1} s",
+        "\nwrote {}/metrics.csv, trim.csv, climb.csv, ts_model.json, arx_model.json{} in {:.1} s",
         out.display(),
         if plots { " and the plots" } else { "" },
         started.elapsed().as_secs_f64()
     );
     Ok(())
+}
+
+/// The full-amplitude climb of the physics plant and of both identified models.
+pub fn climbs(id: &Identified, step: f64) -> anyhow::Result<Vec<(&'static str, climb::Climb)>> {
+    let mut out = vec![("physics", climb::physics(step)?)];
+    for (name, models) in [("ts", &id.ts), ("arx", &id.arx)] {
+        let model = PlantModel {
+            sample_time: step,
+            models: models.clone(),
+        };
+        out.push((name, climb::model(&model)?));
+    }
+    Ok(out)
 }
 
 /// The hover trim of the physics plant the data came from and of both identified models.
@@ -331,39 +435,65 @@ pub fn hover_trims(id: &Identified, step: f64) -> anyhow::Result<Vec<(&'static s
     Ok(out)
 }
 
-/// Like the paper's Figs. 3-4: each output on the validation run, simulated by the plant and
-/// predicted in free run by both models.
+/// Like the paper's Figs. 4-5: each output on the validation run, measured on the physics plant
+/// against both models, one PNG per output and mode in `<out>/<mode>/<output>.png`: the free
+/// run driven by the recorded amplitudes, and the closed loop flown by the safety pilot.
 fn plot_outputs(out: &Path, id: &Identified, h: f64) -> anyhow::Result<()> {
-    for (o, name) in OUTPUTS.iter().enumerate() {
-        let series = |m: &nalgebra::DMatrix<f64>| -> Vec<(f64, f64)> {
-            (0..m.nrows()).map(|k| (k as f64 * h, m[(k, o)])).collect()
-        };
-        let truth = series(&id.validation.y);
-        let ts = series(&id.ts_free_run);
-        let arx = series(&id.arx_free_run);
-        plot::lines(
-            &out.join(format!("{name}.png")),
-            &format!("{name}: validation run, free-run simulation"),
-            "time (s)",
-            name,
-            &[
-                Series {
-                    name: "physics plant",
-                    points: &truth,
-                    color: COLORS[0],
-                },
-                Series {
-                    name: "TS fuzzy model",
-                    points: &ts,
-                    color: COLORS[1],
-                },
-                Series {
-                    name: "linear ARX",
-                    points: &arx,
-                    color: COLORS[2],
-                },
-            ],
-        )?;
+    let runs = [
+        (
+            "free-run",
+            "free run on the recorded amplitudes",
+            &id.ts_free_run,
+            &id.arx_free_run,
+        ),
+        (
+            "closed-loop",
+            "closed loop, flown by the safety pilot",
+            &id.ts_closed_loop.y,
+            &id.arx_closed_loop.y,
+        ),
+    ];
+    for (mode, says, ts, arx) in runs {
+        let dir = out.join(mode);
+        std::fs::create_dir_all(&dir)
+            .map_err(|e| anyhow!("cannot create {}: {e}", dir.display()))?;
+        for (o, name) in OUTPUTS.iter().enumerate() {
+            let series = |m: &nalgebra::DMatrix<f64>| -> Vec<(f64, f64)> {
+                (0..m.nrows()).map(|k| (k as f64 * h, m[(k, o)])).collect()
+            };
+            let (truth, ts, arx) = (series(&id.validation.y), series(ts), series(arx));
+            plot::lines(
+                &dir.join(format!("{name}.png")),
+                &format!("{name}: validation flight, {says}"),
+                "time (s)",
+                &format!("{name} ({})", unit(name)),
+                &[
+                    Series {
+                        name: "physics plant (measured)",
+                        points: &truth,
+                        color: COLORS[0],
+                    },
+                    Series {
+                        name: "TS fuzzy model",
+                        points: &ts,
+                        color: COLORS[1],
+                    },
+                    Series {
+                        name: "linear ARX",
+                        points: &arx,
+                        color: COLORS[2],
+                    },
+                ],
+            )?;
+        }
     }
     Ok(())
+}
+
+fn unit(output: &str) -> &'static str {
+    if output.starts_with('v') {
+        "m/s"
+    } else {
+        "rad/s"
+    }
 }
