@@ -589,7 +589,7 @@ pub unsafe fn serialized_fmu_state_size<M: Model>(
                 Err("FMUstate is not a state of this FMU, or size is NULL".into()),
             );
         };
-        match s.instance.serialize(snap) {
+        match s.instance.serialize("fmi2SerializedFMUstateSize", snap) {
             Ok(blob) => {
                 *size = blob.len();
                 Status::Ok
@@ -619,7 +619,7 @@ pub unsafe fn serialize_fmu_state<M: Model>(
                 Err("serializedState is NULL".into()),
             );
         }
-        match s.instance.serialize(snap) {
+        match s.instance.serialize("fmi2SerializeFMUstate", snap) {
             Ok(blob) if blob.len() <= size => {
                 std::ptr::copy_nonoverlapping(blob.as_ptr(), bytes as *mut u8, blob.len());
                 Status::Ok

@@ -496,7 +496,8 @@ impl<M: Model> Instance<M> {
         self.report("fmi2SetFMUstate", r)
     }
 
-    pub fn serialize(&mut self, snapshot: &Snapshot<M>) -> Result<Vec<u8>, Status> {
+    /// The blob of `snapshot`; a refusal is logged under `function`, the call that asked.
+    pub fn serialize(&mut self, function: &str, snapshot: &Snapshot<M>) -> Result<Vec<u8>, Status> {
         // JSON has no NaN or infinity (serde_json writes them as null), so a state holding one
         // would serialize into a blob that no instance reads back: refuse it now, by name.
         let r = serde_json::to_vec(snapshot)
@@ -517,7 +518,7 @@ impl<M: Model> Instance<M> {
                 &self.desc.guid,
                 &payload,
             )),
-            Err(f) => Err(self.report("fmi2SerializeFMUstate", Err(f))),
+            Err(f) => Err(self.report(function, Err(f))),
         }
     }
 

@@ -180,6 +180,13 @@ impl ControllerConfig {
                 "hover_amplitude_deg ({h}) must be below amplitude_limit_deg ({l})"
             )));
         }
+        let (lo, hi) = self.lift_law().acceleration_range(1.0);
+        if !(lo.is_finite() && hi.is_finite()) {
+            return Err(ConfigError::Inconsistent(format!(
+                "hover_amplitude_deg ({h}) is too small for amplitude_limit_deg ({l}): the lift \
+                 law's acceleration range comes out [{lo}, {hi}] m/s^2"
+            )));
+        }
         let s = &self.stages;
         if s.offset_dead_zone >= s.offset_zone {
             return Err(ConfigError::Inconsistent(format!(

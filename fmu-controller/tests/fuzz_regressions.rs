@@ -1,8 +1,12 @@
-//! Regression test for the first crash `scripts/fuzz` found (controller_calls): a
-//! communication step of 1.18e190 s was taken, the observer's state became NaN, and the FMU
-//! went on stepping and serialized a state it could not read back (serde_json writes NaN as
-//! `null`). A step whose result is not finite must be refused, and every state the FMU hands
-//! out must deserialize.
+//! Regression tests for what `scripts/fuzz` found in the controller (controller_calls); each
+//! input is also a committed seed (fuzz/seeds/controller_calls/regression-*).
+//!
+//! 1. A communication step of 1.18e190 s was taken, the observer's state became NaN, and the
+//!    FMU went on stepping and serialized a state it could not read back (serde_json writes
+//!    NaN as `null`). A step whose result is not finite must be refused, and every state the
+//!    FMU hands out must deserialize.
+//! 2. `hover_amplitude` = 7.3e-304 deg was accepted: the lift law's acceleration range came
+//!    out infinite and the state could not be serialized. It is refused at initialization.
 
 use fmi2_export::testing::{self, Log};
 use fmi2_export::{FsmState, Instance, Status};
@@ -42,7 +46,9 @@ fn a_step_that_makes_the_state_non_finite_is_refused_and_a_saved_state_restores(
     // The master loses nothing: the state saved before the step restores, round-trips
     // through serialization, and flies on.
     assert_eq!(inst.set_fmu_state(&saved), Status::Ok);
-    let blob = inst.serialize(&saved).expect("serialize");
+    let blob = inst
+        .serialize("fmi2SerializeFMUstate", &saved)
+        .expect("serialize");
     let back = inst
         .deserialize(&blob)
         .expect("a blob the FMU wrote must read back");
@@ -51,4 +57,17 @@ fn a_step_that_makes_the_state_non_finite_is_refused_and_a_saved_state_restores(
         assert_eq!(inst.do_step(t, 0.01), Status::Ok);
         t += 0.01;
     }
+}
+
+#[test]
+fn a_hover_amplitude_that_makes_the_lift_law_infinite_is_refused_at_initialization() {
+    let (mut inst, log) = testing::instance::<ControllerFmu>(None);
+    let hover = testing::vr::<ControllerFmu>("hover_amplitude");
+    assert_eq!(
+        inst.set_real(&[hover], &[7.291_122_019_556_409e-304]),
+        Status::Ok
+    );
+    assert_eq!(inst.exit_initialization_mode(), Status::Error);
+    let said = log.lock().unwrap().join("\n");
+    assert!(said.contains("hover_amplitude"), "{said}");
 }
