@@ -607,11 +607,13 @@ mod tests {
             let plain = fcm_on(&x, &o, Cpu::portable()).unwrap();
             assert_eq!(fast.iterations, plain.iterations, "c = {c}");
             let rel = (fast.objective - plain.objective).abs() / plain.objective;
-            assert!(rel < 1e-12, "c = {c}: objective differs by {rel:e}");
+            // Measured at 640f6fa (AVX2/FMA host), largest over the four cases: objective 1.4e-16,
+            // memberships 4.4e-16, centres 3.6e-15 (0 on a host without the vector kernel).
+            assert!(rel < 5e-16, "c = {c}: objective differs by {rel:e}");
             let du = (&fast.memberships - &plain.memberships).abs().max();
-            assert!(du < 1e-9, "c = {c}: memberships differ by {du:e}");
+            assert!(du < 1.5e-15, "c = {c}: memberships differ by {du:e}");
             let dv = (&fast.centres - &plain.centres).abs().max();
-            assert!(dv < 1e-9, "c = {c}: centres differ by {dv:e}");
+            assert!(dv < 1e-14, "c = {c}: centres differ by {dv:e}");
         }
     }
 
@@ -656,7 +658,8 @@ mod tests {
             ws.sweeps(&SquareFuzzifier, |_| false);
             DMatrix::from_column_slice(16, 3, &ws.u)
         };
-        assert!((u - plain).abs().max() < 1e-14);
+        // measured 1.1e-16 at 640f6fa
+        assert!((u - plain).abs().max() < 4e-16);
         // All three on one point: every product underflows to 0, 0/0 without the fallback.
         let v = DMatrix::from_row_slice(3, 2, &[0.5, 0.5, 0.5, 0.5, 0.5, 0.5]);
         let u = memberships_to_centres(&x, &v, 2.0).unwrap();

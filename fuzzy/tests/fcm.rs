@@ -38,7 +38,8 @@ fn blobs_recover_centres_with_every_init() {
         assert!(r.converged, "{init:?}");
         assert!(nearest_err(&r.centres) < 0.15, "{init:?}: {}", r.centres);
         assert_eq!(r.collapse.status, Collapse::None);
-        assert!(r.fpc > 0.8, "fpc {}", r.fpc);
+        // measured 0.968 at 640f6fa (nearest_err 0.050)
+        assert!(r.fpc > 0.9, "fpc {}", r.fpc);
         // Each blob's samples are assigned to one cluster.
         for b in 0..3 {
             let best = argmax_row(&r.memberships, b * 200);
@@ -181,7 +182,8 @@ fn sample_on_a_centre_gets_full_membership() {
     // The m = 2 fast path agrees with the general one.
     let a = memberships_to_centres(&x, &v, 2.0).unwrap();
     let b = memberships_to_centres(&x, &v, 2.0 + 1e-9).unwrap();
-    assert!((a - b).abs().max() < 1e-7);
+    // measured 2.1e-10 at 640f6fa
+    assert!((a - b).abs().max() < 6e-10);
     // Given centres start: a run starting on the true centres stays there.
     let blobs = common::blobs(&CENTRES, 80, 0.3, 10);
     let mut o = FcmOptions::new(3);

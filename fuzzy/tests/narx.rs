@@ -62,9 +62,10 @@ fn arx_fits_a_linear_system_exactly() {
     )
     .unwrap();
     let ev = m.evaluate(&um, &ym).unwrap();
-    assert!(ev.one_step.rmse[0].unwrap() < 1e-10, "{:?}", ev.one_step);
-    assert!(ev.free_run.rmse[0].unwrap() < 1e-9, "{:?}", ev.free_run);
-    assert!(ev.free_run.vaf[0].unwrap() > 99.999_999);
+    // measured 1.3e-16 (one step), 2.7e-16 (free run) and a VAF of exactly 100 at 640f6fa
+    assert!(ev.one_step.rmse[0].unwrap() < 4e-16, "{:?}", ev.one_step);
+    assert!(ev.free_run.rmse[0].unwrap() < 8e-16, "{:?}", ev.free_run);
+    assert_eq!(ev.free_run.vaf[0].unwrap(), 100.0);
 }
 
 #[test]
@@ -105,7 +106,8 @@ fn narx_free_run_of_a_nonlinear_system_has_high_vaf() {
     let ev_arx = arx.evaluate(&col(&u_va), &col(&y_va)).unwrap();
     let v_ts = ev.free_run.vaf[0].unwrap();
     let v_arx = ev_arx.free_run.vaf[0].unwrap();
-    assert!(v_ts > 97.0, "TS free-run VAF {v_ts}");
+    // measured 99.84 % (ARX 97.29 %) at 640f6fa; 3x the shortfall from 100 is allowed
+    assert!(v_ts > 99.5, "TS free-run VAF {v_ts}");
     assert!(v_ts > v_arx, "TS {v_ts} should beat ARX {v_arx}");
     assert!(ev.one_step.vaf[0].unwrap() > v_ts - 1e-9);
 
@@ -224,8 +226,9 @@ fn static_map_structure_fits_without_dynamics() {
     let p = m.predict_one_step(&col(&u), &col(&y)).unwrap();
     assert_eq!(p.start, 0);
     let yh: Vec<f64> = p.y.column(0).iter().copied().collect();
-    assert!(vaf(&y, &yh).unwrap() > 95.0);
-    assert!(rmse(&y, &yh).unwrap() < 0.3);
+    // measured VAF 99.23 % (3x the shortfall allowed) and RMSE 0.047 at 640f6fa
+    assert!(vaf(&y, &yh).unwrap() > 97.7);
+    assert!(rmse(&y, &yh).unwrap() < 0.15);
 }
 
 #[test]

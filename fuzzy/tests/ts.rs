@@ -74,12 +74,13 @@ fn local_weighted_ls_recovers_local_linear_models() {
     let ant = Antecedent::new(vec![vec![-2.0], vec![2.0]], vec![vec![0.4], vec![0.4]]).unwrap();
     let ts = estimate_consequents(&ant, &x, &y, &LsOptions::default(), None).unwrap();
     let (a, b) = (ts.consequent(0, 0), ts.consequent(0, 1));
+    // measured 2.9e-13, 6.2e-13 (rule a) and 1.9e-11, 4.0e-11 (rule b) at 640f6fa
     assert!(
-        (a[0] - 2.0).abs() < 1e-6 && (a[1] - 1.0).abs() < 1e-6,
+        (a[0] - 2.0).abs() < 2e-12 && (a[1] - 1.0).abs() < 2e-12,
         "{a:?}"
     );
     assert!(
-        (b[0] + 1.0).abs() < 1e-6 && (b[1] - 4.0).abs() < 1e-6,
+        (b[0] + 1.0).abs() < 1.2e-10 && (b[1] - 4.0).abs() < 1.2e-10,
         "{b:?}"
     );
 
@@ -115,7 +116,8 @@ fn global_ls_reproduces_a_ts_model_exactly() {
     let fit = estimate_consequents(&ant, &x, &y, &opts, None).unwrap();
     for i in 0..3 {
         for (a, b) in fit.consequent(0, i).iter().zip(truth.consequent(0, i)) {
-            assert!((a - b).abs() < 1e-9, "rule {i}: {a} vs {b}");
+            // measured at most 1.8e-15 at 640f6fa
+            assert!((a - b).abs() < 5e-15, "rule {i}: {a} vs {b}");
         }
     }
     // Ridge shrinks the slopes.
@@ -174,14 +176,16 @@ fn an_exact_point_is_reproduced_at_the_least_cost() {
         };
         let fit = estimate_consequents(&ant, &x, &y, &opts, Some(&point)).unwrap();
         let got = fit.eval(&[at]).unwrap()[0];
-        assert!((got - point.y[0]).abs() < 1e-9, "{method:?}: {got}");
+        // measured at most 4.4e-16 at 640f6fa
+        assert!((got - point.y[0]).abs() < 1.5e-15, "{method:?}: {got}");
         // Shifting every bias by the miss also passes through the point (the strengths sum
         // to 1), but the constrained solution moves what the data pins down least.
         let mut shifted = free.clone();
         for i in 0..2 {
             shifted.consequents_mut()[i * 2 + 1] += 0.5;
         }
-        assert!((shifted.eval(&[at]).unwrap()[0] - point.y[0]).abs() < 1e-9);
+        // measured exactly 0 for both methods at 640f6fa
+        assert_eq!(shifted.eval(&[at]).unwrap()[0], point.y[0]);
         let cost = |m: &TsModel| ls_objective(m, &x, &y, method);
         assert!(
             cost(&free) < cost(&fit) && cost(&fit) < cost(&shifted),
@@ -401,7 +405,8 @@ fn fcm_ts_fits_a_smooth_map_and_widths_follow_the_method() {
         // the best fit of the same antecedents.
         assert!(rmse < 0.15, "{method:?}: local rmse {rmse}");
         assert!(rg < 0.03 && rg < rmse, "{method:?}: global rmse {rg}");
-        assert!(cen.iter().any(|c| c.abs() < 0.3), "{cen:?}");
+        // measured 3.5e-6 at 640f6fa
+        assert!(cen.iter().any(|c| c.abs() < 1e-5), "{cen:?}");
         assert!(
             sig.iter().all(|&s| s > 0.1 && s < 3.0),
             "{method:?}: {sig:?}"
@@ -436,7 +441,8 @@ fn grid_and_one_dimensional_mfs() {
     let (mfs, res) = mfs_from_fcm_1d(&v, &FcmOptions::new(3), &WidthOptions::default()).unwrap();
     assert_eq!(res.collapse.status, fuzzy::Collapse::None);
     for (mf, c) in mfs.iter().zip([-1.0, 0.2, 1.5]) {
-        assert!((mf.centre - c).abs() < 0.05, "{mfs:?}");
+        // measured at most 5.8e-3 at 640f6fa
+        assert!((mf.centre - c).abs() < 0.018, "{mfs:?}");
         assert!(mf.sigma > 0.0);
     }
     assert!(Antecedent::new(vec![vec![0.0]], vec![vec![0.0]]).is_err());
