@@ -49,10 +49,8 @@ fn table_1_open_loop() {
         let out = run(&mut p, &inputs([90.0; 4]), 3.0, H);
         let last = out.last().unwrap();
         assert!(last.altitude > 1.0, "{mode:?} take-off: {last:?}");
-        assert!(
-            last.roll.abs() < 1e-9 && last.pitch.abs() < 1e-9,
-            "{last:?}"
-        );
+        // measured exactly 0 at 640f6fa: the four wings' moments cancel to the bit
+        assert!(last.roll == 0.0 && last.pitch == 0.0, "{last:?}");
 
         // (inputs, axis 0 = roll / 1 = pitch, sign)
         let cases = [
@@ -79,7 +77,8 @@ fn table_1_open_loop() {
             // yaws the body, and roll x yaw couples gyroscopically into pitch).
             let other = |o: &PlantOutputs| if axis == 0 { o.pitch } else { o.roll };
             let (o9, a9) = (other(&out[9]), angle(&out[9]));
-            assert!(o9.abs() < 0.1 * a9.abs(), "{mode:?} {amp:?}: {o9} vs {a9}");
+            // measured at most 0.016 (instantaneous, pitch inputs) at 640f6fa
+            assert!(o9.abs() < 0.05 * a9.abs(), "{mode:?} {amp:?}: {o9} vs {a9}");
         }
     }
 }
@@ -106,7 +105,8 @@ fn hover_amplitude_by_bisection_matches_analytic() {
     }
     let simulated = 0.5 * (lo + hi);
     assert!(
-        (simulated - analytic).abs() < 1e-6,
+        // measured 7.1e-15 at 640f6fa
+        (simulated - analytic).abs() < 2.2e-14,
         "bisection {simulated} vs analytic {analytic}"
     );
 }
@@ -136,13 +136,15 @@ fn cycle_averaged_lift_equals_closed_form() {
                 * phi
                 * phi.abs();
             let one = aero.mean_normal_force_per_wing(phi);
+            // measured at most 3.8e-16 (relative) at 640f6fa
             assert!(
-                (one - closed).abs() < 1e-12 * closed.abs(),
+                (one - closed).abs() < 1.1e-15 * closed.abs(),
                 "{one} vs {closed}"
             );
             let w = aero.cycle_averaged_wrench(&[phi; 4], &Vector3::zeros(), &Vector3::zeros());
-            assert!((-w.force.z - 4.0 * closed).abs() < 1e-12 * closed.abs());
-            assert!(w.force.x.abs() < 1e-15 && w.moment.norm() < 1e-15);
+            // measured at most 1.5e-15 (relative), and exactly 0 off-axis, at 640f6fa
+            assert!((-w.force.z - 4.0 * closed).abs() < 4.5e-15 * closed.abs());
+            assert!(w.force.x == 0.0 && w.moment.norm() == 0.0);
         }
     }
 }
@@ -235,11 +237,9 @@ fn symmetric_inputs_stay_level() {
         for amp in [a0, 70.0, 40.0] {
             let mut p = plant_at(a0, mode);
             for o in run(&mut p, &inputs([amp; 4]), 10.0, H) {
-                assert!(
-                    o.roll.abs() < 1e-9 && o.pitch.abs() < 1e-9,
-                    "{mode:?} {o:?}"
-                );
-                assert!(o.yaw.abs() < 1e-9 && o.y.abs() < 1e-9, "{mode:?} {o:?}");
+                // measured exactly 0 on every step at 640f6fa
+                assert!(o.roll == 0.0 && o.pitch == 0.0, "{mode:?} {o:?}");
+                assert!(o.yaw == 0.0 && o.y == 0.0, "{mode:?} {o:?}");
             }
         }
     }
@@ -257,16 +257,18 @@ fn zero_amplitude_falls_at_g_less_linear_drag() {
             let decay = (-c * t / m).exp();
             let v = m * g / c * (1.0 - decay);
             let drop = m * g / c * (t - m / c * (1.0 - decay));
+            // measured at most 2.1e-14 (velocity) and 2.4e-11 (drop), relative, at 640f6fa
             assert!(
-                (o.v_b[2] - v).abs() < 1e-9 * v,
+                (o.v_b[2] - v).abs() < 6e-14 * v,
                 "{mode:?} t={t}: {} vs {v}",
                 o.v_b[2]
             );
-            assert!((-o.altitude - drop).abs() < 1e-9 * drop, "{mode:?} t={t}");
+            assert!((-o.altitude - drop).abs() < 7e-11 * drop, "{mode:?} t={t}");
         }
         // Below free fall, i.e. the drag acts.
         let t = 3.0;
-        assert!(out.last().unwrap().v_b[2] < g * t * 0.999);
+        // measured 0.778 g t at 640f6fa
+        assert!(out.last().unwrap().v_b[2] < g * t * 0.93);
     }
 }
 
@@ -342,7 +344,8 @@ fn communication_step_independence() {
                     .map_err(|e| format!("{mode:?} t={}: {e}", a.time()))
                     .unwrap();
             }
-            assert!((a.time() - b.time()).abs() < 1e-12);
+            // measured 2.2e-14 at 640f6fa
+            assert!((a.time() - b.time()).abs() < 7e-14);
         }
     }
 }
