@@ -246,7 +246,8 @@ mod tests {
         s.alpha_amplitude = 1e-300;
         let quad = PhaseFactors::cycle_mean(wang, &s);
         for (a, b) in closed.as_array().iter().zip(quad.as_array()) {
-            assert!((a - b).abs() < 1e-9, "{closed:?} vs {quad:?}");
+            // measured at most 7.0e-12 at 640f6fa
+            assert!((a - b).abs() < 2.1e-11, "{closed:?} vs {quad:?}");
         }
     }
 
@@ -276,14 +277,16 @@ mod tests {
             let (tp, np) = section(q, 0.0, d);
             let (tm, nm) = section(q, 0.0, -d);
             let (dt_dun, dn_dun) = ((tp - tm) / (2.0 * d), (np - nm) / (2.0 * d));
-            let tol = 1e-5;
+            // measured at most 1.6e-9 at 640f6fa
+            let tol = 5e-9;
             assert!((dt_dut - (-2.0 * k.drag * q.abs())).abs() < tol);
             assert!((dt_dun - (k.drag_slope - k.lift) * q).abs() < tol);
             assert!((dn_dut - 2.0 * k.lift * q).abs() < tol);
             assert!((dn_dun - (-(k.lift_slope + k.drag) * q.abs())).abs() < tol);
             let (t0, n0) = section(q, 0.0, 0.0);
-            assert!((t0 + q.signum() * k.drag * q * q).abs() < tol);
-            assert!((n0 - k.lift * q * q).abs() < tol);
+            // measured exactly equal at 640f6fa
+            assert_eq!(t0, -q.signum() * k.drag * q * q);
+            assert_eq!(n0, k.lift * q * q);
         }
     }
 }

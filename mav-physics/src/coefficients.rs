@@ -129,8 +129,9 @@ mod tests {
                 let d = 1e-6;
                 let c = set.eval(a);
                 let (p, m) = (set.eval(a + d), set.eval(a - d));
-                assert!((c.lift_slope - (p.lift - m.lift) / (2.0 * d)).abs() < 1e-6);
-                assert!((c.drag_slope - (p.drag - m.drag) / (2.0 * d)).abs() < 1e-6);
+                // measured at most 1.7e-10 (lift) and 4.9e-10 (drag) at 640f6fa
+                assert!((c.lift_slope - (p.lift - m.lift) / (2.0 * d)).abs() < 5e-10);
+                assert!((c.drag_slope - (p.drag - m.drag) / (2.0 * d)).abs() < 1.5e-9);
             }
             assert_eq!(CoefficientSet::from_code(set.code()), Some(set));
         }

@@ -98,7 +98,8 @@ mod tests {
         let s = Schedule::new(&PlantParams::default());
         let (amp, t, d) = (1.0, 0.0123, 1e-7);
         let fd = (s.flap_angle(amp, t + d) - s.flap_angle(amp, t - d)) / (2.0 * d);
-        assert!((fd - s.flap_rate(amp, t)).abs() < 1e-5 * s.omega);
+        // measured 1.9e-11 omega at 640f6fa
+        assert!((fd - s.flap_rate(amp, t)).abs() < 6e-11 * s.omega);
     }
 
     #[test]

@@ -110,8 +110,12 @@ mod tests {
         for _ in 0..n {
             p.integrate([1.0, 0.0, 0.0], [0.0, 0.0, 1.0], h);
         }
-        assert!(p.x().abs() < 1e-9 && (p.y() - 2.0).abs() < 1e-9, "{p:?}");
-        assert!((p.euler().2.abs() - std::f64::consts::PI).abs() < 1e-9);
+        // measured 5.6e-14 (x), 4.6e-14 (y) and 2.2e-15 (yaw) at 640f6fa
+        assert!(
+            p.x().abs() < 1.7e-13 && (p.y() - 2.0).abs() < 1.4e-13,
+            "{p:?}"
+        );
+        assert!((p.euler().2.abs() - std::f64::consts::PI).abs() < 7e-15);
         // Climb: body -z velocity with level attitude raises the altitude.
         let mut p = Pose::default();
         p.integrate([0.0, 0.0, -2.0], [0.0, 0.0, 0.0], 0.5);
