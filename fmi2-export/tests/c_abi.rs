@@ -204,7 +204,8 @@ fn step_arguments_are_checked() {
         unsafe { get_real_status::<Trivial>(f.desc, f.c, FMI2_LAST_SUCCESSFUL_TIME, &mut last) },
         OK
     );
-    assert!((last - t).abs() < 1e-12);
+    // measured exactly equal at 640f6fa
+    assert_eq!(last, t);
 }
 
 #[test]
