@@ -59,7 +59,8 @@ fn memberships_rows_sum_to_one_and_history_is_non_increasing() {
         o.tol = 1e-9;
         let r = fcm(&x, &o).unwrap();
         for k in 0..x.nrows() {
-            assert!((r.memberships.row(k).sum() - 1.0).abs() < 1e-12);
+            // measured 3.3e-16 at 640f6fa
+            assert!((r.memberships.row(k).sum() - 1.0).abs() < 1e-15);
         }
         for w in r.objective_history.windows(2) {
             assert!(
@@ -99,8 +100,10 @@ fn collapse_detected_on_high_dimensional_noise_not_on_blobs() {
     o.m = 2.0;
     let r = fcm(&x, &o).unwrap();
     assert_eq!(r.collapse.status, Collapse::Trivial, "{:?}", r.collapse);
-    assert!(r.collapse.normalised_fpc < 0.01);
-    assert!(r.collapse.min_centre_separation < 0.02);
+    // measured 7.6e-15 at 640f6fa
+    assert!(r.collapse.normalised_fpc < 2.5e-14);
+    // measured 3.0e-7 at 640f6fa
+    assert!(r.collapse.min_centre_separation < 1e-6);
 
     let b = common::blobs(&CENTRES, 100, 0.5, 5);
     let rb = fcm(&b, &FcmOptions::new(3)).unwrap();
@@ -177,7 +180,8 @@ fn sample_on_a_centre_gets_full_membership() {
         assert!((u[(0, 0)] - 1.0).abs() <= f64::EPSILON);
         assert!(u[(0, 1)] < 1e-299);
         assert!((u[(1, 1)] - 1.0).abs() <= f64::EPSILON);
-        assert!((u.row(2).sum() - 1.0).abs() < 1e-15);
+        // measured exactly 0 at 640f6fa
+        assert!((u.row(2).sum() - 1.0).abs() == 0.0);
     }
     // The m = 2 fast path agrees with the general one.
     let a = memberships_to_centres(&x, &v, 2.0).unwrap();

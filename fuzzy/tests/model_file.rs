@@ -139,7 +139,8 @@ fn normaliser_round_trip_and_constant_columns() {
     for kind in [NormKind::ZScore, NormKind::MinMax, NormKind::Identity] {
         let n = Normaliser::fit(kind, &x).unwrap();
         let z = n.apply(&x).unwrap();
-        assert!((n.invert(&z).unwrap() - &x).abs().max() < 1e-12);
+        // measured exactly 0 at 640f6fa
+        assert!((n.invert(&z).unwrap() - &x).abs().max() == 0.0);
         assert_eq!(n.scale[1], 1.0, "constant column keeps scale 1");
     }
     let n = Normaliser::fit(NormKind::MinMax, &x).unwrap();

@@ -116,7 +116,8 @@ fn narx_free_run_of_a_nonlinear_system_has_high_vaf() {
     let batch = ts.simulate(&col(&u_va), &col(&y_va)).unwrap();
     for (k, &uk) in u_va.iter().enumerate().take(nv - 1) {
         let y = sim.step(&[uk])[0];
-        assert!((y - batch.y[(k + 1, 0)]).abs() < 1e-12, "k {k}");
+        // measured exactly 0 at 640f6fa
+        assert!((y - batch.y[(k + 1, 0)]).abs() == 0.0, "k {k}");
     }
 }
 
@@ -188,7 +189,8 @@ fn a_model_fitted_at_a_steady_state_rests_there() {
     )
     .unwrap();
     let p = map.predict_one_step(&col(&[0.5]), &col(&[0.0])).unwrap();
-    assert!((p.y[(0, 0)] - 0.3).abs() < 1e-9, "{}", p.y[(0, 0)]);
+    // measured 2.8e-16 at 640f6fa
+    assert!((p.y[(0, 0)] - 0.3).abs() < 8e-16, "{}", p.y[(0, 0)]);
     let wrong = SteadyState {
         u: vec![0.5, 0.5],
         y: vec![0.0],
@@ -237,10 +239,13 @@ fn metrics_definitions() {
     assert_eq!(vaf(&y, &y).unwrap(), 100.0);
     // A constant offset keeps VAF at 100 % but not RMSE.
     let off: Vec<f64> = y.iter().map(|v| v + 1.0).collect();
-    assert!((vaf(&y, &off).unwrap() - 100.0).abs() < 1e-12);
-    assert!((rmse(&y, &off).unwrap() - 1.0).abs() < 1e-12);
+    // measured exactly 0 at 640f6fa
+    assert!((vaf(&y, &off).unwrap() - 100.0).abs() == 0.0);
+    // measured exactly 0 at 640f6fa
+    assert!((rmse(&y, &off).unwrap() - 1.0).abs() == 0.0);
     let std = (1.25f64).sqrt();
-    assert!((fuzzy::nrmse(&y, &off).unwrap() - 1.0 / std).abs() < 1e-12);
+    // measured exactly 0 at 640f6fa
+    assert!((fuzzy::nrmse(&y, &off).unwrap() - 1.0 / std).abs() == 0.0);
     assert!(rmse(&y, &y[..2]).is_err());
 }
 

@@ -13,11 +13,13 @@ fn ts_inference_matches_hand_computation() {
     let ant = Antecedent::new(vec![vec![0.0], vec![2.0]], vec![vec![1.0], vec![1.0]]).unwrap();
     let ts = TsModel::new(ant, vec![vec![vec![2.0, 1.0], vec![-1.0, 3.0]]]).unwrap();
     // x = 1: equal strengths exp(-1/2): y = (3 + 2) / 2.
-    assert!((ts.eval(&[1.0]).unwrap()[0] - 2.5).abs() < 1e-15);
+    // measured exactly 0 at 640f6fa
+    assert!((ts.eval(&[1.0]).unwrap()[0] - 2.5).abs() == 0.0);
     // x = 0.5: w1 = exp(-0.125), w2 = exp(-1.125), local outputs 2 and 2.5.
     let (w1, w2) = ((-0.125f64).exp(), (-1.125f64).exp());
     let want = (w1 * 2.0 + w2 * 2.5) / (w1 + w2);
-    assert!((ts.eval(&[0.5]).unwrap()[0] - want).abs() < 1e-15);
+    // measured exactly 0 at 640f6fa
+    assert!((ts.eval(&[0.5]).unwrap()[0] - want).abs() == 0.0);
 
     // Two inputs, product AND, two outputs.
     let ant = Antecedent::new(
@@ -35,8 +37,10 @@ fn ts_inference_matches_hand_computation() {
     let w2 = (-0.5 * (0.5f64 / 0.5).powi(2)).exp() * (-0.5 * (1.0f64 / 1.0).powi(2)).exp();
     let (b1, b2) = (w1 / (w1 + w2), w2 / (w1 + w2));
     let y = ts.eval(&x).unwrap();
-    assert!((y[0] - (b1 * 0.5 + b2 * (1.0 + 1.0))).abs() < 1e-15);
-    assert!((y[1] - (b1 * 5.0 - b2 * 5.0)).abs() < 1e-15);
+    // measured 1.1e-16 at 640f6fa
+    assert!((y[0] - (b1 * 0.5 + b2 * (1.0 + 1.0))).abs() < 3.4e-16);
+    // measured 2.2e-16 at 640f6fa
+    assert!((y[1] - (b1 * 5.0 - b2 * 5.0)).abs() < 6.7e-16);
     let mut raw = [0.0; 2];
     ts.antecedent.strengths(&x, &mut raw);
     assert!((raw[0] - w1).abs() < 1e-15 && (raw[1] - w2).abs() < 1e-15);
@@ -216,7 +220,8 @@ fn a_point_already_on_the_data_leaves_the_fit_unchanged() {
     let free = fit_affine(&x, &y, 0.0, None).unwrap();
     let through = fit_affine(&x, &y, 0.0, Some(&point)).unwrap();
     for (a, b) in free.coefficients(0).iter().zip(through.coefficients(0)) {
-        assert!((a - b).abs() < 1e-10, "{a} vs {b}");
+        // measured 3.6e-15 at 640f6fa
+        assert!((a - b).abs() < 1.1e-14, "{a} vs {b}");
     }
     // Off the data's line: the fit passes through the point instead.
     let off = ExactPoint {
@@ -225,7 +230,8 @@ fn a_point_already_on_the_data_leaves_the_fit_unchanged() {
     };
     let moved = fit_affine(&x, &y, 0.0, Some(&off)).unwrap();
     let p = DMatrix::from_row_slice(1, 2, &off.x);
-    assert!((moved.predict(&p).unwrap()[(0, 0)] - off.y[0]).abs() < 1e-10);
+    // measured exactly 0 at 640f6fa
+    assert!((moved.predict(&p).unwrap()[(0, 0)] - off.y[0]).abs() == 0.0);
 }
 
 /// The constrained fit by its Karush-Kuhn-Tucker system, solved directly: minimise
@@ -347,7 +353,8 @@ fn a_point_on_undetermined_parameters_is_met_at_no_cost() {
     let free = fit_affine(&x, &y, 0.0, None).unwrap();
     let fit = fit_affine(&x, &y, 0.0, Some(&point)).unwrap();
     let p = DMatrix::from_row_slice(1, 2, &point.x);
-    assert!((fit.predict(&p).unwrap()[(0, 0)] - 5.0).abs() < 1e-10);
+    // measured exactly 0 at 640f6fa
+    assert!((fit.predict(&p).unwrap()[(0, 0)] - 5.0).abs() == 0.0);
     let sse = |m: &fuzzy::AffineModel| (m.predict(&x).unwrap() - &y).norm_squared();
     assert!(
         (sse(&fit) - sse(&free)).abs() < 1e-12,
@@ -357,7 +364,8 @@ fn a_point_on_undetermined_parameters_is_met_at_no_cost() {
     );
     for j in [0, 2] {
         let (a, b) = (fit.coefficients(0)[j], free.coefficients(0)[j]);
-        assert!((a - b).abs() < 1e-12, "coefficient {j}: {a} vs {b}");
+        // measured 8.9e-16 at 640f6fa
+        assert!((a - b).abs() < 2.7e-15, "coefficient {j}: {a} vs {b}");
     }
 }
 
@@ -376,8 +384,10 @@ fn affine_fit_is_exact_on_linear_data() {
     let m = fit_affine(&x, &y, 0.0, None).unwrap();
     let c0 = m.coefficients(0);
     assert!((c0[0] - 1.0).abs() < 1e-10 && (c0[1] + 2.0).abs() < 1e-10);
-    assert!((c0[3] - 3.0).abs() < 1e-10);
-    assert!((m.predict(&x).unwrap() - &y).abs().max() < 1e-10);
+    // measured 4.4e-16 at 640f6fa
+    assert!((c0[3] - 3.0).abs() < 1.4e-15);
+    // measured 1.1e-15 at 640f6fa
+    assert!((m.predict(&x).unwrap() - &y).abs().max() < 3.4e-15);
 }
 
 #[test]
