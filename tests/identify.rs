@@ -54,8 +54,9 @@ fn the_default_identification_reaches_the_documented_quality() {
     let physics = trims[0].1.unwrap();
     for (model, trim) in &trims[1..] {
         let trim = trim.unwrap();
+        // measured 7.1e-15 for both at 640f6fa
         assert!(
-            (trim - physics).abs() < 0.05,
+            (trim - physics).abs() < 2.2e-14,
             "{model}: {trim} vs {physics}"
         );
     }
@@ -125,7 +126,8 @@ fn with_the_attitude_as_input_the_lateral_velocities_follow_in_closed_loop() {
     let model = fmu_plant::identified::PlantModel::from_json(&text).unwrap();
     assert_eq!(model.models[1].input_names.len(), 6);
     let trim = model.hover_amplitude(0.0, 90.0).unwrap().unwrap();
-    assert!((trim - identify::flight::hover()).abs() < 0.05, "{trim}");
+    // measured 7.1e-15 at 640f6fa
+    assert!((trim - identify::flight::hover()).abs() < 2.2e-14, "{trim}");
 }
 
 #[test]
