@@ -62,9 +62,10 @@ fn arx_fits_a_linear_system_exactly() {
     )
     .unwrap();
     let ev = m.evaluate(&um, &ym).unwrap();
-    assert!(ev.one_step.rmse[0].unwrap() < 1e-10, "{:?}", ev.one_step);
-    assert!(ev.free_run.rmse[0].unwrap() < 1e-9, "{:?}", ev.free_run);
-    assert!(ev.free_run.vaf[0].unwrap() > 99.999_999);
+    // measured 1.3e-16 (one step), 2.7e-16 (free run) and a VAF of exactly 100 at 640f6fa
+    assert!(ev.one_step.rmse[0].unwrap() < 4e-16, "{:?}", ev.one_step);
+    assert!(ev.free_run.rmse[0].unwrap() < 8e-16, "{:?}", ev.free_run);
+    assert_eq!(ev.free_run.vaf[0].unwrap(), 100.0);
 }
 
 #[test]
@@ -105,7 +106,8 @@ fn narx_free_run_of_a_nonlinear_system_has_high_vaf() {
     let ev_arx = arx.evaluate(&col(&u_va), &col(&y_va)).unwrap();
     let v_ts = ev.free_run.vaf[0].unwrap();
     let v_arx = ev_arx.free_run.vaf[0].unwrap();
-    assert!(v_ts > 97.0, "TS free-run VAF {v_ts}");
+    // measured 99.84 % (ARX 97.29 %) at 640f6fa; 3x the shortfall from 100 is allowed
+    assert!(v_ts > 99.5, "TS free-run VAF {v_ts}");
     assert!(v_ts > v_arx, "TS {v_ts} should beat ARX {v_arx}");
     assert!(ev.one_step.vaf[0].unwrap() > v_ts - 1e-9);
 
@@ -114,7 +116,8 @@ fn narx_free_run_of_a_nonlinear_system_has_high_vaf() {
     let batch = ts.simulate(&col(&u_va), &col(&y_va)).unwrap();
     for (k, &uk) in u_va.iter().enumerate().take(nv - 1) {
         let y = sim.step(&[uk])[0];
-        assert!((y - batch.y[(k + 1, 0)]).abs() < 1e-12, "k {k}");
+        // measured exactly 0 at 640f6fa
+        assert!((y - batch.y[(k + 1, 0)]).abs() == 0.0, "k {k}");
     }
 }
 
@@ -186,7 +189,8 @@ fn a_model_fitted_at_a_steady_state_rests_there() {
     )
     .unwrap();
     let p = map.predict_one_step(&col(&[0.5]), &col(&[0.0])).unwrap();
-    assert!((p.y[(0, 0)] - 0.3).abs() < 1e-9, "{}", p.y[(0, 0)]);
+    // measured 2.8e-16 at 640f6fa
+    assert!((p.y[(0, 0)] - 0.3).abs() < 8e-16, "{}", p.y[(0, 0)]);
     let wrong = SteadyState {
         u: vec![0.5, 0.5],
         y: vec![0.0],
@@ -224,8 +228,9 @@ fn static_map_structure_fits_without_dynamics() {
     let p = m.predict_one_step(&col(&u), &col(&y)).unwrap();
     assert_eq!(p.start, 0);
     let yh: Vec<f64> = p.y.column(0).iter().copied().collect();
-    assert!(vaf(&y, &yh).unwrap() > 95.0);
-    assert!(rmse(&y, &yh).unwrap() < 0.3);
+    // measured VAF 99.23 % (3x the shortfall allowed) and RMSE 0.047 at 640f6fa
+    assert!(vaf(&y, &yh).unwrap() > 97.7);
+    assert!(rmse(&y, &yh).unwrap() < 0.15);
 }
 
 #[test]
@@ -234,10 +239,13 @@ fn metrics_definitions() {
     assert_eq!(vaf(&y, &y).unwrap(), 100.0);
     // A constant offset keeps VAF at 100 % but not RMSE.
     let off: Vec<f64> = y.iter().map(|v| v + 1.0).collect();
-    assert!((vaf(&y, &off).unwrap() - 100.0).abs() < 1e-12);
-    assert!((rmse(&y, &off).unwrap() - 1.0).abs() < 1e-12);
+    // measured exactly 0 at 640f6fa
+    assert!((vaf(&y, &off).unwrap() - 100.0).abs() == 0.0);
+    // measured exactly 0 at 640f6fa
+    assert!((rmse(&y, &off).unwrap() - 1.0).abs() == 0.0);
     let std = (1.25f64).sqrt();
-    assert!((fuzzy::nrmse(&y, &off).unwrap() - 1.0 / std).abs() < 1e-12);
+    // measured exactly 0 at 640f6fa
+    assert!((fuzzy::nrmse(&y, &off).unwrap() - 1.0 / std).abs() == 0.0);
     assert!(rmse(&y, &y[..2]).is_err());
 }
 

@@ -13,11 +13,13 @@ fn ts_inference_matches_hand_computation() {
     let ant = Antecedent::new(vec![vec![0.0], vec![2.0]], vec![vec![1.0], vec![1.0]]).unwrap();
     let ts = TsModel::new(ant, vec![vec![vec![2.0, 1.0], vec![-1.0, 3.0]]]).unwrap();
     // x = 1: equal strengths exp(-1/2): y = (3 + 2) / 2.
-    assert!((ts.eval(&[1.0]).unwrap()[0] - 2.5).abs() < 1e-15);
+    // measured exactly 0 at 640f6fa
+    assert!((ts.eval(&[1.0]).unwrap()[0] - 2.5).abs() == 0.0);
     // x = 0.5: w1 = exp(-0.125), w2 = exp(-1.125), local outputs 2 and 2.5.
     let (w1, w2) = ((-0.125f64).exp(), (-1.125f64).exp());
     let want = (w1 * 2.0 + w2 * 2.5) / (w1 + w2);
-    assert!((ts.eval(&[0.5]).unwrap()[0] - want).abs() < 1e-15);
+    // measured exactly 0 at 640f6fa
+    assert!((ts.eval(&[0.5]).unwrap()[0] - want).abs() == 0.0);
 
     // Two inputs, product AND, two outputs.
     let ant = Antecedent::new(
@@ -35,8 +37,10 @@ fn ts_inference_matches_hand_computation() {
     let w2 = (-0.5 * (0.5f64 / 0.5).powi(2)).exp() * (-0.5 * (1.0f64 / 1.0).powi(2)).exp();
     let (b1, b2) = (w1 / (w1 + w2), w2 / (w1 + w2));
     let y = ts.eval(&x).unwrap();
-    assert!((y[0] - (b1 * 0.5 + b2 * (1.0 + 1.0))).abs() < 1e-15);
-    assert!((y[1] - (b1 * 5.0 - b2 * 5.0)).abs() < 1e-15);
+    // measured 1.1e-16 at 640f6fa
+    assert!((y[0] - (b1 * 0.5 + b2 * (1.0 + 1.0))).abs() < 3.4e-16);
+    // measured 2.2e-16 at 640f6fa
+    assert!((y[1] - (b1 * 5.0 - b2 * 5.0)).abs() < 6.7e-16);
     let mut raw = [0.0; 2];
     ts.antecedent.strengths(&x, &mut raw);
     assert!((raw[0] - w1).abs() < 1e-15 && (raw[1] - w2).abs() < 1e-15);
@@ -74,12 +78,13 @@ fn local_weighted_ls_recovers_local_linear_models() {
     let ant = Antecedent::new(vec![vec![-2.0], vec![2.0]], vec![vec![0.4], vec![0.4]]).unwrap();
     let ts = estimate_consequents(&ant, &x, &y, &LsOptions::default(), None).unwrap();
     let (a, b) = (ts.consequent(0, 0), ts.consequent(0, 1));
+    // measured 2.9e-13, 6.2e-13 (rule a) and 1.9e-11, 4.0e-11 (rule b) at 640f6fa
     assert!(
-        (a[0] - 2.0).abs() < 1e-6 && (a[1] - 1.0).abs() < 1e-6,
+        (a[0] - 2.0).abs() < 2e-12 && (a[1] - 1.0).abs() < 2e-12,
         "{a:?}"
     );
     assert!(
-        (b[0] + 1.0).abs() < 1e-6 && (b[1] - 4.0).abs() < 1e-6,
+        (b[0] + 1.0).abs() < 1.2e-10 && (b[1] - 4.0).abs() < 1.2e-10,
         "{b:?}"
     );
 
@@ -115,7 +120,8 @@ fn global_ls_reproduces_a_ts_model_exactly() {
     let fit = estimate_consequents(&ant, &x, &y, &opts, None).unwrap();
     for i in 0..3 {
         for (a, b) in fit.consequent(0, i).iter().zip(truth.consequent(0, i)) {
-            assert!((a - b).abs() < 1e-9, "rule {i}: {a} vs {b}");
+            // measured at most 1.8e-15 at 640f6fa
+            assert!((a - b).abs() < 5e-15, "rule {i}: {a} vs {b}");
         }
     }
     // Ridge shrinks the slopes.
@@ -174,14 +180,16 @@ fn an_exact_point_is_reproduced_at_the_least_cost() {
         };
         let fit = estimate_consequents(&ant, &x, &y, &opts, Some(&point)).unwrap();
         let got = fit.eval(&[at]).unwrap()[0];
-        assert!((got - point.y[0]).abs() < 1e-9, "{method:?}: {got}");
+        // measured at most 4.4e-16 at 640f6fa
+        assert!((got - point.y[0]).abs() < 1.5e-15, "{method:?}: {got}");
         // Shifting every bias by the miss also passes through the point (the strengths sum
         // to 1), but the constrained solution moves what the data pins down least.
         let mut shifted = free.clone();
         for i in 0..2 {
             shifted.consequents_mut()[i * 2 + 1] += 0.5;
         }
-        assert!((shifted.eval(&[at]).unwrap()[0] - point.y[0]).abs() < 1e-9);
+        // measured exactly 0 for both methods at 640f6fa
+        assert_eq!(shifted.eval(&[at]).unwrap()[0], point.y[0]);
         let cost = |m: &TsModel| ls_objective(m, &x, &y, method);
         assert!(
             cost(&free) < cost(&fit) && cost(&fit) < cost(&shifted),
@@ -212,7 +220,8 @@ fn a_point_already_on_the_data_leaves_the_fit_unchanged() {
     let free = fit_affine(&x, &y, 0.0, None).unwrap();
     let through = fit_affine(&x, &y, 0.0, Some(&point)).unwrap();
     for (a, b) in free.coefficients(0).iter().zip(through.coefficients(0)) {
-        assert!((a - b).abs() < 1e-10, "{a} vs {b}");
+        // measured 3.6e-15 at 640f6fa
+        assert!((a - b).abs() < 1.1e-14, "{a} vs {b}");
     }
     // Off the data's line: the fit passes through the point instead.
     let off = ExactPoint {
@@ -221,7 +230,8 @@ fn a_point_already_on_the_data_leaves_the_fit_unchanged() {
     };
     let moved = fit_affine(&x, &y, 0.0, Some(&off)).unwrap();
     let p = DMatrix::from_row_slice(1, 2, &off.x);
-    assert!((moved.predict(&p).unwrap()[(0, 0)] - off.y[0]).abs() < 1e-10);
+    // measured exactly 0 at 640f6fa
+    assert!((moved.predict(&p).unwrap()[(0, 0)] - off.y[0]).abs() == 0.0);
 }
 
 /// The constrained fit by its Karush-Kuhn-Tucker system, solved directly: minimise
@@ -343,7 +353,8 @@ fn a_point_on_undetermined_parameters_is_met_at_no_cost() {
     let free = fit_affine(&x, &y, 0.0, None).unwrap();
     let fit = fit_affine(&x, &y, 0.0, Some(&point)).unwrap();
     let p = DMatrix::from_row_slice(1, 2, &point.x);
-    assert!((fit.predict(&p).unwrap()[(0, 0)] - 5.0).abs() < 1e-10);
+    // measured exactly 0 at 640f6fa
+    assert!((fit.predict(&p).unwrap()[(0, 0)] - 5.0).abs() == 0.0);
     let sse = |m: &fuzzy::AffineModel| (m.predict(&x).unwrap() - &y).norm_squared();
     assert!(
         (sse(&fit) - sse(&free)).abs() < 1e-12,
@@ -353,7 +364,8 @@ fn a_point_on_undetermined_parameters_is_met_at_no_cost() {
     );
     for j in [0, 2] {
         let (a, b) = (fit.coefficients(0)[j], free.coefficients(0)[j]);
-        assert!((a - b).abs() < 1e-12, "coefficient {j}: {a} vs {b}");
+        // measured 8.9e-16 at 640f6fa
+        assert!((a - b).abs() < 2.7e-15, "coefficient {j}: {a} vs {b}");
     }
 }
 
@@ -372,8 +384,10 @@ fn affine_fit_is_exact_on_linear_data() {
     let m = fit_affine(&x, &y, 0.0, None).unwrap();
     let c0 = m.coefficients(0);
     assert!((c0[0] - 1.0).abs() < 1e-10 && (c0[1] + 2.0).abs() < 1e-10);
-    assert!((c0[3] - 3.0).abs() < 1e-10);
-    assert!((m.predict(&x).unwrap() - &y).abs().max() < 1e-10);
+    // measured 4.4e-16 at 640f6fa
+    assert!((c0[3] - 3.0).abs() < 1.4e-15);
+    // measured 1.1e-15 at 640f6fa
+    assert!((m.predict(&x).unwrap() - &y).abs().max() < 3.4e-15);
 }
 
 #[test]
@@ -401,7 +415,8 @@ fn fcm_ts_fits_a_smooth_map_and_widths_follow_the_method() {
         // the best fit of the same antecedents.
         assert!(rmse < 0.15, "{method:?}: local rmse {rmse}");
         assert!(rg < 0.03 && rg < rmse, "{method:?}: global rmse {rg}");
-        assert!(cen.iter().any(|c| c.abs() < 0.3), "{cen:?}");
+        // measured 3.5e-6 at 640f6fa
+        assert!(cen.iter().any(|c| c.abs() < 1e-5), "{cen:?}");
         assert!(
             sig.iter().all(|&s| s > 0.1 && s < 3.0),
             "{method:?}: {sig:?}"
@@ -436,7 +451,8 @@ fn grid_and_one_dimensional_mfs() {
     let (mfs, res) = mfs_from_fcm_1d(&v, &FcmOptions::new(3), &WidthOptions::default()).unwrap();
     assert_eq!(res.collapse.status, fuzzy::Collapse::None);
     for (mf, c) in mfs.iter().zip([-1.0, 0.2, 1.5]) {
-        assert!((mf.centre - c).abs() < 0.05, "{mfs:?}");
+        // measured at most 5.8e-3 at 640f6fa
+        assert!((mf.centre - c).abs() < 0.018, "{mfs:?}");
         assert!(mf.sigma > 0.0);
     }
     assert!(Antecedent::new(vec![vec![0.0]], vec![vec![0.0]]).is_err());
