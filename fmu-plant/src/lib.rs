@@ -63,7 +63,8 @@ impl ModelKind {
 #[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub struct PlantFmu {
     running: Option<Running>,
-    /// The shipped model file, checked at instantiation.
+    /// The shipped model file, read when `model = identified` is initialized without a
+    /// `model_file` of its own.
     default_model: Option<PathBuf>,
     /// Clamping is reported once per instance, not at every step.
     clamp_reported: bool,
@@ -156,10 +157,10 @@ impl Model for PlantFmu {
         let resources = ctx
             .resources
             .ok_or("the FMU's resources/ directory was not given (fmuResourceLocation)")?;
-        let default_model = resources.join(DEFAULT_MODEL_FILE);
-        load_model(&default_model)?;
+        // Not read here: the physics plant does not need it, and a damaged or missing file is
+        // reported, naming it, by the initialization that asks for the identified model.
         Ok(PlantFmu {
-            default_model: Some(default_model),
+            default_model: Some(resources.join(DEFAULT_MODEL_FILE)),
             ..PlantFmu::default()
         })
     }

@@ -84,14 +84,21 @@ fn a_missing_or_malformed_model_file_is_refused_with_the_reason() {
         assert_eq!(inst.exit_initialization_mode(), Status::Error);
         assert!(last(&log).contains(why), "{:?}", log.lock().unwrap());
     }
-    // A shipped model that is damaged refuses instantiation.
+    // A damaged shipped model leaves the physics alone and refuses the identified model,
+    // named, when it is initialized.
     std::fs::write(dir.join(fmu_plant::DEFAULT_MODEL_FILE), "not json").unwrap();
+    for (model, status) in [(0, Status::Ok), (1, Status::Error)] {
+        let (mut inst, log) = testing::instance::<PlantFmu>(Some(dir.clone()));
+        assert_eq!(inst.set_integer(&[vr("model")], &[model]), Status::Ok);
+        assert_eq!(inst.exit_initialization_mode(), status, "model = {model}");
+        if status == Status::Error {
+            let why = last(&log);
+            assert!(why.contains("not JSON"), "{why}");
+            assert!(why.contains(fmu_plant::DEFAULT_MODEL_FILE), "{why}");
+        }
+    }
     let quiet = || Logger::new(None, false);
     let desc = testing::description::<PlantFmu>();
-    let err = Instance::<PlantFmu>::new(desc, "p", Some(dir.clone()), quiet())
-        .err()
-        .unwrap();
-    assert!(err.contains("not JSON"), "{err}");
     assert!(
         Instance::<PlantFmu>::new(desc, "p", None, quiet()).is_err(),
         "no resources"
