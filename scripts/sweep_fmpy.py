@@ -134,10 +134,10 @@ def _number(run, key, default):
 
 def start_values(models: pm.Models, run: dict, table) -> list:
     """Per FMU (plant, controller): [(kind, name, value)] in the order the Rust master sets them
-    (Integers, then Reals, then Strings), as src/sweep/mod.rs builds them."""
+    (Integers, then Reals, then Booleans, then Strings), as src/sweep/mod.rs builds them."""
     hover = float(models.vars[1]["hover_amplitude"].start)
-    starts = [{"Integer": [], "Real": [("amplitude_0", hover)], "String": []},
-              {"Integer": [], "Real": [], "String": []}]
+    starts = [{"Integer": [], "Real": [("amplitude_0", hover)], "Boolean": [], "String": []},
+              {"Integer": [], "Real": [], "Boolean": [], "String": []}]
     description = models.vars[1]
     laws = pm.codes(description["law"])
     plumbings = pm.codes(description["plumbing"])
@@ -156,10 +156,13 @@ def start_values(models: pm.Models, run: dict, table) -> list:
         if isinstance(value, str):
             starts[i]["String"].append((name, value))
             continue
+        if isinstance(value, bool):  # before the numbers: a Python bool is an int
+            starts[i]["Boolean"].append((name, value))
+            continue
         kind = "Integer" if v is not None and v.type in pm.INTEGERS else "Real"
         starts[i][kind] = [(n, x) for n, x in starts[i][kind] if n != name]
         starts[i][kind].append((name, as_i32(value) if kind == "Integer" else value))
-    return [[(kind, n, x) for kind in ("Integer", "Real", "String") for n, x in s[kind]]
+    return [[(kind, n, x) for kind in ("Integer", "Real", "Boolean", "String") for n, x in s[kind]]
             for s in starts]
 
 
@@ -246,6 +249,8 @@ def simulate(models: pm.Models, unzipped: list, duration: float, run: dict, tabl
                         s.setInteger([vr], [value])
                     elif kind == "Real":
                         s.setReal([vr], [value])
+                    elif kind == "Boolean":
+                        s.setBoolean([vr], [value])
                     else:
                         s.setString([vr], [value])
                 s.exitInitializationMode()

@@ -229,6 +229,7 @@ impl Fmu {
 pub struct StartValues {
     pub reals: Vec<(String, f64)>,
     pub integers: Vec<(String, i32)>,
+    pub booleans: Vec<(String, bool)>,
     pub strings: Vec<(String, String)>,
 }
 
@@ -254,6 +255,10 @@ fn instantiate(
     for (n, x) in &starts.reals {
         inst.set_real(&[fmu.vr(n)?], &[*x])
             .map_err(|e| fail(&format!("fmi2SetReal of {n} = {x}"), &e))?;
+    }
+    for (n, x) in &starts.booleans {
+        inst.set_boolean(&[fmu.vr(n)?], &[i32::from(*x)])
+            .map_err(|e| fail(&format!("fmi2SetBoolean of {n} = {x}"), &e))?;
     }
     for (n, x) in &starts.strings {
         let s = std::ffi::CString::new(x.as_str()).map_err(|e| fail(n, &e))?;

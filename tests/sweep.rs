@@ -89,6 +89,15 @@ fn bad_specs_are_refused_naming_the_key() {
             "no-such-file.csv",
         ),
         ("[grid]\na = [1,2,3,4,5,6,7,8,9,10]\n", "unknown key"),
+        (
+            "[grid]\n\"plant.ground_contact\" = [1]\n",
+            "plant.ground_contact = 1: expected a Boolean",
+        ),
+        (
+            "[grid]\n\"plant.mass\" = [true]\n",
+            "plant.mass = true: expected a Real",
+        ),
+        ("[grid]\nreference = [false]\n", "reference"),
     ] {
         let err = parse(text)
             .err()
@@ -101,6 +110,32 @@ fn bad_specs_are_refused_naming_the_key() {
         vec!["0.04"; 1001].join(",")
     );
     assert!(parse(&huge).unwrap_err().contains("more than"));
+}
+
+#[test]
+fn a_boolean_parameter_is_swept_and_reaches_the_plant() {
+    // The square wave's -1 m half, 5-8 s, is below the ground at 0 m: with the contact on the
+    // vehicle sits on it, 1 m off, instead of following.
+    let dir = sweep_dir(
+        "boolean",
+        "duration = 8.0\n[fixed]\nreference = 3\n[grid]\n\"plant.ground_contact\" = [false, true]\n",
+    );
+    let (ok, said) = sweep(&dir, "out", &[]);
+    assert!(ok, "{said}");
+    let (header, lines) = rows(&dir.join("out").join("runs.csv"));
+    let column = |name: &str| header.split(',').position(|c| c == name).unwrap();
+    let (axis, rmse) = (column("plant.ground_contact"), column("rmse"));
+    let rmse_when = |on: &str| -> f64 {
+        let line = lines
+            .iter()
+            .find(|l| l.split(',').nth(axis) == Some(on))
+            .unwrap_or_else(|| panic!("no run with ground_contact = {on}: {lines:?}"));
+        line.split(',').nth(rmse).unwrap().parse().unwrap()
+    };
+    assert!(
+        rmse_when("true") > rmse_when("false") + 0.2,
+        "{header}\n{lines:?}"
+    );
 }
 
 fn fwmav(args: &[&str]) -> (bool, String) {

@@ -112,6 +112,7 @@ fn simulate(fmus: &Fmus, spec: &Spec, run: &BTreeMap<String, Value>) -> anyhow::
                 starts.reals.push((name.into(), *x));
             }
             Value::Text(s) => starts.strings.push((name.into(), s.clone())),
+            Value::Switch(b) => starts.booleans.push((name.into(), *b)),
         }
     }
     let fed = match (&table, shaped) {
@@ -305,6 +306,7 @@ fn value_json(v: &Value) -> serde_json::Value {
     match v {
         Value::Number(x) => serde_json::json!(x),
         Value::Text(s) => serde_json::json!(s),
+        Value::Switch(b) => serde_json::json!(b),
     }
 }
 

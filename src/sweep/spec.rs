@@ -20,7 +20,8 @@
 //! (`reference.start` until `reference.time`, then `reference.end`), "ramp" (from
 //! `reference.start` at `reference.time` to `reference.end` over `reference.duration`),
 //! "sine" or "square" (`reference.offset` + `reference.amplitude` at `reference.frequency`);
-//! `plant.NAME` and `controller.NAME` for any parameter of the FMUs; `disturbance.payload`
+//! `plant.NAME` and `controller.NAME` for any parameter of the FMUs (a Boolean as `true` or
+//! `false`, an Enumeration as its number); `disturbance.payload`
 //! (kg) at `disturbance.payload_time` (s); `disturbance.gust` (m/s, a 1-cosine gust of wind
 //! along `disturbance.gust_axis`, "x", "y" or "z", world NED, default "x") at
 //! `disturbance.gust_time` (s) lasting `disturbance.gust_duration` (s); `noise.altitude` (m,
@@ -39,6 +40,8 @@ use std::path::{Path, PathBuf};
 pub enum Value {
     Number(f64),
     Text(String),
+    /// A Boolean parameter's value (`true`/`false` in the TOML).
+    Switch(bool),
 }
 
 impl fmt::Display for Value {
@@ -46,6 +49,7 @@ impl fmt::Display for Value {
         match self {
             Value::Number(x) => write!(f, "{x}"),
             Value::Text(s) => write!(f, "{s}"),
+            Value::Switch(b) => write!(f, "{b}"),
         }
     }
 }
@@ -131,7 +135,10 @@ fn convert(key: &str, v: &toml::Value) -> anyhow::Result<Value> {
         toml::Value::Integer(i) => Ok(Value::Number(*i as f64)),
         toml::Value::Float(x) if x.is_finite() => Ok(Value::Number(*x)),
         toml::Value::String(s) => Ok(Value::Text(s.clone())),
-        other => Err(anyhow!("{key}: {other} is not a number or a string")),
+        toml::Value::Boolean(b) => Ok(Value::Switch(*b)),
+        other => Err(anyhow!(
+            "{key}: {other} is not a number, a string or a Boolean"
+        )),
     }
 }
 
@@ -144,7 +151,7 @@ fn check(
 ) -> anyhow::Result<()> {
     let num = |v: &Value| match v {
         Value::Number(x) => Ok(*x),
-        Value::Text(s) => Err(anyhow!("{key} = {s:?}: expected a number")),
+        other => Err(anyhow!("{key} = {other}: expected a number")),
     };
     match key {
         "law" => match value {
@@ -234,7 +241,7 @@ fn check(
                 return Err(anyhow!("{key}: use the key {name:?} instead"));
             }
             match (v.var_type, value) {
-                (VarType::String, Value::Text(_)) => Ok(()),
+                (VarType::String, Value::Text(_)) | (VarType::Boolean, Value::Switch(_)) => Ok(()),
                 // What the FMU's set call would refuse (a range, an Enumeration's items),
                 // refused before the sweep, in its words.
                 (VarType::Real, Value::Number(x)) => {

@@ -7,7 +7,8 @@ whatever happens, and every wait is bounded.
 
 The spec: PID and adaptive fuzzy x two masses (grid), crossed with a zip of two settings: the
 nominal run (constant 3 m) and a run with a `t,z` CSV reference in a subdirectory of the spec, a
-payload step, a vertical gust and altitude noise, 5 s each: 8 runs. The reference is
+payload step, a vertical gust, altitude noise and the ground contact (a Boolean) on, 5 s each:
+8 runs. The reference is
 `fwmav sweep --jobs 1` on this machine.
 
 - The Rust engine (fwmav on chunks of 2 runs, shipped to the workers): runs.csv holds the same rows
@@ -60,6 +61,7 @@ reference = [1, "tables/steps.csv"]
 "noise.altitude" = [0.0, 0.01]
 "disturbance.payload" = [0, 0.004]
 "disturbance.gust" = [0.0, 1.0]
+"plant.ground_contact" = [false, true]
 """
 STEPS = "t,z\n0,0\n1,2\n3,2\n3.5,1\n"
 # The identified plant from a model file: "" is the shipped one, the other does not exist.
