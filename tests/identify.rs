@@ -50,7 +50,7 @@ fn the_default_identification_reaches_the_documented_quality() {
     }
     // Fitted at rest at the trim, both models hover where the physics plant does, in a free
     // run of all six outputs (tilt and the other outputs included).
-    let trims = identify::hover_trims(&id, Config::default().step).unwrap();
+    let trims = identify::hover_trims(&id).unwrap();
     let physics = trims[0].1.unwrap();
     for (model, trim) in &trims[1..] {
         let trim = trim.unwrap();
@@ -67,7 +67,7 @@ fn without_the_rest_constraint_the_models_hover_off_the_trim() {
     let mut plain = Config::default();
     plain.model.rest_at_trim = false;
     let id = identify::identify(&plain).unwrap();
-    let trims = identify::hover_trims(&id, plain.step).unwrap();
+    let trims = identify::hover_trims(&id).unwrap();
     let physics = trims[0].1.unwrap();
     for (model, trim) in &trims[1..] {
         let trim = trim.unwrap();
@@ -101,7 +101,7 @@ fn numbers_close(a: &serde_json::Value, b: &serde_json::Value, path: &str) -> Re
 #[test]
 fn the_model_shipped_in_the_plant_fmu_is_what_identify_produces() {
     let id = identify::identify(&Config::default()).unwrap();
-    let fresh = fmu_plant::identified::bundle(&id.ts, Config::default().step).unwrap();
+    let fresh = fmu_plant::identified::bundle(&id.ts).unwrap();
     let shipped = std::fs::read_to_string(identify::installed_model_path()).unwrap();
     let (a, b): (serde_json::Value, serde_json::Value) = (
         serde_json::from_str(&fresh).unwrap(),
@@ -122,12 +122,43 @@ fn with_the_attitude_as_input_the_lateral_velocities_follow_in_closed_loop() {
     let ts = validation_vaf(&id, "v_by", "ts", "closed-loop");
     assert!(ts >= 85.0, "closed-loop VAF of v_by is {ts} %");
     // The plant FMU reads such a model, and flies it.
-    let text = fmu_plant::identified::bundle(&id.ts, c.step).unwrap();
+    let text = fmu_plant::identified::bundle(&id.ts).unwrap();
     let model = fmu_plant::identified::PlantModel::from_json(&text).unwrap();
     assert_eq!(model.models[1].input_names.len(), 6);
     let trim = model.hover_amplitude(0.0, 90.0).unwrap().unwrap();
     // measured 7.1e-15 at 640f6fa
     assert!((trim - identify::flight::hover()).abs() < 2.2e-14, "{trim}");
+}
+
+#[test]
+fn through_the_actuator_with_lift_and_damping_v_bz_climbs_like_the_vehicle() {
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/identify/climb.toml");
+    let c = Config::load(&path).unwrap();
+    let id = identify::identify(&c).unwrap();
+    // -1.0 % and -0.5 % today (the default: +39 % and +9.7 %).
+    let climbs = identify::climbs(&id).unwrap();
+    let physics = climbs[0].1;
+    for (model, climb) in &climbs[1..] {
+        let top = climb.top_rate / physics.top_rate - 1.0;
+        let two = climb.altitude_2s / physics.altitude_2s - 1.0;
+        assert!(top.abs() < 0.05 && two.abs() < 0.05, "{model}: {top} {two}");
+    }
+    // 99.5 % free run, its own output in the damping (93.7 % in the default); 99.1 % closed loop.
+    for mode in ["free-run", "closed-loop"] {
+        let ts = validation_vaf(&id, "v_bz", "ts", mode);
+        assert!(ts >= 98.0, "{mode}: VAF of v_bz is {ts} %");
+    }
+    // The plant FMU reads the lag and the inputs back, and flies the same climb.
+    let model = fmu_plant::identified::PlantModel::from_json(
+        &fmu_plant::identified::bundle(&id.ts).unwrap(),
+    )
+    .unwrap();
+    assert_eq!(model.actuator_time_constant, 0.05);
+    assert_eq!(
+        identify::climb::model(&model).unwrap(),
+        identify::climb::model(&id.ts).unwrap()
+    );
 }
 
 #[test]
@@ -166,6 +197,27 @@ fn impossible_settings_are_refused_with_the_key() {
         .unwrap_err()
         .to_string()
         .contains("full_climb_hold"));
+    let mut c = Config::default();
+    c.model.damping_inputs = vec!["v_bq".into()];
+    let e = c.validate().unwrap_err().to_string();
+    assert!(
+        e.contains("model.damping_inputs") && e.contains("v_bq"),
+        "{e}"
+    );
+    let mut c = Config::default();
+    c.model.lift_inputs = vec!["altitude".into()];
+    assert!(c
+        .validate()
+        .unwrap_err()
+        .to_string()
+        .contains("model.lift_inputs"));
+    let mut c = Config::default();
+    c.model.actuator_time_constant = -0.05;
+    assert!(c
+        .validate()
+        .unwrap_err()
+        .to_string()
+        .contains("model.actuator_time_constant"));
 }
 
 fn fwmav(args: &[&str]) -> (bool, String) {

@@ -7,7 +7,12 @@
 //! each model in the `fuzzy` crate's versioned format with the four amplitudes as inputs and
 //! its output alone. A model may also take the attitude, roll and pitch (rad, read off the
 //! pose the plant integrates), after the amplitudes: the lateral velocities integrate the
-//! tilt, which no output carries.
+//! tilt, which no output carries. A model may take the amplitudes lift-shaped, `lift_1`..
+//! `lift_4` = a |a| / 90 deg, in their place: the lift goes as a |a|, so on these inputs it is
+//! linear and a local linear consequent can match it over the whole range up to the full climb.
+//! A model may take its own output times the mean |amplitude| last (`damping`). The file may
+//! give `actuator_time_constant` (s, absent = 0): every model then sees the amplitudes through
+//! that first-order lag ([`Actuator`]), the wing actuators' state rather than the commands.
 
 use fuzzy::{NarxModel, NarxSimulator};
 use mav_physics::Pose;
@@ -20,11 +25,42 @@ pub const OUTPUTS: [&str; 6] = ["v_bx", "v_by", "v_bz", "w_bx", "w_by", "w_bz"];
 /// The attitude a model may take as inputs besides the amplitudes, rad.
 pub const ATTITUDE: [&str; 2] = ["roll", "pitch"];
 
-/// The inputs a model may have: the amplitudes, or the amplitudes and the attitude.
+/// The amplitudes lift-shaped ([`lift_shaped`]), which a model may take in their place.
+pub const LIFT: [&str; 4] = ["lift_1", "lift_2", "lift_3", "lift_4"];
+
+/// An amplitude (deg) in the form a model with [`LIFT`] inputs takes it: a |a| / 90, still in
+/// deg and equal to a at the full amplitude, proportional to the lift it makes.
+pub fn lift_shaped(amp_deg: f64) -> f64 {
+    amp_deg * amp_deg.abs() / mav_physics::AMPLITUDE_LIMIT_DEG
+}
+
+/// Whether a model with these inputs takes the amplitudes lift-shaped.
+fn takes_lift(names: &[String]) -> bool {
+    names.first().is_some_and(|n| n == LIFT[0])
+}
+
+/// The damping input a model may take last: its own output at k times the mean |amplitude|
+/// over 90 deg ([`damping_gain`]).
+pub const DAMPING: &str = "damping";
+
+/// The damping input of a model is its output at k times this gain of the amplitudes, the
+/// mean |amplitude| / 90 deg: the flapping wings' counter-force (and torque) goes as |a| times
+/// the velocity (rate), so the vehicle's time constants shrink as the amplitudes grow; as an
+/// input this product lets a local linear consequent follow it.
+pub fn damping_gain(amp_deg: [f64; 4]) -> f64 {
+    let mean_abs = amp_deg.iter().map(|a| a.abs()).sum::<f64>() / amp_deg.len() as f64;
+    mean_abs / mav_physics::AMPLITUDE_LIMIT_DEG
+}
+
+/// The inputs a model may have, in order: the amplitudes (raw or lift-shaped), maybe the
+/// attitude, maybe the damping.
 fn allowed_inputs(names: &[String]) -> bool {
-    let all = INPUTS.iter().chain(&ATTITUDE);
-    (names.len() == INPUTS.len() || names.len() == INPUTS.len() + ATTITUDE.len())
-        && names.iter().zip(all).all(|(n, w)| n == w)
+    let amplitudes = if takes_lift(names) { &LIFT } else { &INPUTS };
+    let damped = names.last().is_some_and(|n| n == DAMPING);
+    let rest = &names[..names.len() - usize::from(damped)];
+    let all = amplitudes.iter().chain(&ATTITUDE);
+    (rest.len() == INPUTS.len() || rest.len() == INPUTS.len() + ATTITUDE.len())
+        && rest.iter().zip(all).all(|(n, w)| n == w)
 }
 
 /// The six models of a plant file, checked.
@@ -32,24 +68,70 @@ fn allowed_inputs(names: &[String]) -> bool {
 pub struct PlantModel {
     pub sample_time: f64,
     pub models: Vec<NarxModel>,
+    /// s, the lag of the actuators the models see the amplitudes through; 0 = the commands.
+    pub actuator_time_constant: f64,
 }
 
-/// Write the file for six models fitted at `sample_time`.
-pub fn bundle(models: &[NarxModel], sample_time: f64) -> Result<String, String> {
+/// The wing actuators as the models see them: a first-order lag of the commanded amplitudes,
+/// sampled at the model's sample time. What a model takes over sample k is the mean of the
+/// actuator state over it (the lift over the sample acts through that mean, not through the
+/// state at either end).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Actuator {
+    /// e^(-h / tau): how much of the state is left after one sample.
+    decay: f64,
+    /// (tau / h) (1 - decay): how much of the starting state the sample's mean keeps.
+    mean_keeps: f64,
+    state: [f64; 4],
+}
+
+impl Actuator {
+    /// At rest at `amp0` on every wing; `tau` = 0 passes the commands through.
+    pub fn new(tau: f64, h: f64, amp0: f64) -> Self {
+        let (decay, mean_keeps) = if tau > 0.0 {
+            let decay = (-h / tau).exp();
+            (decay, tau / h * (1.0 - decay))
+        } else {
+            (0.0, 0.0)
+        };
+        Actuator {
+            decay,
+            mean_keeps,
+            state: [amp0; 4],
+        }
+    }
+
+    /// The mean amplitudes over one sample with `cmd` held, and the state moved to its end.
+    pub fn step(&mut self, cmd: [f64; 4]) -> [f64; 4] {
+        let mut mean = [0.0; 4];
+        for ((m, x), c) in mean.iter_mut().zip(&mut self.state).zip(cmd) {
+            *m = c + self.mean_keeps * (*x - c);
+            *x = c + self.decay * (*x - c);
+        }
+        mean
+    }
+}
+
+/// Write the file of a plant model.
+pub fn bundle(plant: &PlantModel) -> Result<String, String> {
     let mut parsed = Vec::new();
-    for m in models {
+    for m in &plant.models {
         let text = m.to_json().map_err(|e| e.to_string())?;
         parsed.push(serde_json::from_str::<serde_json::Value>(&text).map_err(|e| e.to_string())?);
     }
-    let doc = serde_json::json!({
+    let mut doc = serde_json::json!({
         "format": FORMAT,
         "version": VERSION,
         "description": "Identified model of the four-wing MAV: one TS (or ARX) NARX model per output, inputs are the four flapping amplitudes in deg",
-        "sample_time": sample_time,
+        "sample_time": plant.sample_time,
         "inputs": INPUTS,
         "outputs": OUTPUTS,
         "models": parsed,
     });
+    // Written only where there is a lag, so that a file without one reads as before.
+    if plant.actuator_time_constant > 0.0 {
+        doc["actuator_time_constant"] = plant.actuator_time_constant.into();
+    }
     serde_json::to_string_pretty(&doc).map_err(|e| e.to_string())
 }
 
@@ -80,6 +162,13 @@ impl PlantModel {
             .as_f64()
             .filter(|h| h.is_finite() && *h > 0.0)
             .ok_or("sample_time must be a positive number")?;
+        let actuator_time_constant = match doc.get("actuator_time_constant") {
+            None => 0.0,
+            Some(v) => v
+                .as_f64()
+                .filter(|t| t.is_finite() && *t >= 0.0)
+                .ok_or("actuator_time_constant must be a number >= 0 (s)")?,
+        };
         let list = field("models")?.as_array().ok_or("models must be a list")?;
         if list.len() != OUTPUTS.len() {
             return Err(format!(
@@ -103,6 +192,7 @@ impl PlantModel {
         Ok(PlantModel {
             sample_time,
             models,
+            actuator_time_constant,
         })
     }
 
@@ -144,6 +234,7 @@ impl PlantModel {
 pub struct IdentifiedPlant {
     sample_time: f64,
     sims: Vec<NarxSimulator>,
+    actuator: Actuator,
     pose: Pose,
     v_b: [f64; 3],
     w_b: [f64; 3],
@@ -152,18 +243,18 @@ pub struct IdentifiedPlant {
 impl IdentifiedPlant {
     /// At rest at the given pose, with the input history at `amp0` on all wings.
     pub fn new(model: PlantModel, pose: Pose, amp0: f64) -> Result<Self, String> {
-        let u0 = inputs([amp0; 4], &pose);
         let sims = model
             .models
             .into_iter()
             .map(|m| {
-                let n = m.structure.n_inputs();
+                let (u0, n) = inputs([amp0; 4], &pose, &m, 0.0);
                 NarxSimulator::new(m, &[0.0], &u0[..n]).map_err(|e| e.to_string())
             })
             .collect::<Result<_, _>>()?;
         Ok(IdentifiedPlant {
             sample_time: model.sample_time,
             sims,
+            actuator: Actuator::new(model.actuator_time_constant, model.sample_time, amp0),
             pose,
             v_b: [0.0; 3],
             w_b: [0.0; 3],
@@ -177,10 +268,10 @@ impl IdentifiedPlant {
     /// Advance by `h`, a whole number of sample times, with the amplitudes held.
     pub fn step(&mut self, amp_deg: [f64; 4], h: f64) -> Result<(), String> {
         for _ in 0..samples(h, self.sample_time)? {
-            let u = inputs(amp_deg, &self.pose);
+            let amp_deg = self.actuator.step(amp_deg);
             let mut y = [0.0; 6];
             for (o, sim) in self.sims.iter_mut().enumerate() {
-                let n = sim.model().structure.n_inputs();
+                let (u, n) = inputs(amp_deg, &self.pose, sim.model(), sim.output()[0]);
                 y[o] = sim.step(&u[..n])[0];
             }
             self.v_b = [y[0], y[1], y[2]];
@@ -203,10 +294,27 @@ impl IdentifiedPlant {
     }
 }
 
-/// Every input a model may take, in order: the amplitudes, then the attitude of `pose`.
-fn inputs(amp_deg: [f64; 4], pose: &Pose) -> [f64; 6] {
-    let (roll, pitch, _) = pose.euler();
-    [amp_deg[0], amp_deg[1], amp_deg[2], amp_deg[3], roll, pitch]
+/// The inputs of `model`, whose output is `output` at k, and how many: the amplitudes in the
+/// form it takes them, then the attitude of `pose` and the damping if it takes them.
+fn inputs(amp_deg: [f64; 4], pose: &Pose, model: &NarxModel, output: f64) -> ([f64; 7], usize) {
+    let names = &model.input_names;
+    let mut u = [0.0; 7];
+    if takes_lift(names) {
+        u[..4].copy_from_slice(&amp_deg.map(lift_shaped));
+    } else {
+        u[..4].copy_from_slice(&amp_deg);
+    }
+    let mut n = INPUTS.len();
+    if names.get(n).is_some_and(|a| a == ATTITUDE[0]) {
+        let (roll, pitch, _) = pose.euler();
+        u[n..n + 2].copy_from_slice(&[roll, pitch]);
+        n += ATTITUDE.len();
+    }
+    if names.get(n).is_some_and(|d| d == DAMPING) {
+        u[n] = output * damping_gain(amp_deg);
+        n += 1;
+    }
+    (u, n)
 }
 
 /// The number of samples of `ts` in a step of `h`: a whole number, at least one and no more
@@ -325,6 +433,49 @@ mod tests {
             p.step([a; 4], 0.01).expect("a step");
         }
         p.pose().altitude()
+    }
+
+    #[test]
+    fn the_actuator_lags_the_commands_by_its_time_constant() {
+        // No lag: the commands themselves.
+        let mut none = Actuator::new(0.0, 0.01, 60.0);
+        assert_eq!(
+            none.step([90.0, -90.0, 0.0, 30.0]),
+            [90.0, -90.0, 0.0, 30.0]
+        );
+        // 0.05 s at 0.01 s, a step from 60 to 90 deg: after one time constant (5 samples)
+        // the state has come 1 - 1/e of the way; each sample's mean lies between its ends.
+        let mut lag = Actuator::new(0.05, 0.01, 60.0);
+        let mut before = 60.0;
+        for _ in 0..5 {
+            let mean = lag.step([90.0; 4])[0];
+            assert!(before < mean && mean < lag.state[0], "{before} {mean}");
+            before = lag.state[0];
+        }
+        let want = 90.0 - 30.0 * (-1.0f64).exp();
+        assert!((lag.state[0] - want).abs() < 1e-12, "{}", lag.state[0]);
+    }
+
+    #[test]
+    fn a_model_may_take_the_lift_shaped_amplitudes_and_the_damping() {
+        let names = |v: &[&str]| v.iter().map(|s| s.to_string()).collect::<Vec<_>>();
+        assert!(allowed_inputs(&names(&INPUTS)));
+        assert!(allowed_inputs(&names(&LIFT)));
+        let mut all = names(&LIFT);
+        all.extend(names(&ATTITUDE));
+        all.push(DAMPING.into());
+        assert!(allowed_inputs(&all));
+        // Mixed forms, or the damping anywhere but last, are refused.
+        let mut mixed = names(&INPUTS);
+        mixed[3] = LIFT[3].into();
+        assert!(!allowed_inputs(&mixed));
+        let mut early = names(&INPUTS);
+        early.push(DAMPING.into());
+        early.extend(names(&ATTITUDE));
+        assert!(!allowed_inputs(&early));
+        assert_eq!(lift_shaped(-90.0), -90.0);
+        assert_eq!(lift_shaped(45.0), 22.5);
+        assert_eq!(damping_gain([90.0, -90.0, 45.0, 45.0]), 0.75);
     }
 
     #[test]

@@ -65,6 +65,19 @@ pub struct ModelSettings {
     /// Outputs whose models also take the attitude (roll and pitch, rad) as inputs, e.g.
     /// ["v_bx", "v_by"]: the lateral velocities integrate the tilt. None in the paper's setting.
     pub attitude_inputs: Vec<String>,
+    /// Outputs whose models take the amplitudes lift-shaped, a |a| / 90 deg, in their place,
+    /// e.g. ["v_bz"]: the lift goes as a |a|, so on these inputs it is linear up to the full
+    /// climb. None in the paper's setting.
+    pub lift_inputs: Vec<String>,
+    /// Outputs whose models also take their own output times the mean |amplitude| / 90 deg,
+    /// e.g. ["v_bz"]: the flapping counter-force goes as |a| times the velocity, so the time
+    /// constant shrinks as the amplitude grows. None in the paper's setting.
+    pub damping_inputs: Vec<String>,
+    /// s: every model sees the amplitudes through a first-order lag of this time constant,
+    /// the actuators' state rather than the commands (the physics plant's actuators are a
+    /// 0.05 s lag); the plant file declares it, and the plant FMU runs the same lag. 0 = the
+    /// commands (the paper's setting).
+    pub actuator_time_constant: f64,
 }
 
 impl Default for Config {
@@ -109,6 +122,9 @@ impl Default for ModelSettings {
             ridge: 1e-8,
             rest_at_trim: true,
             attitude_inputs: Vec::new(),
+            lift_inputs: Vec::new(),
+            damping_inputs: Vec::new(),
+            actuator_time_constant: 0.0,
         }
     }
 }
@@ -166,14 +182,25 @@ impl Config {
                 m.least_squares
             ));
         }
-        if let Some(bad) = m
-            .attitude_inputs
-            .iter()
-            .find(|o| !super::flight::OUTPUTS.contains(&o.as_str()))
-        {
+        for (key, outputs) in [
+            ("attitude_inputs", &m.attitude_inputs),
+            ("lift_inputs", &m.lift_inputs),
+            ("damping_inputs", &m.damping_inputs),
+        ] {
+            if let Some(bad) = outputs
+                .iter()
+                .find(|o| !super::flight::OUTPUTS.contains(&o.as_str()))
+            {
+                return Err(anyhow!(
+                    "model.{key}: {bad:?} is not an output ({:?})",
+                    super::flight::OUTPUTS
+                ));
+            }
+        }
+        if !(m.actuator_time_constant.is_finite() && m.actuator_time_constant >= 0.0) {
             return Err(anyhow!(
-                "model.attitude_inputs: {bad:?} is not an output ({:?})",
-                super::flight::OUTPUTS
+                "model.actuator_time_constant = {} must be >= 0 (s)",
+                m.actuator_time_constant
             ));
         }
         if !(m.ridge.is_finite() && m.ridge >= 0.0) {

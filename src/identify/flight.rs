@@ -19,18 +19,81 @@ use mav_physics::{
 };
 use nalgebra::DMatrix;
 
+use fmu_plant::identified::{damping_gain, lift_shaped, Actuator, DAMPING, LIFT};
 pub use fmu_plant::identified::{ATTITUDE, INPUTS, OUTPUTS};
 
-impl Flight {
-    /// The inputs of a model: the amplitudes, and the attitude if it takes it.
-    pub fn inputs(&self, with_attitude: bool) -> DMatrix<f64> {
-        if !with_attitude {
-            return self.u.clone();
+/// What a model takes besides its own past (`model.lift_inputs`, `attitude_inputs` and
+/// `damping_inputs`), in the plant file's order.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ModelInputs {
+    /// The amplitudes lift-shaped, in their place.
+    pub lift: bool,
+    /// Roll and pitch after the amplitudes.
+    pub attitude: bool,
+    /// Last, the model's own output times the mean |amplitude| / 90 deg.
+    pub damping: bool,
+    /// s, the actuator lag every model sees the amplitudes through (0 = the commands), and
+    /// the sample time it is sampled at.
+    pub actuator_time_constant: f64,
+    pub sample_time: f64,
+}
+
+impl ModelInputs {
+    pub fn names(&self) -> Vec<&'static str> {
+        let amplitudes = if self.lift { &LIFT } else { &INPUTS };
+        let mut names = amplitudes.to_vec();
+        if self.attitude {
+            names.extend(ATTITUDE);
         }
-        let mut u = DMatrix::zeros(self.u.nrows(), INPUTS.len() + ATTITUDE.len());
-        u.columns_mut(0, INPUTS.len()).copy_from(&self.u);
-        u.columns_mut(INPUTS.len(), ATTITUDE.len())
-            .copy_from(&self.attitude);
+        if self.damping {
+            names.push(DAMPING);
+        }
+        names
+    }
+
+    /// The inputs at rest with every amplitude at `trim`: level, every output 0.
+    pub fn at_rest(&self, trim: f64) -> Vec<f64> {
+        let a = if self.lift { lift_shaped(trim) } else { trim };
+        let mut u = vec![a; INPUTS.len()];
+        u.resize(self.names().len(), 0.0);
+        u
+    }
+}
+
+impl Flight {
+    /// The amplitudes the models see at each sample: the commands through the actuator lag.
+    fn actuated(&self, m: &ModelInputs) -> Vec<[f64; 4]> {
+        // The physics plant's actuators start at the trim, as the flight does.
+        let mut actuator = Actuator::new(m.actuator_time_constant, m.sample_time, self.hover);
+        (0..self.u.nrows())
+            .map(|k| actuator.step([0, 1, 2, 3].map(|j| self.u[(k, j)])))
+            .collect()
+    }
+
+    /// The gain the damping input puts on the output at each sample.
+    pub fn damping_gains(&self, m: &ModelInputs) -> Vec<f64> {
+        self.actuated(m).into_iter().map(damping_gain).collect()
+    }
+
+    /// The recorded inputs of the model of output `o` (the damping from the recorded output).
+    pub fn inputs(&self, o: usize, m: &ModelInputs) -> DMatrix<f64> {
+        let mut u = DMatrix::zeros(self.u.nrows(), m.names().len());
+        for (k, amps) in self.actuated(m).into_iter().enumerate() {
+            let mut j = 0;
+            for a in amps {
+                u[(k, j)] = if m.lift { lift_shaped(a) } else { a };
+                j += 1;
+            }
+            if m.attitude {
+                for i in 0..ATTITUDE.len() {
+                    u[(k, j)] = self.attitude[(k, i)];
+                    j += 1;
+                }
+            }
+            if m.damping {
+                u[(k, j)] = self.y[(k, o)] * damping_gain(amps);
+            }
+        }
         u
     }
 }

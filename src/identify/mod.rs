@@ -10,7 +10,7 @@ pub mod flight;
 use crate::plot::{self, Series, COLORS};
 use anyhow::anyhow;
 use config::Config;
-use flight::{fly, fly_model, Flight, Signal, ATTITUDE, INPUTS, OUTPUTS};
+use flight::{fly, fly_model, Flight, ModelInputs, Signal, INPUTS, OUTPUTS};
 use fmu_plant::identified::PlantModel;
 use fuzzy::{
     Collapse, FcmOptions, LsMethod, LsOptions, Metrics, NarxModel, NarxStructure, NormKind,
@@ -27,8 +27,8 @@ pub fn installed_model_path() -> PathBuf {
 /// amplitudes. Cross-output regressors made the coupled MIMO free run unstable (the lateral
 /// velocities integrate the attitude, which no output measures), so each output stands alone.
 pub struct Identified {
-    pub ts: Vec<NarxModel>,
-    pub arx: Vec<NarxModel>,
+    pub ts: PlantModel,
+    pub arx: PlantModel,
     /// One line per FCM setting tried, saying whether it collapsed.
     pub clustering_notes: Vec<String>,
     pub rows: Vec<MetricRow>,
@@ -166,24 +166,24 @@ pub fn identify(config: &Config) -> anyhow::Result<Identified> {
     let (mut ts_models, mut arx_models, mut rows) = (Vec::new(), Vec::new(), Vec::new());
     let mut clustering_notes = paper_setting_check(config, &train)?;
     for (o, name) in OUTPUTS.iter().enumerate() {
-        let with_attitude = s.attitude_inputs.iter().any(|a| a == name);
-        let inputs: Vec<&str> = if with_attitude {
-            INPUTS.iter().chain(&ATTITUDE).copied().collect()
-        } else {
-            INPUTS.to_vec()
+        let listed = |list: &[String]| list.iter().any(|a| a == name);
+        let takes = ModelInputs {
+            lift: listed(&s.lift_inputs),
+            attitude: listed(&s.attitude_inputs),
+            damping: listed(&s.damping_inputs),
+            actuator_time_constant: s.actuator_time_constant,
+            sample_time: config.step,
         };
+        let inputs = takes.names();
         let structure = NarxStructure::uniform(1, s.output_lags, inputs.len(), s.input_lags);
         let names = || SignalNames::new(inputs.iter().copied(), [*name]);
-        // At rest at the trim: every amplitude at it, level, every output 0.
-        let mut rest = vec![train.hover; INPUTS.len()];
-        rest.resize(inputs.len(), 0.0);
         let at_rest = fuzzy::SteadyState {
-            u: rest,
+            u: takes.at_rest(train.hover),
             y: vec![0.0],
         };
         let steady = s.rest_at_trim.then_some(&at_rest);
         let y = column(&train.y, o);
-        let train_u = train.inputs(with_attitude);
+        let train_u = train.inputs(o, &takes);
         let (mut ts, f) = NarxModel::fit_ts(
             &train_u,
             &y,
@@ -216,7 +216,15 @@ pub fn identify(config: &Config) -> anyhow::Result<Identified> {
             for (split, flight) in [("training", &train), ("validation", &validation)] {
                 // The attitude, where a model takes it, is the recorded one here: only the
                 // closed loop below feeds back the model's own.
-                let ev = model.evaluate(&flight.inputs(with_attitude), &column(&flight.y, o))?;
+                let measured = column(&flight.y, o);
+                let mut ev = model.evaluate(&flight.inputs(o, &takes), &measured)?;
+                if takes.damping {
+                    // Its own output in the damping too, or the free run would be partly a
+                    // one-step prediction.
+                    let y = damped_free_run(model, flight, o, &takes)?;
+                    ev.free_run = Metrics::compute(&measured, &y, 1)?;
+                    ev.free_run_prediction.y = y;
+                }
                 for (mode, m) in [("one-step", &ev.one_step), ("free-run", &ev.free_run)] {
                     rows.push(MetricRow {
                         output: name.to_string(),
@@ -237,12 +245,14 @@ pub fn identify(config: &Config) -> anyhow::Result<Identified> {
         ts_models.push(ts);
         arx_models.push(arx);
     }
+    let plant = |models| PlantModel {
+        sample_time: config.step,
+        models,
+        actuator_time_constant: s.actuator_time_constant,
+    };
+    let (ts, arx) = (plant(ts_models), plant(arx_models));
     let mut closed_loop = Vec::new();
-    for (label, models) in [("ts", &ts_models), ("arx", &arx_models)] {
-        let plant = PlantModel {
-            sample_time: config.step,
-            models: models.clone(),
-        };
+    for (label, plant) in [("ts", &ts), ("arx", &arx)] {
         for (split, signal, flight) in [
             ("training", Signal::Sweep(e), &train),
             (
@@ -251,7 +261,7 @@ pub fn identify(config: &Config) -> anyhow::Result<Identified> {
                 &validation,
             ),
         ] {
-            let flown = fly_model(&plant, signal, config.duration, config.step)?;
+            let flown = fly_model(plant, signal, config.duration, config.step)?;
             // Scored from the first sample a model predicts, as the free run is.
             let m = Metrics::compute(&flight.y, &flown.y, 1)?;
             for (o, name) in OUTPUTS.iter().enumerate() {
@@ -281,8 +291,8 @@ pub fn identify(config: &Config) -> anyhow::Result<Identified> {
     let order = |r: &MetricRow| (r.model != "ts", r.split != "training", mode(r.mode));
     rows.sort_by_key(|r| order(r));
     Ok(Identified {
-        ts: ts_models,
-        arx: arx_models,
+        ts,
+        arx,
         clustering_notes,
         rows,
         validation,
@@ -291,6 +301,29 @@ pub fn identify(config: &Config) -> anyhow::Result<Identified> {
         ts_closed_loop,
         arx_closed_loop,
     })
+}
+
+/// The free run of the model of output `o` that takes the damping input, from the measured
+/// output at 0 with its own output fed back into the damping (as the plant FMU runs it).
+fn damped_free_run(
+    model: &NarxModel,
+    flight: &Flight,
+    o: usize,
+    takes: &ModelInputs,
+) -> anyhow::Result<nalgebra::DMatrix<f64>> {
+    let mut u = flight.inputs(o, takes);
+    let gains = flight.damping_gains(takes);
+    let last = u.ncols() - 1;
+    let row =
+        |u: &nalgebra::DMatrix<f64>, k: usize| -> Vec<f64> { u.row(k).iter().copied().collect() };
+    let mut y = nalgebra::DMatrix::zeros(u.nrows(), 1);
+    y[0] = flight.y[(0, o)];
+    let mut sim = fuzzy::NarxSimulator::new(model.clone(), &[y[0]], &row(&u, 0))?;
+    for k in 0..u.nrows() - 1 {
+        u[(k, last)] = y[k] * gains[k];
+        y[k + 1] = sim.step(&row(&u, k))[0];
+    }
+    Ok(y)
 }
 
 fn fmt(x: Option<f64>, digits: usize) -> String {
@@ -310,12 +343,11 @@ pub fn run(config: &Config, out: &Path, install: bool, plots: bool) -> anyhow::R
         let p = out.join(name);
         std::fs::write(&p, text).map_err(|e| anyhow!("cannot write {}: {e}", p.display()))
     };
-    let ts_json = fmu_plant::identified::bundle(&id.ts, config.step).map_err(anyhow::Error::msg)?;
+    let ts_json = fmu_plant::identified::bundle(&id.ts).map_err(anyhow::Error::msg)?;
     write("ts_model.json", &ts_json)?;
-    let arx_json =
-        fmu_plant::identified::bundle(&id.arx, config.step).map_err(anyhow::Error::msg)?;
+    let arx_json = fmu_plant::identified::bundle(&id.arx).map_err(anyhow::Error::msg)?;
     write("arx_model.json", &arx_json)?;
-    let trims = hover_trims(&id, config.step)?;
+    let trims = hover_trims(&id)?;
     crate::csv_file::write(
         &out.join("trim.csv"),
         &["model", "hover_amplitude_deg"],
@@ -326,7 +358,7 @@ pub fn run(config: &Config, out: &Path, install: bool, plots: bool) -> anyhow::R
             ]
         }),
     )?;
-    let climbs = climbs(&id, config.step)?;
+    let climbs = climbs(&id)?;
     let physics = climbs[0].1;
     crate::csv_file::write(
         &out.join("climb.csv"),
@@ -404,27 +436,19 @@ pub fn run(config: &Config, out: &Path, install: bool, plots: bool) -> anyhow::R
 }
 
 /// The full-amplitude climb of the physics plant and of both identified models.
-pub fn climbs(id: &Identified, step: f64) -> anyhow::Result<Vec<(&'static str, climb::Climb)>> {
-    let mut out = vec![("physics", climb::physics(step)?)];
-    for (name, models) in [("ts", &id.ts), ("arx", &id.arx)] {
-        let model = PlantModel {
-            sample_time: step,
-            models: models.clone(),
-        };
-        out.push((name, climb::model(&model)?));
+pub fn climbs(id: &Identified) -> anyhow::Result<Vec<(&'static str, climb::Climb)>> {
+    let mut out = vec![("physics", climb::physics(id.ts.sample_time)?)];
+    for (name, model) in [("ts", &id.ts), ("arx", &id.arx)] {
+        out.push((name, climb::model(model)?));
     }
     Ok(out)
 }
 
 /// The hover trim of the physics plant the data came from and of both identified models.
-pub fn hover_trims(id: &Identified, step: f64) -> anyhow::Result<Vec<(&'static str, Option<f64>)>> {
+pub fn hover_trims(id: &Identified) -> anyhow::Result<Vec<(&'static str, Option<f64>)>> {
     let physics = mav_physics::hover_amplitude_cycle_averaged(&mav_physics::PlantParams::default());
     let mut out = vec![("physics", Some(physics))];
-    for (name, models) in [("ts", &id.ts), ("arx", &id.arx)] {
-        let model = fmu_plant::identified::PlantModel {
-            sample_time: step,
-            models: models.clone(),
-        };
+    for (name, model) in [("ts", &id.ts), ("arx", &id.arx)] {
         out.push((
             name,
             model
