@@ -162,6 +162,20 @@ fn through_the_actuator_with_lift_and_damping_v_bz_climbs_like_the_vehicle() {
 }
 
 #[test]
+fn with_the_same_structure_on_the_rates_w_by_follows_closer_in_closed_loop() {
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/identify/structured.toml");
+    let id = identify::identify(&Config::load(&path).unwrap()).unwrap();
+    // 69.5 % today (58.4 % in the default, 55.7 % with the lag alone), 90.3 % for v_by
+    // (79.1 % ARX) and 99.5 % for v_bz.
+    let cl = |output, model| validation_vaf(&id, output, model, "closed-loop");
+    assert!(cl("w_by", "ts") >= 65.0, "w_by: {} %", cl("w_by", "ts"));
+    assert!(cl("v_by", "ts") >= 85.0, "v_by: {} %", cl("v_by", "ts"));
+    assert!(cl("v_by", "ts") > cl("v_by", "arx"));
+    assert!(cl("v_bz", "ts") >= 98.0, "v_bz: {} %", cl("v_bz", "ts"));
+}
+
+#[test]
 fn the_named_configurations_load() {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/identify");
     let mut n = 0;
@@ -211,6 +225,13 @@ fn impossible_settings_are_refused_with_the_key() {
         .unwrap_err()
         .to_string()
         .contains("model.lift_inputs"));
+    let mut c = Config::default();
+    c.excitation.differential_binary = [f64::NAN, 1.0];
+    assert!(c
+        .validate()
+        .unwrap_err()
+        .to_string()
+        .contains("excitation.differential_binary"));
     let mut c = Config::default();
     c.model.actuator_time_constant = -0.05;
     assert!(c

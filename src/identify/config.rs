@@ -37,6 +37,13 @@ pub struct Excitation {
     /// top climb rate. 0 = none (the sweep alone reaches full amplitude only at its crests).
     pub full_climb_hold: f64,
     pub full_climb_period: f64,
+    /// Training: a random binary signal of ± these (roll, pitch) amplitudes, deg, added to the
+    /// differential sines, a new sign drawn every `differential_binary_clock` s. Its crest
+    /// factor is 1 (every sample at the full amplitude), so it excites the rates as much as
+    /// its bound allows; the sines of 0.5 deg hardly do. [0, 0] = none. The validation flight
+    /// is unchanged by it.
+    pub differential_binary: [f64; 2],
+    pub differential_binary_clock: f64,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -103,6 +110,8 @@ impl Default for Excitation {
             step_hold: [0.3, 2.0],
             full_climb_hold: 0.0,
             full_climb_period: 20.0,
+            differential_binary: [0.0, 0.0],
+            differential_binary_clock: 0.1,
         }
     }
 }
@@ -239,6 +248,17 @@ impl Config {
         {
             return Err(anyhow!(
                 "excitation.full_climb_hold must be >= 0 and below excitation.full_climb_period"
+            ));
+        }
+        if !(e
+            .differential_binary
+            .iter()
+            .all(|a| a.is_finite() && *a >= 0.0)
+            && e.differential_binary_clock.is_finite()
+            && e.differential_binary_clock >= self.step)
+        {
+            return Err(anyhow!(
+                "excitation.differential_binary must be amplitudes >= 0 (deg) and excitation.differential_binary_clock at least one step (s)"
             ));
         }
         Ok(())

@@ -124,7 +124,7 @@ struct Schedule {
 fn sweep(e: &Excitation, n: usize, h: f64) -> Schedule {
     let tau = std::f64::consts::TAU;
     let per = e.collective_amplitude / e.collective_frequencies.len() as f64;
-    let rows = (0..n)
+    let mut rows: Vec<[f64; 4]> = (0..n)
         .map(|k| {
             let t = k as f64 * h;
             let c: f64 = e
@@ -140,11 +140,33 @@ fn sweep(e: &Excitation, n: usize, h: f64) -> Schedule {
             [c, d(0), d(1), d(2)]
         })
         .collect();
+    add_binary(&mut rows, e, h);
     let (hold, period) = (e.full_climb_hold, e.full_climb_period);
     let full = (0..n)
         .map(|k| hold > 0.0 && (k as f64 * h) % period >= period - hold)
         .collect();
     Schedule { rows, full }
+}
+
+/// Seed of the training's random binary signal: fixed, as the sweep is deterministic, and not
+/// the validation's seed, so that the two flights differ.
+const BINARY_SEED: u64 = 0x5eed_b1a7;
+
+/// Add the random binary signal of `excitation.differential_binary` to roll and pitch.
+fn add_binary(rows: &mut [[f64; 4]], e: &Excitation, h: f64) {
+    if e.differential_binary == [0.0, 0.0] {
+        return;
+    }
+    let clock = (e.differential_binary_clock / h).round().max(1.0) as usize;
+    let mut rng = SplitMix64::new(BINARY_SEED);
+    let mut signs = [0.0; 2];
+    for (k, row) in rows.iter_mut().enumerate() {
+        if k % clock == 0 {
+            signs = [(); 2].map(|_| if rng.uniform() < 0.5 { -1.0 } else { 1.0 });
+        }
+        row[1] += e.differential_binary[0] * signs[0];
+        row[2] += e.differential_binary[1] * signs[1];
+    }
 }
 
 fn random_steps(e: &Excitation, seed: u64, n: usize, h: f64) -> Schedule {
@@ -337,4 +359,44 @@ fn fly_vehicle(
         attitude,
         hover,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_binary_signal_is_at_full_amplitude_and_switches_on_its_clock() {
+        let plain = Excitation {
+            differential_amplitude: [0.0; 3],
+            ..Excitation::default()
+        };
+        let binary = Excitation {
+            differential_binary: [2.0, 1.0],
+            differential_binary_clock: 0.1,
+            ..plain.clone()
+        };
+        let (n, h) = (1000, 0.01);
+        let (a, b) = (sweep(&plain, n, h), sweep(&binary, n, h));
+        let mut switches = [0; 2];
+        for k in 0..n {
+            // Collective and yaw untouched; roll and pitch at their full amplitude always
+            // (crest factor 1).
+            assert_eq!([a.rows[k][0], a.rows[k][3]], [b.rows[k][0], b.rows[k][3]]);
+            assert_eq!([a.rows[k][1], a.rows[k][2]], [0.0, 0.0]);
+            assert_eq!(b.rows[k][1].abs(), 2.0);
+            assert_eq!(b.rows[k][2].abs(), 1.0);
+            for (j, count) in switches.iter_mut().enumerate() {
+                if k > 0 && b.rows[k][1 + j] != b.rows[k - 1][1 + j] {
+                    assert_eq!(k % 10, 0, "switches only on the 0.1 s clock");
+                    *count += 1;
+                }
+            }
+        }
+        // 99 clock ticks after the first, about half of them switch.
+        assert!(
+            switches.iter().all(|s| (30..70).contains(s)),
+            "{switches:?}"
+        );
+    }
 }
