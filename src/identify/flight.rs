@@ -19,18 +19,81 @@ use mav_physics::{
 };
 use nalgebra::DMatrix;
 
+use fmu_plant::identified::{damping_gain, lift_shaped, Actuator, DAMPING, LIFT};
 pub use fmu_plant::identified::{ATTITUDE, INPUTS, OUTPUTS};
 
-impl Flight {
-    /// The inputs of a model: the amplitudes, and the attitude if it takes it.
-    pub fn inputs(&self, with_attitude: bool) -> DMatrix<f64> {
-        if !with_attitude {
-            return self.u.clone();
+/// What a model takes besides its own past (`model.lift_inputs`, `attitude_inputs` and
+/// `damping_inputs`), in the plant file's order.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ModelInputs {
+    /// The amplitudes lift-shaped, in their place.
+    pub lift: bool,
+    /// Roll and pitch after the amplitudes.
+    pub attitude: bool,
+    /// Last, the model's own output times the mean |amplitude| / 90 deg.
+    pub damping: bool,
+    /// s, the actuator lag every model sees the amplitudes through (0 = the commands), and
+    /// the sample time it is sampled at.
+    pub actuator_time_constant: f64,
+    pub sample_time: f64,
+}
+
+impl ModelInputs {
+    pub fn names(&self) -> Vec<&'static str> {
+        let amplitudes = if self.lift { &LIFT } else { &INPUTS };
+        let mut names = amplitudes.to_vec();
+        if self.attitude {
+            names.extend(ATTITUDE);
         }
-        let mut u = DMatrix::zeros(self.u.nrows(), INPUTS.len() + ATTITUDE.len());
-        u.columns_mut(0, INPUTS.len()).copy_from(&self.u);
-        u.columns_mut(INPUTS.len(), ATTITUDE.len())
-            .copy_from(&self.attitude);
+        if self.damping {
+            names.push(DAMPING);
+        }
+        names
+    }
+
+    /// The inputs at rest with every amplitude at `trim`: level, every output 0.
+    pub fn at_rest(&self, trim: f64) -> Vec<f64> {
+        let a = if self.lift { lift_shaped(trim) } else { trim };
+        let mut u = vec![a; INPUTS.len()];
+        u.resize(self.names().len(), 0.0);
+        u
+    }
+}
+
+impl Flight {
+    /// The amplitudes the models see at each sample: the commands through the actuator lag.
+    fn actuated(&self, m: &ModelInputs) -> Vec<[f64; 4]> {
+        // The physics plant's actuators start at the trim, as the flight does.
+        let mut actuator = Actuator::new(m.actuator_time_constant, m.sample_time, self.hover);
+        (0..self.u.nrows())
+            .map(|k| actuator.step([0, 1, 2, 3].map(|j| self.u[(k, j)])))
+            .collect()
+    }
+
+    /// The gain the damping input puts on the output at each sample.
+    pub fn damping_gains(&self, m: &ModelInputs) -> Vec<f64> {
+        self.actuated(m).into_iter().map(damping_gain).collect()
+    }
+
+    /// The recorded inputs of the model of output `o` (the damping from the recorded output).
+    pub fn inputs(&self, o: usize, m: &ModelInputs) -> DMatrix<f64> {
+        let mut u = DMatrix::zeros(self.u.nrows(), m.names().len());
+        for (k, amps) in self.actuated(m).into_iter().enumerate() {
+            let mut j = 0;
+            for a in amps {
+                u[(k, j)] = if m.lift { lift_shaped(a) } else { a };
+                j += 1;
+            }
+            if m.attitude {
+                for i in 0..ATTITUDE.len() {
+                    u[(k, j)] = self.attitude[(k, i)];
+                    j += 1;
+                }
+            }
+            if m.damping {
+                u[(k, j)] = self.y[(k, o)] * damping_gain(amps);
+            }
+        }
         u
     }
 }
@@ -61,7 +124,7 @@ struct Schedule {
 fn sweep(e: &Excitation, n: usize, h: f64) -> Schedule {
     let tau = std::f64::consts::TAU;
     let per = e.collective_amplitude / e.collective_frequencies.len() as f64;
-    let rows = (0..n)
+    let mut rows: Vec<[f64; 4]> = (0..n)
         .map(|k| {
             let t = k as f64 * h;
             let c: f64 = e
@@ -77,11 +140,33 @@ fn sweep(e: &Excitation, n: usize, h: f64) -> Schedule {
             [c, d(0), d(1), d(2)]
         })
         .collect();
+    add_binary(&mut rows, e, h);
     let (hold, period) = (e.full_climb_hold, e.full_climb_period);
     let full = (0..n)
         .map(|k| hold > 0.0 && (k as f64 * h) % period >= period - hold)
         .collect();
     Schedule { rows, full }
+}
+
+/// Seed of the training's random binary signal: fixed, as the sweep is deterministic, and not
+/// the validation's seed, so that the two flights differ.
+const BINARY_SEED: u64 = 0x5eed_b1a7;
+
+/// Add the random binary signal of `excitation.differential_binary` to roll and pitch.
+fn add_binary(rows: &mut [[f64; 4]], e: &Excitation, h: f64) {
+    if e.differential_binary == [0.0, 0.0] {
+        return;
+    }
+    let clock = (e.differential_binary_clock / h).round().max(1.0) as usize;
+    let mut rng = SplitMix64::new(BINARY_SEED);
+    let mut signs = [0.0; 2];
+    for (k, row) in rows.iter_mut().enumerate() {
+        if k % clock == 0 {
+            signs = [(); 2].map(|_| if rng.uniform() < 0.5 { -1.0 } else { 1.0 });
+        }
+        row[1] += e.differential_binary[0] * signs[0];
+        row[2] += e.differential_binary[1] * signs[1];
+    }
 }
 
 fn random_steps(e: &Excitation, seed: u64, n: usize, h: f64) -> Schedule {
@@ -274,4 +359,44 @@ fn fly_vehicle(
         attitude,
         hover,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_binary_signal_is_at_full_amplitude_and_switches_on_its_clock() {
+        let plain = Excitation {
+            differential_amplitude: [0.0; 3],
+            ..Excitation::default()
+        };
+        let binary = Excitation {
+            differential_binary: [2.0, 1.0],
+            differential_binary_clock: 0.1,
+            ..plain.clone()
+        };
+        let (n, h) = (1000, 0.01);
+        let (a, b) = (sweep(&plain, n, h), sweep(&binary, n, h));
+        let mut switches = [0; 2];
+        for k in 0..n {
+            // Collective and yaw untouched; roll and pitch at their full amplitude always
+            // (crest factor 1).
+            assert_eq!([a.rows[k][0], a.rows[k][3]], [b.rows[k][0], b.rows[k][3]]);
+            assert_eq!([a.rows[k][1], a.rows[k][2]], [0.0, 0.0]);
+            assert_eq!(b.rows[k][1].abs(), 2.0);
+            assert_eq!(b.rows[k][2].abs(), 1.0);
+            for (j, count) in switches.iter_mut().enumerate() {
+                if k > 0 && b.rows[k][1 + j] != b.rows[k - 1][1 + j] {
+                    assert_eq!(k % 10, 0, "switches only on the 0.1 s clock");
+                    *count += 1;
+                }
+            }
+        }
+        // 99 clock ticks after the first, about half of them switch.
+        assert!(
+            switches.iter().all(|s| (30..70).contains(s)),
+            "{switches:?}"
+        );
+    }
 }
