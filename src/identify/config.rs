@@ -1,6 +1,7 @@
 //! Settings of `fwmav identify`, from defaults or a TOML file (unknown keys are refused).
 
 use anyhow::anyhow;
+use fuzzy::{ClusterSpace, LsMethod};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -61,9 +62,9 @@ pub struct ModelSettings {
     /// Past inputs per input signal, u(k), u(k-1), ...
     pub input_lags: usize,
     /// "product" (cluster [regressors, outputs] together: genfis3, Babuska) or "input".
-    pub cluster_space: String,
+    pub cluster_space: ClusterSpace,
     /// "local" (per-rule weighted least squares) or "global".
-    pub least_squares: String,
+    pub least_squares: LsMethod,
     pub ridge: f64,
     /// Fit every model to be exactly at rest at the flight test's hover trim (all four
     /// amplitudes at the trim, every output 0), a constraint on the least squares. Without it
@@ -126,8 +127,8 @@ impl Default for ModelSettings {
             max_iterations: 500,
             output_lags: 1,
             input_lags: 1,
-            cluster_space: "product".into(),
-            least_squares: "local".into(),
+            cluster_space: ClusterSpace::Product,
+            least_squares: LsMethod::Local,
             ridge: 1e-8,
             rest_at_trim: true,
             attitude_inputs: Vec::new(),
@@ -178,18 +179,6 @@ impl Config {
         }
         if m.input_lags == 0 {
             return Err(anyhow!("model.input_lags must be at least 1"));
-        }
-        if m.cluster_space != "product" && m.cluster_space != "input" {
-            return Err(anyhow!(
-                "model.cluster_space = {:?}: use \"product\" or \"input\"",
-                m.cluster_space
-            ));
-        }
-        if m.least_squares != "local" && m.least_squares != "global" {
-            return Err(anyhow!(
-                "model.least_squares = {:?}: use \"local\" or \"global\"",
-                m.least_squares
-            ));
         }
         for (key, outputs) in [
             ("attitude_inputs", &m.attitude_inputs),

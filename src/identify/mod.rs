@@ -13,8 +13,8 @@ use config::Config;
 use flight::{fly, fly_model, Flight, ModelInputs, Signal, INPUTS, OUTPUTS};
 use fmu_plant::identified::PlantModel;
 use fuzzy::{
-    Collapse, FcmOptions, LsMethod, LsOptions, Metrics, NarxModel, NarxStructure, NormKind,
-    SignalNames, TsFitOptions,
+    Collapse, FcmOptions, LsOptions, Metrics, NarxModel, NarxStructure, NormKind, SignalNames,
+    TsFitOptions,
 };
 use std::path::{Path, PathBuf};
 
@@ -87,17 +87,9 @@ fn ts_options(config: &Config, m: f64) -> TsFitOptions {
         restarts: s.restarts,
         ..FcmOptions::new(s.clusters)
     };
-    opts.cluster_space = if s.cluster_space == "input" {
-        fuzzy::ClusterSpace::Input
-    } else {
-        fuzzy::ClusterSpace::Product
-    };
+    opts.cluster_space = s.cluster_space;
     opts.ls = LsOptions {
-        method: if s.least_squares == "global" {
-            LsMethod::Global
-        } else {
-            LsMethod::Local
-        },
+        method: s.least_squares,
         ridge: s.ridge,
     };
     opts
