@@ -279,6 +279,7 @@ fn check_enumeration(v: &Variable, e: &Enumeration) -> Result<(), String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::{Integer, Real};
 
     fn with(v: Variable) -> Result<Description, String> {
         Description::new(ModelInfo {
@@ -296,7 +297,7 @@ mod tests {
 
     fn selector(start: i32, items: &[(i32, &'static str)]) -> Variable {
         let e = Enumeration::new("t.Mode", "A mode", items, |(v, n)| (v, n, ""));
-        Variable::parameter("mode", 1, Start::Integer(start)).enumeration(e)
+        Variable::parameter("mode", Integer::new(1), start).enumeration(e)
     }
 
     #[test]
@@ -313,13 +314,13 @@ mod tests {
             "the items are the range"
         );
         let e = Enumeration::new("t.Mode", "", &both, |(v, n)| (v, n, ""));
-        let real = Variable::parameter("gain", 1, Start::Real(0.0)).enumeration(e);
+        let real = Variable::parameter("gain", Real::new(1), 0.0).enumeration(e);
         assert!(with(real).is_err(), "only an Integer is an Enumeration");
     }
 
     #[test]
     fn a_range_admits_what_a_set_call_takes_and_the_start_lies_in_it() {
-        let gain = |start| Variable::parameter("gain", 1, Start::Real(start)).range(0.0, 10.0);
+        let gain = |start| Variable::parameter("gain", Real::new(1), start).range(0.0, 10.0);
         let open = gain(1.0).min_exclusive();
         assert_eq!(open.range_text(), "(0, 10]");
         assert!(open
@@ -328,7 +329,7 @@ mod tests {
             .contains("value 0 is outside (0, 10]"));
         assert!(gain(1.0).admits(0.0).is_ok(), "a closed minimum is in");
         assert!(open.admits(10.0).is_ok() && open.admits(10.5).is_err());
-        let unbounded = Variable::parameter("t", 1, Start::Real(0.0)).min(0.0);
+        let unbounded = Variable::parameter("t", Real::new(1), 0.0).min(0.0);
         assert_eq!(unbounded.range_text(), "[0, inf)");
         let e = selector(0, &[(0, "off"), (1, "on")]);
         assert!(e.admits(1.0).is_ok());
@@ -343,8 +344,7 @@ mod tests {
             with(gain(0.0).min_exclusive()).is_err(),
             "a start on the excluded minimum"
         );
-        let exclusive_without_min =
-            Variable::parameter("gain", 1, Start::Real(1.0)).min_exclusive();
+        let exclusive_without_min = Variable::parameter("gain", Real::new(1), 1.0).min_exclusive();
         assert!(with(exclusive_without_min).is_err());
     }
 
@@ -356,7 +356,7 @@ mod tests {
         };
         let mode = |vr, items: &[(i32, &'static str)]| {
             let e = Enumeration::new("t.Mode", "", items, |(v, n)| (v, n, ""));
-            Variable::parameter(&format!("mode{vr}"), vr, Start::Integer(0)).enumeration(e)
+            Variable::parameter(&format!("mode{vr}"), Integer::new(vr), 0).enumeration(e)
         };
         let same = vec![mode(1, &[(0, "a")]), mode(2, &[(0, "a")])];
         let description = Description::new(info(same)).unwrap();
@@ -369,7 +369,7 @@ mod tests {
         assert!(Description::new(info(differ)).is_err());
         let clash = vec![
             mode(1, &[(0, "a")]),
-            Variable::parameter("t.Mode", 2, Start::Real(0.0)),
+            Variable::parameter("t.Mode", Real::new(2), 0.0),
         ];
         assert!(Description::new(info(clash)).is_err());
     }

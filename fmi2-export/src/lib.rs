@@ -12,6 +12,7 @@
 pub mod abi;
 mod description;
 mod doc;
+mod handle;
 mod header;
 mod instance;
 mod logger;
@@ -27,6 +28,7 @@ mod variables;
 mod xml;
 
 pub use description::{Description, ModelInfo, LOG_CATEGORIES, MAX_VALUE_REFERENCE};
+pub use handle::{declare, Boolean, Declared, Field, Group, Integer, Real, Ref, Str, Type, Vr};
 pub use instance::{FsmState, Instance, Snapshot};
 pub use logger::{Logger, Sink};
 pub use model::{Context, Model, StepError};

@@ -3,19 +3,19 @@
 //! tests drive every failure path (a panic, a discarded step, a refused initialization).
 
 use crate::{
-    Context, Dependencies, Enumeration, Model, ModelInfo, Start, StepError, Values, VarType,
-    Variable,
+    Boolean, Context, Dependencies, Enumeration, Integer, Model, ModelInfo, Real, StepError, Str,
+    Values, Variable,
 };
 use serde::{Deserialize, Serialize};
 
-pub const U: u32 = 0;
-pub const Y: u32 = 1;
-pub const X: u32 = 2;
-pub const K: u32 = 3;
-pub const OFFSET: u32 = 4;
-pub const FAULT: u32 = 5;
-pub const ENABLED: u32 = 6;
-pub const LABEL: u32 = 7;
+pub const U: Real = Real::new(0);
+pub const Y: Real = Real::new(1);
+pub const X: Real = Real::new(2);
+pub const K: Real = Real::new(3);
+pub const OFFSET: Real = Real::new(4);
+pub const FAULT: Integer = Integer::new(5);
+pub const ENABLED: Boolean = Boolean::new(6);
+pub const LABEL: Str = Str::new(7);
 
 /// The values of `fault`: which failure path a test drives.
 const FAULTS: [(i32, &str, &str); 4] = [
@@ -40,23 +40,21 @@ impl Model for Trivial {
             author: "fwmav".into(),
             version: env!("CARGO_PKG_VERSION").into(),
             variables: vec![
-                Variable::input("u", U, Start::Real(0.0))
-                    .unit("m")
-                    .describe("Input"),
-                Variable::output("y", Y, VarType::Real)
+                Variable::input("u", U, 0.0).unit("m").describe("Input"),
+                Variable::output("y", Y)
                     .unit("m")
                     .describe("k*u + offset, from the input at the start of the step"),
-                Variable::output("x", X, VarType::Real)
+                Variable::output("x", X)
                     .describe("Integral of u over time")
                     .depends_on(Dependencies::None),
-                Variable::parameter("k", K, Start::Real(1.0))
+                Variable::parameter("k", K, 1.0)
                     .tunable()
                     .range(-1e6, 1e6)
                     .describe("Gain"),
-                Variable::parameter("offset", OFFSET, Start::Real(0.0))
+                Variable::parameter("offset", OFFSET, 0.0)
                     .unit("m")
                     .describe("Offset"),
-                Variable::parameter("fault", FAULT, Start::Integer(0))
+                Variable::parameter("fault", FAULT, 0)
                     .enumeration(Enumeration::new(
                         "fmi2_export.trivial.Fault",
                         "A failure path for the tests",
@@ -64,10 +62,10 @@ impl Model for Trivial {
                         |item| item,
                     ))
                     .describe("Test hook: the failure path to drive"),
-                Variable::parameter("enabled", ENABLED, Start::Boolean(true))
+                Variable::parameter("enabled", ENABLED, true)
                     .tunable()
                     .describe("When false, y holds"),
-                Variable::parameter("label", LABEL, Start::String("trivial".into()))
+                Variable::parameter("label", LABEL, "trivial".into())
                     .describe("A String parameter, for tests"),
             ],
             needs_resources: false,
@@ -81,12 +79,12 @@ impl Model for Trivial {
     }
 
     fn initialize(&mut self, io: &mut Values, _ctx: &Context) -> Result<(), String> {
-        if io.integer(FAULT) == 3 {
+        if io.get(FAULT) == 3 {
             return Err("fault = 3 refuses initialization".into());
         }
         self.x = 0.0;
-        io.set_real(Y, io.real(OFFSET));
-        io.set_real(X, 0.0);
+        io.set(Y, io.get(OFFSET));
+        io.set(X, 0.0);
         Ok(())
     }
 
@@ -97,17 +95,17 @@ impl Model for Trivial {
         io: &mut Values,
         _ctx: &Context,
     ) -> Result<(), StepError> {
-        match io.integer(FAULT) {
+        match io.get(FAULT) {
             1 => panic!("fault = 1 panics in do_step"),
             2 => return Err(StepError::Discard("fault = 2 discards every step".into())),
             _ => {}
         }
-        let u = io.real(U);
+        let u = io.get(U);
         self.x += u * h;
-        if io.boolean(ENABLED) {
-            io.set_real(Y, io.real(K) * u + io.real(OFFSET));
+        if io.get(ENABLED) {
+            io.set(Y, io.get(K) * u + io.get(OFFSET));
         }
-        io.set_real(X, self.x);
+        io.set(X, self.x);
         Ok(())
     }
 }

@@ -2,6 +2,7 @@
 //! models read inputs and write outputs without their own get/set code.
 
 use crate::description::Description;
+use crate::handle::{Ref, Type, Vr};
 use crate::variables::{Start, ValueRef, VarType};
 use serde::{Deserialize, Serialize};
 
@@ -43,35 +44,47 @@ impl Values {
             && self.strings.len() == d.table_len(VarType::String)
     }
 
+    /// The value of a variable, from the table of its type.
     #[inline]
-    pub fn real(&self, vr: ValueRef) -> f64 {
+    pub fn get<T: Type>(&self, h: Vr<T>) -> Ref<'_, T> {
+        T::get(self, h.vr())
+    }
+
+    #[inline]
+    pub fn set<T: Type>(&mut self, h: Vr<T>, x: Ref<'_, T>) {
+        T::set(self, h.vr(), x)
+    }
+
+    // The raw accesses are the ABI's, whose value references the instance has checked.
+    #[inline]
+    pub(crate) fn real(&self, vr: ValueRef) -> f64 {
         self.reals[vr as usize]
     }
     #[inline]
-    pub fn set_real(&mut self, vr: ValueRef, x: f64) {
+    pub(crate) fn set_real(&mut self, vr: ValueRef, x: f64) {
         self.reals[vr as usize] = x;
     }
     #[inline]
-    pub fn integer(&self, vr: ValueRef) -> i32 {
+    pub(crate) fn integer(&self, vr: ValueRef) -> i32 {
         self.integers[vr as usize]
     }
     #[inline]
-    pub fn set_integer(&mut self, vr: ValueRef, x: i32) {
+    pub(crate) fn set_integer(&mut self, vr: ValueRef, x: i32) {
         self.integers[vr as usize] = x;
     }
     #[inline]
-    pub fn boolean(&self, vr: ValueRef) -> bool {
+    pub(crate) fn boolean(&self, vr: ValueRef) -> bool {
         self.booleans[vr as usize]
     }
     #[inline]
-    pub fn set_boolean(&mut self, vr: ValueRef, x: bool) {
+    pub(crate) fn set_boolean(&mut self, vr: ValueRef, x: bool) {
         self.booleans[vr as usize] = x;
     }
     #[inline]
-    pub fn string(&self, vr: ValueRef) -> &str {
+    pub(crate) fn string(&self, vr: ValueRef) -> &str {
         &self.strings[vr as usize]
     }
-    pub fn set_string(&mut self, vr: ValueRef, x: &str) {
+    pub(crate) fn set_string(&mut self, vr: ValueRef, x: &str) {
         x.clone_into(&mut self.strings[vr as usize]);
     }
 }

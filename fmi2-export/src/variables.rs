@@ -1,6 +1,8 @@
 //! The variable table a model declares: one entry per FMI variable, the single source from which
 //! modelDescription.xml, the value-reference header and the layer's run-time checks are derived.
 
+use crate::handle::{Type, Vr};
+
 /// Value reference, as in the C ABI.
 pub type ValueRef = u32;
 
@@ -224,24 +226,25 @@ impl Variable {
         }
     }
 
-    /// A fixed parameter with its start value.
-    pub fn parameter(name: &str, vr: ValueRef, start: Start) -> Self {
-        let mut v = Variable::new(name, vr, start.var_type(), Causality::Parameter);
+    /// A fixed parameter with its start value. The handle's type is the variable's, so the
+    /// model's accesses through it are of that type.
+    pub fn parameter<T: Type>(name: &str, h: Vr<T>, start: T) -> Self {
+        let mut v = Variable::new(name, h.vr(), T::VAR_TYPE, Causality::Parameter);
         v.initial = Some(Initial::Exact);
-        v.start = Some(start);
+        v.start = Some(start.start());
         v
     }
 
     /// An input with its start value (FMI 2.0 requires one).
-    pub fn input(name: &str, vr: ValueRef, start: Start) -> Self {
-        let mut v = Variable::new(name, vr, start.var_type(), Causality::Input);
-        v.start = Some(start);
+    pub fn input<T: Type>(name: &str, h: Vr<T>, start: T) -> Self {
+        let mut v = Variable::new(name, h.vr(), T::VAR_TYPE, Causality::Input);
+        v.start = Some(start.start());
         v
     }
 
     /// An output computed by the model (initial = calculated, no start value).
-    pub fn output(name: &str, vr: ValueRef, var_type: VarType) -> Self {
-        let mut v = Variable::new(name, vr, var_type, Causality::Output);
+    pub fn output<T: Type>(name: &str, h: Vr<T>) -> Self {
+        let mut v = Variable::new(name, h.vr(), T::VAR_TYPE, Causality::Output);
         v.initial = Some(Initial::Calculated);
         v
     }

@@ -79,7 +79,7 @@ fn illegal_call_sequences_are_errors_that_log() {
         .contains("fmi2DoStep is not allowed in state Instantiated"));
     assert_eq!(f.exit(), ERROR);
     assert_eq!(
-        f.get_status(trivial::Y),
+        f.get_status(trivial::Y.vr()),
         ERROR,
         "outputs are not readable before initialization"
     );
@@ -91,7 +91,7 @@ fn illegal_call_sequences_are_errors_that_log() {
     assert_eq!(unsafe { terminate::<Trivial>(f.desc, f.c) }, OK);
     assert_eq!(f.step(0.0, 0.01), ERROR);
     assert_eq!(
-        f.get(trivial::Y),
+        f.get(trivial::Y.vr()),
         0.0,
         "outputs stay readable after termination"
     );
@@ -112,7 +112,7 @@ fn null_component_and_null_arrays_are_errors() {
     );
     assert!(f.last_log().contains("NULL array"));
     assert_eq!(
-        unsafe { set_real::<Trivial>(d, f.c, &trivial::U, 1, null()) },
+        unsafe { set_real::<Trivial>(d, f.c, &trivial::U.vr(), 1, null()) },
         ERROR
     );
     assert_eq!(
@@ -127,28 +127,28 @@ fn value_checks_refuse_and_change_nothing() {
     let f = Fmu::running();
     assert_eq!(f.set(99, 1.0), ERROR);
     assert!(f.last_log().contains("unknown Real value reference 99"));
-    assert_eq!(f.set(trivial::Y, 1.0), ERROR);
+    assert_eq!(f.set(trivial::Y.vr(), 1.0), ERROR);
     assert!(f.last_log().contains("y is an output"));
-    assert_eq!(f.set(trivial::OFFSET, 1.0), ERROR);
+    assert_eq!(f.set(trivial::OFFSET.vr(), 1.0), ERROR);
     assert!(f.last_log().contains("offset is a fixed parameter"));
     assert_eq!(
-        f.set_int(trivial::FAULT, 1),
+        f.set_int(trivial::FAULT.vr(), 1),
         ERROR,
         "fixed Integer parameter"
     );
-    assert_eq!(f.set(trivial::K, 2.0), OK, "tunable parameter");
-    assert_eq!(f.set(trivial::K, 1e9), ERROR, "parameter above max");
+    assert_eq!(f.set(trivial::K.vr(), 2.0), OK, "tunable parameter");
+    assert_eq!(f.set(trivial::K.vr(), 1e9), ERROR, "parameter above max");
     assert_eq!(
-        f.set_reals(&[trivial::U, trivial::K], &[5.0, f64::NAN]),
+        f.set_reals(&[trivial::U.vr(), trivial::K.vr()], &[5.0, f64::NAN]),
         ERROR
     );
     assert!(f.last_log().contains("not finite"));
-    assert_eq!(f.get(trivial::U), 0.0, "a refused call writes nothing");
-    assert_eq!(f.get(trivial::K), 2.0);
-    assert_eq!(f.set(trivial::U, f64::INFINITY), ERROR);
-    assert_eq!(f.set(trivial::U, 3.0), OK);
+    assert_eq!(f.get(trivial::U.vr()), 0.0, "a refused call writes nothing");
+    assert_eq!(f.get(trivial::K.vr()), 2.0);
+    assert_eq!(f.set(trivial::U.vr(), f64::INFINITY), ERROR);
+    assert_eq!(f.set(trivial::U.vr(), 3.0), OK);
     assert_eq!(f.step(0.0, 0.01), OK);
-    assert_eq!(f.get(trivial::Y), 6.0);
+    assert_eq!(f.get(trivial::Y.vr()), 6.0);
 }
 
 #[test]
@@ -158,7 +158,7 @@ fn an_enumeration_refuses_a_value_that_is_no_item_at_the_set_call() {
     assert_eq!(f.enter(), OK);
     let items = "0 = none, 1 = panic, 2 = discard, 3 = refuse";
     for bad in [4, -1, i32::MAX] {
-        assert_eq!(f.set_int(trivial::FAULT, bad), ERROR, "fault = {bad}");
+        assert_eq!(f.set_int(trivial::FAULT.vr(), bad), ERROR, "fault = {bad}");
         assert!(
             f.last_log().contains(&format!(
                 "fmi2SetInteger: fault: {bad} is not one of {items}"
@@ -168,9 +168,9 @@ fn an_enumeration_refuses_a_value_that_is_no_item_at_the_set_call() {
         );
     }
     let mut x = -1;
-    let status = unsafe { get_integer::<Trivial>(f.desc, f.c, &trivial::FAULT, 1, &mut x) };
+    let status = unsafe { get_integer::<Trivial>(f.desc, f.c, &trivial::FAULT.vr(), 1, &mut x) };
     assert_eq!((status, x), (OK, 0), "a refused value is not written");
-    assert_eq!(f.set_int(trivial::FAULT, 2), OK);
+    assert_eq!(f.set_int(trivial::FAULT.vr(), 2), OK);
     assert_eq!(f.exit(), OK, "an item passes to the model");
     assert_eq!(
         f.step(0.0, 0.01),
@@ -212,33 +212,33 @@ fn step_arguments_are_checked() {
 fn start_values_read_back_during_initialization() {
     let f = Fmu::new();
     assert_eq!(f.enter(), OK);
-    assert_eq!(f.get(trivial::K), 1.0);
-    assert_eq!(f.get(trivial::U), 0.0);
+    assert_eq!(f.get(trivial::K.vr()), 1.0);
+    assert_eq!(f.get(trivial::U.vr()), 0.0);
     let mut b = 0;
     assert_eq!(
-        unsafe { get_boolean::<Trivial>(f.desc, f.c, &trivial::ENABLED, 1, &mut b) },
+        unsafe { get_boolean::<Trivial>(f.desc, f.c, &trivial::ENABLED.vr(), 1, &mut b) },
         OK
     );
     assert_eq!(b, 1);
     let mut s: fmi2String = null();
     assert_eq!(
-        unsafe { get_string::<Trivial>(f.desc, f.c, &trivial::LABEL, 1, &mut s) },
+        unsafe { get_string::<Trivial>(f.desc, f.c, &trivial::LABEL.vr(), 1, &mut s) },
         OK
     );
     assert_eq!(unsafe { CStr::from_ptr(s) }.to_str().unwrap(), "trivial");
     let v = cstr("renamed");
     assert_eq!(
-        unsafe { set_string::<Trivial>(f.desc, f.c, &trivial::LABEL, 1, &v.as_ptr()) },
+        unsafe { set_string::<Trivial>(f.desc, f.c, &trivial::LABEL.vr(), 1, &v.as_ptr()) },
         OK
     );
     assert_eq!(
-        unsafe { get_string::<Trivial>(f.desc, f.c, &trivial::LABEL, 1, &mut s) },
+        unsafe { get_string::<Trivial>(f.desc, f.c, &trivial::LABEL.vr(), 1, &mut s) },
         OK
     );
     assert_eq!(unsafe { CStr::from_ptr(s) }.to_str().unwrap(), "renamed");
-    assert_eq!(f.set(trivial::OFFSET, 4.0), OK);
+    assert_eq!(f.set(trivial::OFFSET.vr(), 4.0), OK);
     assert_eq!(
-        f.get(trivial::Y),
+        f.get(trivial::Y.vr()),
         4.0,
         "outputs follow parameters during initialization"
     );
@@ -250,9 +250,9 @@ fn start_values_read_back_during_initialization() {
 fn a_state_holding_an_infinity_is_refused_at_serialization_not_at_reading() {
     let f = Fmu::running();
     let d = f.desc;
-    f.set(trivial::U, 1e308);
+    f.set(trivial::U.vr(), 1e308);
     assert_eq!(f.step(0.0, 1e10), OK);
-    assert_eq!(f.get(trivial::X), f64::INFINITY);
+    assert_eq!(f.get(trivial::X.vr()), f64::INFINITY);
     let mut s: fmi2FMUstate = null_mut();
     assert_eq!(unsafe { get_fmu_state::<Trivial>(d, f.c, &mut s) }, OK);
     let mut size = 0;
@@ -271,19 +271,19 @@ fn a_state_holding_an_infinity_is_refused_at_serialization_not_at_reading() {
 fn fmu_state_round_trips_in_memory_and_serialized() {
     let f = Fmu::running();
     let d = f.desc;
-    f.set(trivial::U, 1.0);
+    f.set(trivial::U.vr(), 1.0);
     for i in 0..10 {
         assert_eq!(f.step(i as f64 * 0.01, 0.01), OK);
     }
     let mut s: fmi2FMUstate = null_mut();
     assert_eq!(unsafe { get_fmu_state::<Trivial>(d, f.c, &mut s) }, OK);
-    let x10 = f.get(trivial::X);
-    f.set(trivial::U, 7.0);
+    let x10 = f.get(trivial::X.vr());
+    f.set(trivial::U.vr(), 7.0);
     assert_eq!(f.step(0.1, 0.01), OK);
-    assert_ne!(f.get(trivial::X), x10);
+    assert_ne!(f.get(trivial::X.vr()), x10);
     assert_eq!(unsafe { set_fmu_state::<Trivial>(d, f.c, s) }, OK);
-    assert_eq!(f.get(trivial::X), x10);
-    assert_eq!(f.get(trivial::U), 1.0, "inputs are part of the state");
+    assert_eq!(f.get(trivial::X.vr()), x10);
+    assert_eq!(f.get(trivial::U.vr()), 1.0, "inputs are part of the state");
 
     let mut size = 0;
     assert_eq!(
@@ -309,7 +309,10 @@ fn fmu_state_round_trips_in_memory_and_serialized() {
     assert_eq!(unsafe { set_fmu_state::<Trivial>(d, g.c, s2) }, OK);
     assert_eq!(g.step(0.1, 0.01), OK);
     assert_eq!(f.step(0.1, 0.01), OK);
-    assert_eq!(g.get(trivial::X).to_bits(), f.get(trivial::X).to_bits());
+    assert_eq!(
+        g.get(trivial::X.vr()).to_bits(),
+        f.get(trivial::X.vr()).to_bits()
+    );
 
     for cut in [0, 10, size / 2, size - 1] {
         let mut bad: fmi2FMUstate = null_mut();
@@ -366,28 +369,28 @@ fn fmu_state_round_trips_in_memory_and_serialized() {
 #[test]
 fn reset_returns_to_start_values() {
     let f = Fmu::running();
-    f.set(trivial::U, 2.0);
-    f.set(trivial::K, 3.0);
+    f.set(trivial::U.vr(), 2.0);
+    f.set(trivial::K.vr(), 3.0);
     assert_eq!(f.step(0.0, 0.01), OK);
     assert_eq!(unsafe { reset::<Trivial>(f.desc, f.c) }, OK);
     assert_eq!(f.step(0.01, 0.01), ERROR, "reset returns to Instantiated");
     assert_eq!(f.enter(), OK);
-    assert_eq!(f.get(trivial::K), 1.0);
-    assert_eq!(f.get(trivial::U), 0.0);
+    assert_eq!(f.get(trivial::K.vr()), 1.0);
+    assert_eq!(f.get(trivial::U.vr()), 0.0);
     assert_eq!(f.exit(), OK);
     assert_eq!(
         f.step(0.0, 0.01),
         OK,
         "time starts again from the start time"
     );
-    assert_eq!(f.get(trivial::X), 0.0);
+    assert_eq!(f.get(trivial::X.vr()), 0.0);
 }
 
 #[test]
 fn a_panic_becomes_an_error_with_a_log_line() {
     let f = Fmu::new();
     f.enter();
-    assert_eq!(f.set_int(trivial::FAULT, 1), OK);
+    assert_eq!(f.set_int(trivial::FAULT.vr(), 1), OK);
     assert_eq!(f.exit(), OK);
     assert_eq!(f.step(0.0, 0.01), ERROR);
     assert!(
@@ -406,7 +409,7 @@ fn a_panic_becomes_an_error_with_a_log_line() {
 fn a_discarded_step_fails_the_step_and_a_refused_initialization_can_be_corrected() {
     let f = Fmu::new();
     f.enter();
-    f.set_int(trivial::FAULT, 2);
+    f.set_int(trivial::FAULT.vr(), 2);
     f.exit();
     assert_eq!(f.step(0.0, 0.01), DISCARD);
     assert!(f.last_log().contains("discards"));
@@ -419,11 +422,11 @@ fn a_discarded_step_fails_the_step_and_a_refused_initialization_can_be_corrected
 
     let g = Fmu::new();
     g.enter();
-    g.set_int(trivial::FAULT, 3);
+    g.set_int(trivial::FAULT.vr(), 3);
     assert_eq!(g.exit(), ERROR);
     assert!(g.last_log().contains("refuses initialization"));
     assert_eq!(
-        g.set_int(trivial::FAULT, 0),
+        g.set_int(trivial::FAULT.vr(), 0),
         OK,
         "still in initialization mode"
     );
@@ -468,9 +471,9 @@ fn run(u: f64) -> Vec<u64> {
     let f = Fmu::running();
     let mut out = Vec::new();
     for i in 0..2000 {
-        f.set(trivial::U, u * (i as f64 * 0.01).sin());
+        f.set(trivial::U.vr(), u * (i as f64 * 0.01).sin());
         assert_eq!(f.step(i as f64 * 0.01, 0.01), OK);
-        out.push(f.get(trivial::X).to_bits());
+        out.push(f.get(trivial::X.vr()).to_bits());
     }
     out
 }

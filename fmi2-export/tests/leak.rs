@@ -15,7 +15,7 @@ fn resident_kib() -> u64 {
 fn thousands_of_instantiate_free_cycles_do_not_leak() {
     let cycle = || {
         let f = Fmu::running();
-        f.set(trivial::U, 1.0);
+        f.set(trivial::U.vr(), 1.0);
         f.step(0.0, 0.01);
         let mut s: fmi2FMUstate = null_mut();
         unsafe {

@@ -7,14 +7,14 @@
 
 mod variables;
 
-use fmi2_export::{Context, Model, ModelInfo, StepError, Values};
+use fmi2_export::{Context, Group, Model, ModelInfo, StepError, Values};
 use mav_control::controller::GENERAL_KNOBS;
 use mav_control::{
     AltitudeController, Command, ControllerConfig, Law, Measurement, Plumbing, Reference,
     ReferenceChoice,
 };
 use serde::{Deserialize, Serialize};
-use variables::vr;
+use variables::{Inputs, Outputs, Settings};
 
 pub use variables::{combination_index, gain_knobs, gain_name, gain_starts};
 
@@ -36,17 +36,17 @@ struct Running {
 
 /// The selected law on the selected plumbing with the gain parameters of that combination
 /// (those of the others are not read).
-fn config_from(io: &Values) -> Result<ControllerConfig, String> {
-    let law = Law::from_code(io.integer(vr::LAW))?;
-    let plumbing = Plumbing::from_code(io.integer(vr::PLUMBING))?;
+fn config_from(settings: &Settings, io: &Values) -> Result<ControllerConfig, String> {
+    let law = Law::from_code(settings.law)?;
+    let plumbing = Plumbing::from_code(settings.plumbing)?;
     let mut c = ControllerConfig::tuned(law, plumbing);
-    c.coupling_delay = io.boolean(vr::COUPLING_DELAY);
+    c.coupling_delay = settings.coupling_delay;
     for (i, k) in GENERAL_KNOBS.iter().enumerate() {
-        (k.set)(&mut c, io.real(vr::general(i)));
+        (k.set)(&mut c, io.get(variables::general(i)));
     }
     let combination = combination_index(law, plumbing);
     for (i, k) in gain_knobs(law, plumbing).into_iter().enumerate() {
-        (k.set)(&mut c, io.real(vr::gain(combination, i)));
+        (k.set)(&mut c, io.get(variables::gain(combination, i)));
     }
     c.validate().map_err(|e| {
         // Name the FMU parameter, not the library's knob path.
@@ -63,26 +63,20 @@ fn config_from(io: &Values) -> Result<ControllerConfig, String> {
 }
 
 /// The paper's references, shaped by the FMU's reference parameters.
-fn reference_from(io: &Values) -> Result<Option<Reference>, String> {
-    let (amplitude, offset, time) = (
-        io.real(vr::REF_AMPLITUDE),
-        io.real(vr::REF_OFFSET),
-        io.real(vr::REF_STEP_TIME),
-    );
-    let choice = ReferenceChoice::from_code(io.integer(vr::REFERENCE))?;
+fn reference_from(s: &Settings) -> Result<Option<Reference>, String> {
+    let (amplitude, offset, time) = (s.ref_amplitude, s.ref_offset, s.ref_step_time);
+    let choice = ReferenceChoice::from_code(s.reference)?;
     Ok(Some(match choice {
         ReferenceChoice::Input => return Ok(None),
-        ReferenceChoice::Constant => Reference::Constant {
-            level: io.real(vr::REF_LEVEL),
-        },
+        ReferenceChoice::Constant => Reference::Constant { level: s.ref_level },
         ReferenceChoice::Sine => Reference::Sine {
             amplitude,
-            frequency: io.real(vr::REF_SINE_FREQUENCY),
+            frequency: s.ref_sine_frequency,
             offset,
         },
         ReferenceChoice::Square => Reference::Square {
             amplitude,
-            frequency: io.real(vr::REF_SQUARE_FREQUENCY),
+            frequency: s.ref_square_frequency,
             offset,
         },
         ReferenceChoice::Step | ReferenceChoice::Staircase | ReferenceChoice::Crossing => {
@@ -98,29 +92,29 @@ fn reference_from(io: &Values) -> Result<Option<Reference>, String> {
     }))
 }
 
-fn measurement(io: &Values) -> Measurement {
+fn measurement(i: &Inputs) -> Measurement {
     Measurement {
-        altitude: io.real(vr::ALTITUDE),
-        roll: io.real(vr::ROLL),
-        pitch: io.real(vr::PITCH),
-        w_b: vr::RATES.map(|v| io.real(v)),
+        altitude: i.altitude,
+        roll: i.roll,
+        pitch: i.pitch,
+        w_b: i.w_b,
     }
 }
 
-fn write(io: &mut Values, c: &Command, reference: f64) {
-    for (v, a) in vr::AMPS.iter().zip(c.amp_deg) {
-        io.set_real(*v, a);
+fn outputs(c: &Command, reference: f64) -> Outputs {
+    Outputs {
+        amp: c.amp_deg,
+        error: c.error,
+        error_rate: c.error_rate,
+        reference_value: reference,
     }
-    io.set_real(vr::ERROR, c.error);
-    io.set_real(vr::ERROR_RATE, c.error_rate);
-    io.set_real(vr::REFERENCE_VALUE, reference);
 }
 
 impl Running {
-    fn reference_at(&self, t: f64, io: &Values) -> f64 {
+    fn reference_at(&self, t: f64, inputs: &Inputs) -> f64 {
         self.reference
             .as_ref()
-            .map_or_else(|| io.real(vr::ALTITUDE_REF), |r| r.value(t))
+            .map_or(inputs.altitude_ref, |r| r.value(t))
     }
 }
 
@@ -134,22 +128,24 @@ impl Model for ControllerFmu {
     }
 
     fn initialize(&mut self, io: &mut Values, _ctx: &Context) -> Result<(), String> {
-        let controller = AltitudeController::new(config_from(io)?)?;
+        let settings = Settings::read(io);
+        let controller = AltitudeController::new(config_from(&settings, io)?)?;
         let running = Running {
-            reference: reference_from(io)?,
+            reference: reference_from(&settings)?,
             controller,
         };
-        let r = running.reference_at(0.0, io);
+        let inputs = Inputs::read(io);
+        let r = running.reference_at(0.0, &inputs);
         // Before the first step the wings hold the hover trim.
         let hover = running.controller.config().hover_amplitude_deg;
         let idle = Command {
             amp_deg: [hover; 4],
             collective_deg: hover,
-            error: r - io.real(vr::ALTITUDE),
+            error: r - inputs.altitude,
             error_rate: 0.0,
             saturated: false,
         };
-        write(io, &idle, r);
+        outputs(&idle, r).write(io);
         self.running = Some(running);
         Ok(())
     }
@@ -168,9 +164,11 @@ impl Model for ControllerFmu {
                  (this warning is given once per instance)"
             ));
         }
-        let command = running
-            .controller
-            .step(&measurement(io), running.reference_at(t, io), h);
+        let inputs = Inputs::read(io);
+        let command =
+            running
+                .controller
+                .step(&measurement(&inputs), running.reference_at(t, &inputs), h);
         if running.controller.diverged() {
             return Err(StepError::Error(format!(
                 "the controller's signals are not finite after a step of {h} s from t = {t} \
@@ -180,7 +178,7 @@ impl Model for ControllerFmu {
         }
         // The reference at the end of the step, the time the plant's altitude refers to after
         // the same step (an input reference is held over the step).
-        write(io, &command, running.reference_at(t + h, io));
+        outputs(&command, running.reference_at(t + h, &inputs)).write(io);
         Ok(())
     }
 }

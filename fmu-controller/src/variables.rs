@@ -2,44 +2,145 @@
 //! controller crate's knob tables: one parameter `<law>.<plumbing>.<knob>` per tuned knob of
 //! every law on every plumbing, starting at its shipped value.
 
-use fmi2_export::{Enumeration, ModelInfo, Start, VarType, Variable};
+use fmi2_export::{group, Enumeration, Group, ModelInfo, Real, Variable};
 use mav_control::controller::GENERAL_KNOBS;
 use mav_control::{ControllerConfig, Knob, Law, Plumbing, ReferenceChoice};
 
-pub mod vr {
-    pub const ALTITUDE_REF: u32 = 1;
-    pub const ALTITUDE: u32 = 2;
-    pub const ROLL: u32 = 3;
-    pub const PITCH: u32 = 4;
-    pub const RATES: [u32; 3] = [5, 6, 7];
-    pub const AMPS: [u32; 4] = [100, 101, 102, 103];
-    pub const ERROR: u32 = 104;
-    pub const ERROR_RATE: u32 = 105;
-    pub const REFERENCE_VALUE: u32 = 106;
-    pub const LAW: u32 = 200;
-    pub const REFERENCE: u32 = 201;
-    pub const PLUMBING: u32 = 202;
-    pub const COUPLING_DELAY: u32 = 203;
-    pub const REF_LEVEL: u32 = 300;
-    pub const REF_AMPLITUDE: u32 = 301;
-    pub const REF_SINE_FREQUENCY: u32 = 302;
-    pub const REF_SQUARE_FREQUENCY: u32 = 303;
-    pub const REF_OFFSET: u32 = 304;
-    pub const REF_STEP_TIME: u32 = 305;
-    const GENERAL_BASE: u32 = 400;
-    const GAINS_BASE: u32 = 1000;
-    /// Value references per law and plumbing.
-    pub const GAINS_STRIDE: u32 = 100;
+/// The handle of `GENERAL_KNOBS[i]`.
+pub fn general(i: usize) -> Real {
+    const BASE: u32 = 400;
+    Real::new(BASE + i as u32)
+}
 
-    /// The value reference of `GENERAL_KNOBS[i]`.
-    pub const fn general(i: usize) -> u32 {
-        GENERAL_BASE + i as u32
+/// Value references per law and plumbing.
+const GAINS_STRIDE: u32 = 100;
+
+/// The handle of the `i`-th tuned knob of the combination `combination`
+/// ([`combination_index`]).
+pub fn gain(combination: usize, i: usize) -> Real {
+    const BASE: u32 = 1000;
+    Real::new(BASE + GAINS_STRIDE * combination as u32 + i as u32)
+}
+
+/// A measured Real input.
+fn input(name: &str, h: Real, unit: &str, description: &str) -> Variable {
+    Variable::input(name, h, 0.0)
+        .unit(unit)
+        .describe(description)
+}
+
+group! {
+    /// The inputs, read at every step.
+    pub struct Inputs {
+        pub altitude_ref: f64 = 1 => |name, h| {
+            input(name, h, "m", "Altitude reference, used when reference = 0")
+        },
+        pub altitude: f64 = 2 => |name, h| {
+            input(name, h, "m", "Measured altitude, positive up (connect the plant's altitude)")
+        },
+        pub roll: f64 = 3 => |name, h| {
+            input(name, h, "rad", "Measured roll, positive = right wing down")
+        },
+        pub pitch: f64 = 4 => |name, h| {
+            input(name, h, "rad", "Measured pitch, positive = nose up")
+        },
+        pub w_b: [f64; 3] = [5, 6, 7] => |name, h| {
+            h.into_iter().zip(["x (roll)", "y (pitch)", "z (yaw)"]).map(move |(h, axis)| {
+                input(
+                    &format!("{name}{}", &axis[..1]),
+                    h,
+                    "rad/s",
+                    &format!("Measured body rate about {axis}, FRD body frame"),
+                )
+            })
+        },
     }
+}
 
-    /// The value reference of the `i`-th tuned knob of the combination `combination`
-    /// ([`super::combination_index`]).
-    pub const fn gain(combination: usize, i: usize) -> u32 {
-        GAINS_BASE + GAINS_STRIDE * combination as u32 + i as u32
+group! {
+    /// The outputs, written after initialization and every step.
+    pub struct Outputs {
+        pub amp: [f64; 4] = [100, 101, 102, 103] => |name, h| {
+            let wings = ["front-left", "rear-left", "front-right", "rear-right"];
+            h.into_iter().zip(wings).enumerate().map(move |(i, (h, wing))| {
+                Variable::output(&format!("{name}_{}", i + 1), h)
+                    .unit("deg")
+                    .describe(&format!("Flapping amplitude command of wing {} ({wing})", i + 1))
+            })
+        },
+        pub error: f64 = 104 => |name, h| {
+            Variable::output(name, h)
+                .unit("m")
+                .describe("e = z_ref - z at the start of the step, what the law acted on")
+        },
+        pub error_rate: f64 = 105 => |name, h| {
+            Variable::output(name, h)
+                .unit("m/s")
+                .describe("de/dt from the plumbing's measurement stage: a filtered derivative of the error (plain), the reference rate minus the observer's climb rate (shared)")
+        },
+        pub reference_value: f64 = 106 => |name, h| {
+            Variable::output(name, h)
+                .unit("m")
+                .describe("The altitude reference at the end of the step (r(t + h)), the time the plant's altitude after the same step refers to; after initialization r(0). With reference = input: the altitude_ref input the step held")
+        },
+    }
+}
+
+/// A parameter of the reference shapes.
+fn shape(name: &str, h: Real, start: f64, unit: &str, description: &str) -> Variable {
+    Variable::parameter(name, h, start)
+        .unit(unit)
+        .describe(description)
+}
+
+/// A frequency is above 0 and at most the 50 Hz Nyquist frequency of the tuned 0.01 s step.
+fn frequency(v: Variable) -> Variable {
+    let nyquist = 0.5 / mav_control::tuned::tuned_step();
+    v.range(0.0, nyquist).min_exclusive()
+}
+
+group! {
+    /// The law, its plumbing and the reference, read at initialization.
+    pub struct Settings {
+        pub law: i32 = 200 => |name, h| {
+            Variable::parameter(name, h, Law::default().code())
+                .enumeration(laws())
+                .describe("The altitude law; its gains are the parameters <law>.<plumbing>.*")
+        },
+        pub plumbing: i32 = 202 => |name, h| {
+            Variable::parameter(name, h, Plumbing::default().code())
+                .enumeration(plumbings())
+                .describe("The stages around the law (plain: e and a filtered de/dt in, a collective linear in degrees out; shared: climb-rate observer, braking-curve demand, lift-law inversion, learned offset)")
+        },
+        pub coupling_delay: bool = 203 => |name, h| {
+            Variable::parameter(name, h, true)
+                .describe("The master applies a command one communication step after the step that computed it (Jacobi coupling, as FMPy's SSP simulation, libcosim and fwmav do); the observers model that delay")
+        },
+        pub reference: i32 = 201 => |name, h| {
+            Variable::parameter(name, h, ReferenceChoice::Input.code())
+                .enumeration(references())
+                .describe("The altitude reference the controller follows")
+        },
+        pub ref_level: f64 = 300 => |name, h| {
+            shape(name, h, 10.0, "m", "Level of the constant reference")
+        },
+        pub ref_amplitude: f64 = 301 => |name, h| {
+            shape(name, h, 1.0, "m", "Amplitude of the sine and square references")
+        },
+        pub ref_sine_frequency: f64 = 302 => |name, h| {
+            frequency(shape(name, h, 1.0, "Hz", "Frequency of the sine reference"))
+        },
+        pub ref_square_frequency: f64 = 303 => |name, h| {
+            frequency(shape(name, h, 0.1, "Hz", "Frequency of the square reference"))
+        },
+        pub ref_offset: f64 = 304 => |name, h| {
+            shape(name, h, 0.0, "m", "Offset of the sine and square references")
+        },
+        // The step time is when the reference steps, within a run.
+        pub ref_step_time: f64 = 305 => |name, h| {
+            shape(name, h, 20.0, "s", "Step time T of the step, staircase and crossing references")
+                .min(0.0)
+        },
     }
 }
 
@@ -71,8 +172,8 @@ pub fn gain_starts(config: &ControllerConfig) -> Vec<(String, f64)> {
         .collect()
 }
 
-fn knob_parameter(name: &str, vr: u32, knob: &Knob, start: f64, description: &str) -> Variable {
-    let v = Variable::parameter(name, vr, Start::Real(start))
+fn knob_parameter(name: &str, h: Real, knob: &Knob, start: f64, description: &str) -> Variable {
+    let v = Variable::parameter(name, h, start)
         .unit(knob.unit)
         .range(knob.min, knob.max)
         .describe(description);
@@ -108,143 +209,14 @@ fn references() -> Enumeration {
 }
 
 pub fn info() -> ModelInfo {
-    let mut v = vec![
-        Variable::input("altitude_ref", vr::ALTITUDE_REF, Start::Real(0.0))
-            .unit("m")
-            .describe("Altitude reference, used when reference = 0"),
-        Variable::input("altitude", vr::ALTITUDE, Start::Real(0.0))
-            .unit("m")
-            .describe("Measured altitude, positive up (connect the plant's altitude)"),
-        Variable::input("roll", vr::ROLL, Start::Real(0.0))
-            .unit("rad")
-            .describe("Measured roll, positive = right wing down"),
-        Variable::input("pitch", vr::PITCH, Start::Real(0.0))
-            .unit("rad")
-            .describe("Measured pitch, positive = nose up"),
-    ];
-    for (&r, axis) in vr::RATES.iter().zip(["x (roll)", "y (pitch)", "z (yaw)"]) {
-        let name = format!("w_b{}", &axis[..1]);
-        v.push(
-            Variable::input(&name, r, Start::Real(0.0))
-                .unit("rad/s")
-                .describe(&format!("Measured body rate about {axis}, FRD body frame")),
-        );
-    }
-    let wings = ["front-left", "rear-left", "front-right", "rear-right"];
-    for (i, (&r, wing)) in vr::AMPS.iter().zip(wings).enumerate() {
-        v.push(
-            Variable::output(&format!("amp_{}", i + 1), r, VarType::Real)
-                .unit("deg")
-                .describe(&format!(
-                    "Flapping amplitude command of wing {} ({wing})",
-                    i + 1
-                )),
-        );
-    }
-    v.push(
-        Variable::output("error", vr::ERROR, VarType::Real)
-            .unit("m")
-            .describe("e = z_ref - z at the start of the step, what the law acted on"),
-    );
-    v.push(
-        Variable::output("error_rate", vr::ERROR_RATE, VarType::Real)
-            .unit("m/s")
-            .describe("de/dt from the plumbing's measurement stage: a filtered derivative of the error (plain), the reference rate minus the observer's climb rate (shared)"),
-    );
-    v.push(
-        Variable::output("reference_value", vr::REFERENCE_VALUE, VarType::Real)
-            .unit("m")
-            .describe("The altitude reference at the end of the step (r(t + h)), the time the plant's altitude after the same step refers to; after initialization r(0). With reference = input: the altitude_ref input the step held"),
-    );
-    v.push(
-        Variable::parameter("law", vr::LAW, Start::Integer(Law::default().code()))
-            .enumeration(laws())
-            .describe("The altitude law; its gains are the parameters <law>.<plumbing>.*"),
-    );
-    v.push(
-        Variable::parameter(
-            "plumbing",
-            vr::PLUMBING,
-            Start::Integer(Plumbing::default().code()),
-        )
-        .enumeration(plumbings())
-        .describe("The stages around the law (plain: e and a filtered de/dt in, a collective linear in degrees out; shared: climb-rate observer, braking-curve demand, lift-law inversion, learned offset)"),
-    );
-    v.push(
-        Variable::parameter("coupling_delay", vr::COUPLING_DELAY, Start::Boolean(true))
-            .describe("The master applies a command one communication step after the step that computed it (Jacobi coupling, as FMPy's SSP simulation, libcosim and fwmav do); the observers model that delay"),
-    );
-    v.push(
-        Variable::parameter(
-            "reference",
-            vr::REFERENCE,
-            Start::Integer(ReferenceChoice::Input.code()),
-        )
-        .enumeration(references())
-        .describe("The altitude reference the controller follows"),
-    );
-    // A frequency is above 0 and at most the 50 Hz Nyquist frequency of the tuned 0.01 s step;
-    // the step time is when the reference steps, within a run.
-    let nyquist = 0.5 / mav_control::tuned::tuned_step();
-    let shape = |name: &str, vr: u32, start: f64, unit: &str, description: &str| {
-        Variable::parameter(name, vr, Start::Real(start))
-            .unit(unit)
-            .describe(description)
-    };
-    v.extend([
-        shape(
-            "ref_level",
-            vr::REF_LEVEL,
-            10.0,
-            "m",
-            "Level of the constant reference",
-        ),
-        shape(
-            "ref_amplitude",
-            vr::REF_AMPLITUDE,
-            1.0,
-            "m",
-            "Amplitude of the sine and square references",
-        ),
-        shape(
-            "ref_sine_frequency",
-            vr::REF_SINE_FREQUENCY,
-            1.0,
-            "Hz",
-            "Frequency of the sine reference",
-        )
-        .range(0.0, nyquist)
-        .min_exclusive(),
-        shape(
-            "ref_square_frequency",
-            vr::REF_SQUARE_FREQUENCY,
-            0.1,
-            "Hz",
-            "Frequency of the square reference",
-        )
-        .range(0.0, nyquist)
-        .min_exclusive(),
-        shape(
-            "ref_offset",
-            vr::REF_OFFSET,
-            0.0,
-            "m",
-            "Offset of the sine and square references",
-        ),
-        shape(
-            "ref_step_time",
-            vr::REF_STEP_TIME,
-            20.0,
-            "s",
-            "Step time T of the step, staircase and crossing references",
-        )
-        .min(0.0),
-    ]);
+    let mut v = Inputs::variables();
+    v.extend(Outputs::variables());
+    v.extend(Settings::variables());
     let defaults = ControllerConfig::default();
     for (i, k) in GENERAL_KNOBS.iter().enumerate() {
         v.push(knob_parameter(
             k.name,
-            vr::general(i),
+            general(i),
             k,
             (k.get)(&defaults),
             k.description,
@@ -257,7 +229,7 @@ pub fn info() -> ModelInfo {
             for (i, k) in gain_knobs(law, plumbing).into_iter().enumerate() {
                 v.push(knob_parameter(
                     &gain_name(law, plumbing, k),
-                    vr::gain(c, i),
+                    gain(c, i),
                     k,
                     (k.get)(&tuned),
                     &format!(
@@ -293,7 +265,7 @@ mod tests {
         for &plumbing in Plumbing::ALL {
             for &law in Law::ALL {
                 let knobs = gain_knobs(law, plumbing);
-                assert!(knobs.len() < vr::GAINS_STRIDE as usize, "{law}/{plumbing}");
+                assert!(knobs.len() < GAINS_STRIDE as usize, "{law}/{plumbing}");
                 for k in knobs {
                     assert!(
                         k.unit.is_empty() || fmi2_export::unit(k.unit).is_some(),

@@ -7,12 +7,12 @@
 pub mod identified;
 mod variables;
 
-use fmi2_export::{Context, Model, ModelInfo, StepError, Values};
+use fmi2_export::{Context, Group, Model, ModelInfo, StepError, Values};
 use identified::{IdentifiedPlant, IdentifiedVehicle, PlantModel, VehicleChange};
-use mav_physics::{AeroMode, ParamKind, Plant, PlantInputs, PlantParams, Pose, PARAMS};
+use mav_physics::{AeroMode, Plant, PlantInputs, PlantParams, Pose, PARAMS};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
-use variables::vr;
+use variables::{Inputs, Outputs, ParamHandle, Settings};
 
 pub const MODEL_IDENTIFIER: &str = "FWMAVPlant";
 
@@ -88,57 +88,45 @@ fn load_model(path: &Path) -> Result<PlantModel, String> {
 fn params_from(io: &Values) -> PlantParams {
     let mut p = PlantParams::default();
     for (i, spec) in PARAMS.iter().enumerate() {
-        let r = vr::param(i);
-        let x = match spec.kind {
-            ParamKind::Number => io.real(r),
-            ParamKind::Switch => f64::from(u8::from(io.boolean(r))),
-            ParamKind::CoefficientSet => f64::from(io.integer(r)),
-        };
-        (spec.set)(&mut p, x);
+        (spec.set)(&mut p, ParamHandle::of(i, spec).read(io));
     }
     p
 }
 
 impl Running {
-    /// v_bx v_by v_bz w_bx w_by w_bz altitude x y roll pitch yaw.
-    fn outputs(&self) -> [f64; 12] {
-        match self {
+    fn outputs(&self) -> Outputs {
+        let (v, w, pose): ([f64; 3], [f64; 3], &Pose) = match self {
             Running::Physics(p) => {
-                let o = p.outputs();
-                [
-                    o.v_b[0], o.v_b[1], o.v_b[2], o.w_b[0], o.w_b[1], o.w_b[2], o.altitude, o.x,
-                    o.y, o.roll, o.pitch, o.yaw,
-                ]
+                let s = p.state();
+                (s.v_b.into(), s.w_b.into(), &s.pose)
             }
             Running::Identified(vehicle) => {
                 let p = &vehicle.plant;
-                let (v, w, pose) = (p.v_b(), p.w_b(), p.pose());
-                let (roll, pitch, yaw) = pose.euler();
-                [
-                    v[0],
-                    v[1],
-                    v[2],
-                    w[0],
-                    w[1],
-                    w[2],
-                    pose.altitude(),
-                    pose.x(),
-                    pose.y(),
-                    roll,
-                    pitch,
-                    yaw,
-                ]
+                (p.v_b(), p.w_b(), p.pose())
             }
+        };
+        let (roll, pitch, yaw) = pose.euler();
+        Outputs {
+            v_bx: v[0],
+            v_by: v[1],
+            v_bz: v[2],
+            w_bx: w[0],
+            w_by: w[1],
+            w_bz: w[2],
+            altitude: pose.altitude(),
+            x: pose.x(),
+            y: pose.y(),
+            roll,
+            pitch,
+            yaw,
         }
     }
 }
 
 fn write_outputs(running: &Running, io: &mut Values) -> Result<(), StepError> {
-    let values = running.outputs();
-    for (vr, x) in vr::OUTPUTS.iter().zip(values) {
-        io.set_real(*vr, x);
-    }
-    if values.iter().all(|x| x.is_finite()) {
+    let outputs = running.outputs();
+    outputs.write(io);
+    if outputs.is_finite() {
         Ok(())
     } else {
         Err(StepError::Discard(
@@ -165,17 +153,18 @@ impl Model for PlantFmu {
     }
 
     fn initialize(&mut self, io: &mut Values, _ctx: &Context) -> Result<(), String> {
+        let settings = Settings::read(io);
         // fmi2SetInteger admits only the items: these cannot fail unless the tables disagree.
-        let aero = AeroMode::from_code(io.integer(vr::AERO))
-            .ok_or_else(|| format!("aero = {} is no AeroMode", io.integer(vr::AERO)))?;
-        let model = ModelKind::from_code(io.integer(vr::MODEL))
-            .ok_or_else(|| format!("model = {} is no ModelKind", io.integer(vr::MODEL)))?;
+        let aero = AeroMode::from_code(settings.aero)
+            .ok_or_else(|| format!("aero = {} is no AeroMode", settings.aero))?;
+        let model = ModelKind::from_code(settings.model)
+            .ok_or_else(|| format!("model = {} is no ModelKind", settings.model))?;
         let params = params_from(io);
         let running = match model {
             ModelKind::Physics => Running::Physics(Plant::new(params, aero)?),
             ModelKind::Identified => {
                 params.validate()?;
-                let file = match io.string(vr::MODEL_FILE) {
+                let file = match settings.model_file.as_str() {
                     "" => self
                         .default_model
                         .clone()
@@ -216,10 +205,11 @@ impl Model for PlantFmu {
             .running
             .as_mut()
             .ok_or_else(|| StepError::Error("the plant was not initialized".into()))?;
+        let Inputs { amp, wind, payload } = Inputs::read(io);
         let inputs = PlantInputs {
-            amp_deg: vr::AMPS.map(|v| io.real(v)),
-            wind: vr::WIND.map(|v| io.real(v)),
-            payload: io.real(vr::PAYLOAD),
+            amp_deg: amp,
+            wind,
+            payload,
         };
         let clamped = match running {
             Running::Physics(plant) => {

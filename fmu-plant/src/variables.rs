@@ -1,59 +1,133 @@
 //! The variable table of FWMAVPlant: names, value references, units and starts, declared once.
 
 use crate::ModelKind;
-use fmi2_export::{Enumeration, ModelInfo, Start, VarType, Variable};
+use fmi2_export::{group, Boolean, Enumeration, Group, Integer, ModelInfo, Real, Values, Variable};
 use mav_physics::{
     hover_amplitude_cycle_averaged, AeroMode, CoefficientSet, ParamKind, ParamSpec, PlantParams,
     PARAMS,
 };
 
-pub mod vr {
-    pub const AMPS: [u32; 4] = [1, 2, 3, 4];
-    pub const WIND: [u32; 3] = [5, 6, 7];
-    pub const PAYLOAD: u32 = 8;
-    /// v_bx v_by v_bz w_bx w_by w_bz altitude x y roll pitch yaw, in this order.
-    pub const OUTPUTS: [u32; 12] = [100, 101, 102, 103, 104, 105, 106, 107, 108, 109, 110, 111];
-    pub const MODEL: u32 = 200;
-    pub const AERO: u32 = 201;
-    pub const MODEL_FILE: u32 = 250;
-    const PARAM_BASE: u32 = 300;
+/// The four wings, in the order of the amplitude inputs.
+const WINGS: [&str; 4] = ["front-left", "rear-left", "front-right", "rear-right"];
 
-    /// The value reference of `mav_physics::PARAMS[i]`.
-    pub const fn param(i: usize) -> u32 {
-        PARAM_BASE + i as u32
+group! {
+    /// The inputs, read at every step.
+    pub struct Inputs {
+        pub amp: [f64; 4] = [1, 2, 3, 4] => |name, h| {
+            let start = fmu_defaults().amplitude_0;
+            h.into_iter().zip(WINGS).enumerate().map(move |(i, (h, wing))| {
+                Variable::input(&format!("{name}_{}", i + 1), h, start)
+                    .unit("deg")
+                    .range(-90.0, 90.0)
+                    .describe(&format!(
+                        "Flapping amplitude (peak-to-peak) of wing {} ({wing}); negative reverses the stroke phase and the lift; clamped to [-90, 90]; starts at the hover trim",
+                        i + 1
+                    ))
+            })
+        },
+        pub wind: [f64; 3] = [5, 6, 7] => |name, h| {
+            h.into_iter().zip(["x", "y", "z"]).map(move |(h, axis)| {
+                Variable::input(&format!("{name}_{axis}"), h, 0.0)
+                    .unit("m/s")
+                    .describe(&format!("Wind velocity, world frame (NED) {axis} component"))
+            })
+        },
+        pub payload: f64 = 8 => |name, h| {
+            Variable::input(name, h, 0.0)
+                .unit("kg")
+                .min(0.0)
+                .describe("Extra payload mass at the centre of gravity; may change during a run")
+        },
     }
 }
 
-const OUTPUTS: [(&str, &str, &str); 12] = [
-    (
-        "v_bx",
-        "m/s",
-        "Body-frame velocity, x forward (FRD body axes)",
-    ),
-    ("v_by", "m/s", "Body-frame velocity, y right"),
-    ("v_bz", "m/s", "Body-frame velocity, z down"),
-    ("w_bx", "rad/s", "Body roll rate (about x forward)"),
-    ("w_by", "rad/s", "Body pitch rate (about y right)"),
-    ("w_bz", "rad/s", "Body yaw rate (about z down)"),
-    (
-        "altitude",
-        "m",
-        "Altitude above the world origin, positive up",
-    ),
-    ("x", "m", "World position north"),
-    ("y", "m", "World position east"),
-    (
-        "roll",
-        "rad",
-        "Roll angle (ZYX Euler), positive = right wing down",
-    ),
-    (
-        "pitch",
-        "rad",
-        "Pitch angle (ZYX Euler), positive = nose up",
-    ),
-    ("yaw", "rad", "Yaw angle (ZYX Euler), positive = nose right"),
-];
+/// A Real output with its unit and description.
+fn output(name: &str, h: Real, unit: &str, description: &str) -> Variable {
+    Variable::output(name, h).unit(unit).describe(description)
+}
+
+group! {
+    /// The outputs, written after initialization and every step.
+    pub struct Outputs {
+        pub v_bx: f64 = 100 => |name, h| {
+            output(name, h, "m/s", "Body-frame velocity, x forward (FRD body axes)")
+        },
+        pub v_by: f64 = 101 => |name, h| output(name, h, "m/s", "Body-frame velocity, y right"),
+        pub v_bz: f64 = 102 => |name, h| output(name, h, "m/s", "Body-frame velocity, z down"),
+        pub w_bx: f64 = 103 => |name, h| {
+            output(name, h, "rad/s", "Body roll rate (about x forward)")
+        },
+        pub w_by: f64 = 104 => |name, h| {
+            output(name, h, "rad/s", "Body pitch rate (about y right)")
+        },
+        pub w_bz: f64 = 105 => |name, h| output(name, h, "rad/s", "Body yaw rate (about z down)"),
+        pub altitude: f64 = 106 => |name, h| {
+            output(name, h, "m", "Altitude above the world origin, positive up")
+        },
+        pub x: f64 = 107 => |name, h| output(name, h, "m", "World position north"),
+        pub y: f64 = 108 => |name, h| output(name, h, "m", "World position east"),
+        pub roll: f64 = 109 => |name, h| {
+            output(name, h, "rad", "Roll angle (ZYX Euler), positive = right wing down")
+        },
+        pub pitch: f64 = 110 => |name, h| {
+            output(name, h, "rad", "Pitch angle (ZYX Euler), positive = nose up")
+        },
+        pub yaw: f64 = 111 => |name, h| {
+            output(name, h, "rad", "Yaw angle (ZYX Euler), positive = nose right")
+        },
+    }
+}
+
+group! {
+    /// What to simulate, read at initialization.
+    pub struct Settings {
+        pub model: i32 = 200 => |name, h| {
+            Variable::parameter(name, h, ModelKind::Physics.code())
+                .enumeration(models())
+                .describe("The physics, or the identified model (on which mass, lift_scale, flap_frequency, actuator_time_constant and payload act through the lift-to-weight ratio at its amplitude inputs, and wind does not act)")
+        },
+        pub model_file: String = 250 => |name, h| {
+            Variable::parameter(name, h, String::new()).describe(
+                "model = 1: path of an identified-plant JSON file (from `fwmav identify`); empty = the model shipped in resources/identified_model.json",
+            )
+        },
+        pub aero: i32 = 201 => |name, h| {
+            Variable::parameter(name, h, AeroMode::CycleAveraged.code())
+                .enumeration(aero_modes())
+                .describe("The force model of the physics (model = physics)")
+        },
+    }
+}
+
+/// The handle of `mav_physics::PARAMS[i]`, of the type its kind shows it as: a Real within
+/// its range, a Boolean switch or an Enumeration of coefficient sets.
+#[derive(Clone, Copy)]
+pub enum ParamHandle {
+    Number(Real),
+    Switch(Boolean),
+    CoefficientSet(Integer),
+}
+
+impl ParamHandle {
+    pub fn of(i: usize, spec: &ParamSpec) -> Self {
+        const BASE: u32 = 300;
+        let vr = BASE + i as u32;
+        match spec.kind {
+            ParamKind::Number => ParamHandle::Number(Real::new(vr)),
+            ParamKind::Switch => ParamHandle::Switch(Boolean::new(vr)),
+            ParamKind::CoefficientSet => ParamHandle::CoefficientSet(Integer::new(vr)),
+        }
+    }
+
+    /// The value as the parameter table holds it (a switch as 0 or 1, a set by its code).
+    pub fn read(self, io: &Values) -> f64 {
+        match self {
+            ParamHandle::Number(h) => io.get(h),
+            ParamHandle::Switch(h) => f64::from(u8::from(io.get(h))),
+            ParamHandle::CoefficientSet(h) => f64::from(io.get(h)),
+        }
+    }
+}
 
 fn models() -> Enumeration {
     Enumeration::new(
@@ -82,18 +156,16 @@ fn coefficient_sets() -> Enumeration {
     )
 }
 
-/// A physical parameter as its kind shows it: a Real within its range, a Boolean switch or an
-/// Enumeration of coefficient sets, starting at its value in `defaults`.
+/// A physical parameter, starting at its value in `defaults`.
 fn param_variable(i: usize, spec: &ParamSpec, defaults: &PlantParams) -> Variable {
     let x = (spec.get)(defaults);
-    let v = match spec.kind {
-        ParamKind::Number => Variable::parameter(spec.name, vr::param(i), Start::Real(x))
+    let v = match ParamHandle::of(i, spec) {
+        ParamHandle::Number(h) => Variable::parameter(spec.name, h, x)
             .unit(spec.unit)
             .range(spec.min, spec.max),
-        ParamKind::Switch => Variable::parameter(spec.name, vr::param(i), Start::Boolean(x != 0.0)),
-        ParamKind::CoefficientSet => {
-            Variable::parameter(spec.name, vr::param(i), Start::Integer(x as i32))
-                .enumeration(coefficient_sets())
+        ParamHandle::Switch(h) => Variable::parameter(spec.name, h, x != 0.0),
+        ParamHandle::CoefficientSet(h) => {
+            Variable::parameter(spec.name, h, x as i32).enumeration(coefficient_sets())
         }
     };
     v.describe(spec.description)
@@ -111,60 +183,9 @@ pub fn fmu_defaults() -> PlantParams {
 
 pub fn info() -> ModelInfo {
     let defaults = fmu_defaults();
-    let mut v = Vec::new();
-    let wings = ["front-left", "rear-left", "front-right", "rear-right"];
-    for (i, (&vr, wing)) in vr::AMPS.iter().zip(wings).enumerate() {
-        v.push(
-            Variable::input(&format!("amp_{}", i + 1), vr, Start::Real(defaults.amplitude_0))
-                .unit("deg")
-                .range(-90.0, 90.0)
-                .describe(&format!(
-                    "Flapping amplitude (peak-to-peak) of wing {} ({wing}); negative reverses the stroke phase and the lift; clamped to [-90, 90]; starts at the hover trim",
-                    i + 1
-                )),
-        );
-    }
-    for (&vr, axis) in vr::WIND.iter().zip(["x", "y", "z"]) {
-        v.push(
-            Variable::input(&format!("wind_{axis}"), vr, Start::Real(0.0))
-                .unit("m/s")
-                .describe(&format!(
-                    "Wind velocity, world frame (NED) {axis} component"
-                )),
-        );
-    }
-    v.push(
-        Variable::input("payload", vr::PAYLOAD, Start::Real(0.0))
-            .unit("kg")
-            .min(0.0)
-            .describe("Extra payload mass at the centre of gravity; may change during a run"),
-    );
-    for (&vr, (name, unit, description)) in vr::OUTPUTS.iter().zip(OUTPUTS) {
-        v.push(
-            Variable::output(name, vr, VarType::Real)
-                .unit(unit)
-                .describe(description),
-        );
-    }
-    v.push(
-        Variable::parameter("model", vr::MODEL, Start::Integer(ModelKind::Physics.code()))
-            .enumeration(models())
-            .describe("The physics, or the identified model (on which mass, lift_scale, flap_frequency, actuator_time_constant and payload act through the lift-to-weight ratio at its amplitude inputs, and wind does not act)"),
-    );
-    v.push(
-        Variable::parameter("model_file", vr::MODEL_FILE, Start::String(String::new())).describe(
-            "model = 1: path of an identified-plant JSON file (from `fwmav identify`); empty = the model shipped in resources/identified_model.json",
-        ),
-    );
-    v.push(
-        Variable::parameter(
-            "aero",
-            vr::AERO,
-            Start::Integer(AeroMode::CycleAveraged.code()),
-        )
-        .enumeration(aero_modes())
-        .describe("The force model of the physics (model = physics)"),
-    );
+    let mut v = Inputs::variables();
+    v.extend(Outputs::variables());
+    v.extend(Settings::variables());
     for (i, spec) in PARAMS.iter().enumerate() {
         v.push(param_variable(i, spec, &defaults));
     }
