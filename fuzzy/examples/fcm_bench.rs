@@ -8,36 +8,39 @@
 
 use std::time::Instant;
 
+use anyhow::{anyhow, bail, Context};
 use fuzzy::{fcm, FcmOptions, Init, StopRule};
 use nalgebra::DMatrix;
 
 fn main() {
     if let Err(e) = real_main() {
-        eprintln!("fcm_bench: {e}");
+        eprintln!("fcm_bench: {e:#}");
         std::process::exit(2);
     }
 }
 
-fn real_main() -> Result<(), String> {
+fn real_main() -> anyhow::Result<()> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let get = |name: &str| -> Option<String> {
         args.iter()
             .position(|a| a == name)
             .and_then(|p| args.get(p + 1).cloned())
     };
-    let num = |name: &str, default: Option<f64>| -> Result<f64, String> {
+    let num = |name: &str, default: Option<f64>| -> anyhow::Result<f64> {
         match get(name) {
-            Some(s) => s.parse().map_err(|_| format!("{name}: not a number: {s}")),
-            None => default.ok_or(format!("{name} is required")),
+            Some(s) => s
+                .parse()
+                .with_context(|| format!("{name}: not a number: {s}")),
+            None => default.ok_or_else(|| anyhow!("{name} is required")),
         }
     };
-    let data_path = get("--data").ok_or("--data is required")?;
+    let data_path = get("--data").context("--data is required")?;
     let u0_path = get("--u0");
     let c = num("--clusters", None)? as usize;
     let rows = get("--rows").map(|s| s.parse::<usize>()).transpose();
     let cols = get("--cols").map(|s| s.parse::<usize>()).transpose();
-    let rows = rows.map_err(|e| format!("--rows: {e}"))?;
-    let cols = cols.map_err(|e| format!("--cols: {e}"))?;
+    let rows = rows.context("--rows")?;
+    let cols = cols.context("--cols")?;
 
     let data = read_matrix(&data_path, rows, cols)?;
     let mut opts = FcmOptions::new(c);
@@ -48,7 +51,7 @@ fn real_main() -> Result<(), String> {
     opts.stop = match get("--stop").as_deref() {
         None | Some("membership") => StopRule::MembershipChange,
         Some("objective") => StopRule::ObjectiveChange,
-        Some(s) => return Err(format!("--stop: unknown rule {s}")),
+        Some(s) => bail!("--stop: unknown rule {s}"),
     };
     if let Some(p) = u0_path {
         let u0 = read_matrix(&p, Some(data.nrows()), Some(c))?;
@@ -60,7 +63,7 @@ fn real_main() -> Result<(), String> {
     let mut res = None;
     for _ in 0..repeat {
         let t0 = Instant::now();
-        let r = fcm(&data, &opts).map_err(|e| e.to_string())?;
+        let r = fcm(&data, &opts)?;
         best_s = best_s.min(t0.elapsed().as_secs_f64());
         res = Some(r);
     }
@@ -92,9 +95,9 @@ fn read_matrix(
     path: &str,
     rows: Option<usize>,
     cols: Option<usize>,
-) -> Result<DMatrix<f64>, String> {
+) -> anyhow::Result<DMatrix<f64>> {
     if path.ends_with(".csv") {
-        let text = std::fs::read_to_string(path).map_err(|e| format!("{path}: {e}"))?;
+        let text = std::fs::read_to_string(path).with_context(|| path.to_owned())?;
         let mut values = Vec::new();
         let mut ncols = None;
         let mut nrows = 0;
@@ -104,30 +107,23 @@ fn read_matrix(
                 .filter(|s| !s.is_empty())
                 .map(|s| s.parse::<f64>())
                 .collect();
-            let row = row.map_err(|e| format!("{path}: line {}: {e}", nrows + 1))?;
+            let row = row.with_context(|| format!("{path}: line {}", nrows + 1))?;
             if *ncols.get_or_insert(row.len()) != row.len() {
-                return Err(format!(
-                    "{path}: line {} has {} values",
-                    nrows + 1,
-                    row.len()
-                ));
+                bail!("{path}: line {} has {} values", nrows + 1, row.len());
             }
             values.extend(row);
             nrows += 1;
         }
-        let ncols = ncols.ok_or(format!("{path}: empty"))?;
+        let ncols = ncols.with_context(|| format!("{path}: empty"))?;
         Ok(DMatrix::from_row_slice(nrows, ncols, &values))
     } else {
-        let bytes = std::fs::read(path).map_err(|e| format!("{path}: {e}"))?;
+        let bytes = std::fs::read(path).with_context(|| path.to_owned())?;
         let (r, c) = match (rows, cols) {
             (Some(r), Some(c)) => (r, c),
-            _ => return Err(format!("{path}: raw f64 needs --rows and --cols")),
+            _ => bail!("{path}: raw f64 needs --rows and --cols"),
         };
         if bytes.len() != r * c * 8 {
-            return Err(format!(
-                "{path}: {} bytes, expected {r} x {c} f64",
-                bytes.len()
-            ));
+            bail!("{path}: {} bytes, expected {r} x {c} f64", bytes.len());
         }
         let values: Vec<f64> = bytes
             .chunks_exact(8)

@@ -12,29 +12,28 @@
 #[path = "../tests/common/mod.rs"]
 mod common;
 
+use anyhow::{bail, Context};
 use common::{print_paper_table, training_cases};
 use mav_control::tuning::{case_stats, cost_of, SLEW_LIMIT_DEG_PER_S};
 use mav_control::{knob, AltitudeController, ControllerConfig, Law, Plumbing};
 
 const DT: f64 = 0.01;
 
-fn apply(config: &mut ControllerConfig, change: &str) -> Result<(), String> {
+fn apply(config: &mut ControllerConfig, change: &str) -> anyhow::Result<()> {
     let (key, value, scale) = if let Some((k, v)) = change.split_once("*=") {
         (k, v, true)
     } else if let Some((k, v)) = change.split_once('=') {
         (k, v, false)
     } else {
-        return Err(format!(
-            "{change:?}: write KEY=VALUE or KEY*=FACTOR, e.g. fuzzy.rate_centre=1"
-        ));
+        bail!("{change:?}: write KEY=VALUE or KEY*=FACTOR, e.g. fuzzy.rate_centre=1");
     };
     let x: f64 = value
         .parse()
-        .map_err(|e| format!("{change:?}: {value:?} is not a number ({e})"))?;
+        .with_context(|| format!("{change:?}: {value:?} is not a number"))?;
     let old = (knob::by_path(key)?.get)(config);
     config
         .set(key, if scale { old * x } else { x })
-        .map_err(|e| format!("{change:?}: {e}"))
+        .with_context(|| format!("{change:?}"))
 }
 
 struct Args {
@@ -45,7 +44,7 @@ struct Args {
     changes: Vec<String>,
 }
 
-fn parse_args() -> Result<Args, String> {
+fn parse_args() -> anyhow::Result<Args> {
     let mut a = Args {
         laws: Law::ALL.to_vec(),
         plumbings: Plumbing::ALL.to_vec(),
@@ -55,18 +54,18 @@ fn parse_args() -> Result<Args, String> {
     };
     let mut it = std::env::args().skip(1);
     while let Some(arg) = it.next() {
-        let mut value = || it.next().ok_or(format!("{arg} needs a value"));
+        let mut value = || it.next().with_context(|| format!("{arg} needs a value"));
         match arg.as_str() {
             "--law" => {
                 a.laws = value()?
                     .split(',')
-                    .map(|s| Law::from_slug(s).map_err(String::from))
+                    .map(Law::from_slug)
                     .collect::<Result<_, _>>()?
             }
             "--plumbing" => {
                 a.plumbings = value()?
                     .split(',')
-                    .map(|s| Plumbing::from_slug(s).map_err(String::from))
+                    .map(Plumbing::from_slug)
                     .collect::<Result<_, _>>()?
             }
             "--untuned" => a.untuned = true,
@@ -77,7 +76,7 @@ fn parse_args() -> Result<Args, String> {
     Ok(a)
 }
 
-fn configs(a: &Args) -> Result<Vec<ControllerConfig>, String> {
+fn configs(a: &Args) -> anyhow::Result<Vec<ControllerConfig>> {
     let mut out = Vec::new();
     for &plumbing in &a.plumbings {
         for &law in &a.laws {
@@ -89,7 +88,7 @@ fn configs(a: &Args) -> Result<Vec<ControllerConfig>, String> {
             for change in &a.changes {
                 apply(&mut c, change)?;
             }
-            AltitudeController::new(c.clone()).map_err(|e| format!("{law}/{plumbing}: {e}"))?;
+            AltitudeController::new(c.clone()).with_context(|| format!("{law}/{plumbing}"))?;
             out.push(c);
         }
     }
@@ -100,7 +99,7 @@ fn main() {
     let (args, configs) = match parse_args().and_then(|a| configs(&a).map(|c| (a, c))) {
         Ok(x) => x,
         Err(e) => {
-            eprintln!("evaluate: {e}");
+            eprintln!("evaluate: {e:#}");
             std::process::exit(2);
         }
     };

@@ -18,6 +18,7 @@ mod common;
 use std::collections::BTreeMap;
 use std::time::Instant;
 
+use anyhow::{bail, Context};
 use common::{paper_rmse, training_cases};
 use mav_control::tuned::{TunedCombination, TunedRun, TunedTable, FORMAT, VERSION};
 use mav_control::tuning::{refine, space, tune_best_of};
@@ -35,11 +36,11 @@ struct Args {
     table: String,
 }
 
-fn parse_list<T>(text: &str, one: impl Fn(&str) -> Result<T, String>) -> Result<Vec<T>, String> {
+fn parse_list<T>(text: &str, one: impl Fn(&str) -> anyhow::Result<T>) -> anyhow::Result<Vec<T>> {
     text.split(',').map(|s| one(s.trim())).collect()
 }
 
-fn parse_args() -> Result<Args, String> {
+fn parse_args() -> anyhow::Result<Args> {
     let mut a = Args {
         budget: 1500,
         seeds: vec![1, 2, 3, 2024],
@@ -50,32 +51,29 @@ fn parse_args() -> Result<Args, String> {
     };
     let mut it = std::env::args().skip(1);
     while let Some(flag) = it.next() {
-        let mut value = || it.next().ok_or(format!("{flag} needs a value"));
+        let mut value = || it.next().with_context(|| format!("{flag} needs a value"));
         match flag.as_str() {
             "--budget" => {
                 a.budget = value()?
                     .parse()
                     .ok()
                     .filter(|&b| b >= 3)
-                    .ok_or("--budget must be an integer >= 3")?
+                    .context("--budget must be an integer >= 3")?
             }
             "--seeds" => {
                 a.seeds = parse_list(&value()?, |s| {
-                    s.parse().map_err(|e| format!("seed {s:?}: {e}"))
+                    s.parse().with_context(|| format!("seed {s:?}"))
                 })?
             }
-            "--law" => a.laws = parse_list(&value()?, |s| Law::from_slug(s).map_err(String::from))?,
-            "--plumbing" => {
-                a.plumbings =
-                    parse_list(&value()?, |s| Plumbing::from_slug(s).map_err(String::from))?
-            }
+            "--law" => a.laws = parse_list(&value()?, |s| Ok(Law::from_slug(s)?))?,
+            "--plumbing" => a.plumbings = parse_list(&value()?, |s| Ok(Plumbing::from_slug(s)?))?,
             "--write" => a.write = true,
             "--table" => a.table = value()?,
-            other => return Err(format!("unknown argument {other:?}")),
+            other => bail!("unknown argument {other:?}"),
         }
     }
     if a.seeds.is_empty() {
-        return Err("--seeds needs at least one seed".into());
+        bail!("--seeds needs at least one seed");
     }
     Ok(a)
 }
@@ -85,7 +83,7 @@ fn main() {
         Ok(a) => a,
         Err(e) => {
             eprintln!(
-                "tune: {e}\nusage: tune [--budget N] [--seeds 1,2,3] [--law pid,adrc] [--plumbing plain,shared] [--write]"
+                "tune: {e:#}\nusage: tune [--budget N] [--seeds 1,2,3] [--law pid,adrc] [--plumbing plain,shared] [--write]"
             );
             std::process::exit(2);
         }
@@ -185,11 +183,11 @@ fn write_table(table: &mut TunedTable, args: &Args) {
     table.step = DT;
     let text = serde_json::to_string_pretty(&table).expect("a table serialises") + "\n";
     let path = &args.table;
-    if let Err(e) = TunedTable::parse(&text)
-        .map_err(|e| e.to_string())
-        .and_then(|_| std::fs::write(path, text).map_err(|e| format!("cannot write {path}: {e}")))
+    let checked = TunedTable::parse(&text).map_err(anyhow::Error::from);
+    if let Err(e) = checked
+        .and_then(|_| std::fs::write(path, text).with_context(|| format!("cannot write {path}")))
     {
-        eprintln!("tune: {e}");
+        eprintln!("tune: {e:#}");
         std::process::exit(1);
     }
     println!("wrote {path}");
