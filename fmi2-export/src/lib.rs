@@ -2,10 +2,12 @@
 //!
 //! A model implements [`Model`]: a variable table ([`ModelInfo`]), `instantiate`,
 //! `initialize` and `do_step`; its whole state is the value itself (`Clone` + serde), and the
-//! layer owns every variable's value ([`Values`]). [`export_fmi2!`] then exports the complete C
-//! ABI under the standard names, with the state machine, argument checks, logging, FMU state
-//! save/restore/serialization and a panic barrier on every entry point, in the shape of the
-//! Modelica Association's Reference FMUs (one shared `fmi2Functions.c`, tiny model files).
+//! layer owns every variable's value ([`Values`]), which the model reads and writes through
+//! typed handles ([`Vr`]), a [`group!`] struct of them at a time. [`export_fmi2!`] then
+//! exports the complete C ABI under the standard names, with the state machine, argument
+//! checks, logging, FMU state save/restore/serialization and a panic barrier on every entry
+//! point, in the shape of the Modelica Association's Reference FMUs (one shared
+//! `fmi2Functions.c`, tiny model files).
 //! [`Description`] turns the table into modelDescription.xml, a C header of value references
 //! and a Markdown page of the interface.
 
