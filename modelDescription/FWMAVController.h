@@ -2,7 +2,7 @@
 #ifndef FWMAVCONTROLLER_VALUE_REFERENCES_H
 #define FWMAVCONTROLLER_VALUE_REFERENCES_H
 
-#define FWMAVCONTROLLER_GUID "{9dcd4351-3a45-5ba5-90c8-4b6d90c2eef0}"
+#define FWMAVCONTROLLER_GUID "{3b231e45-525c-5eb8-bf10-a789a3fe6189}"
 
 /* Real input [m]: Altitude reference, used when reference = 0 */
 #define FWMAVCONTROLLER_VR_ALTITUDE_REF 1u
@@ -30,7 +30,7 @@
 #define FWMAVCONTROLLER_VR_ERROR 104u
 /* Real output [m/s]: de/dt from the plumbing's measurement stage: a filtered derivative of the error (plain), the reference rate minus the observer's climb rate (shared) */
 #define FWMAVCONTROLLER_VR_ERROR_RATE 105u
-/* Real output [m]: The altitude reference at the end of the step (r(t + h)), the time the plant's altitude after the same step refers to; after initialization r(0). With reference = input: the altitude_ref input the step held */
+/* Real output [m]: The altitude reference at the end of the step (r(t + h)), the time the plant's altitude after the same step refers to; after initialization r(t_start), at fmi2SetupExperiment's startTime. With reference = input: the altitude_ref input the step held */
 #define FWMAVCONTROLLER_VR_REFERENCE_VALUE 106u
 /* Enumeration parameter: The altitude law; its gains are the parameters <law>.<plumbing>.* */
 #define FWMAVCONTROLLER_VR_LAW 200u

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="FWMAVController" guid="{9dcd4351-3a45-5ba5-90c8-4b6d90c2eef0}" description="Altitude controller of the four-wing flapping MAV: FCM-based adaptive fuzzy, PID, fixed fuzzy, ADRC or the paper&apos;s fuzzy law, on plain or shared plumbing, with attitude hold and mixer" author="fwmav" version="0.1.0" generationTool="fwmav fmi2-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="FWMAVController" guid="{3b231e45-525c-5eb8-bf10-a789a3fe6189}" description="Altitude controller of the four-wing flapping MAV: FCM-based adaptive fuzzy, PID, fixed fuzzy, ADRC or the paper&apos;s fuzzy law, on plain or shared plumbing, with attitude hold and mixer" author="fwmav" version="0.1.0" generationTool="fwmav fmi2-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="FWMAVController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1/m">
@@ -133,7 +133,7 @@
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- Index 14 -->
-    <ScalarVariable name="reference_value" valueReference="106" description="The altitude reference at the end of the step (r(t + h)), the time the plant&apos;s altitude after the same step refers to; after initialization r(0). With reference = input: the altitude_ref input the step held" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="reference_value" valueReference="106" description="The altitude reference at the end of the step (r(t + h)), the time the plant&apos;s altitude after the same step refers to; after initialization r(t_start), at fmi2SetupExperiment&apos;s startTime. With reference = input: the altitude_ref input the step held" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
     <!-- Index 15 -->

@@ -92,7 +92,7 @@ impl<M: Model> Instance<M> {
         resources: Option<PathBuf>,
         logger: Logger,
     ) -> Result<Self, String> {
-        let model = M::instantiate(&Context::new(name, resources.as_deref(), &logger))?;
+        let model = M::instantiate(&Context::new(name, resources.as_deref(), 0.0, &logger))?;
         Ok(Instance {
             desc,
             name: name.to_owned(),
@@ -163,7 +163,12 @@ impl<M: Model> Instance<M> {
     }
 
     fn with_ctx<R>(&mut self, f: impl FnOnce(&mut Snapshot<M>, &Context) -> R) -> (R, bool) {
-        let ctx = Context::new(&self.name, self.resources.as_deref(), &self.logger);
+        let ctx = Context::new(
+            &self.name,
+            self.resources.as_deref(),
+            self.now.time,
+            &self.logger,
+        );
         let r = f(&mut self.now, &ctx);
         (r, ctx.warned())
     }
@@ -249,7 +254,7 @@ impl<M: Model> Instance<M> {
 
     pub fn reset(&mut self) -> Status {
         self.trace(|| "fmi2Reset".into());
-        let ctx = Context::new(&self.name, self.resources.as_deref(), &self.logger);
+        let ctx = Context::new(&self.name, self.resources.as_deref(), 0.0, &self.logger);
         let r = M::instantiate(&ctx).map_err(Failure::from).map(|model| {
             self.now = Self::fresh(self.desc, model);
             Status::Ok

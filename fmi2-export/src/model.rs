@@ -14,6 +14,9 @@ pub struct Context<'a> {
     pub instance_name: &'a str,
     /// The FMU's `resources/` directory, when the master gave a resolvable location.
     pub resources: Option<&'a Path>,
+    /// The instance's time: fmi2SetupExperiment's startTime during initialization (0 if it
+    /// was not called), the communication point during a step.
+    pub time: f64,
     logger: &'a Logger,
     warned: Cell<bool>,
 }
@@ -22,11 +25,13 @@ impl<'a> Context<'a> {
     pub(crate) fn new(
         instance_name: &'a str,
         resources: Option<&'a Path>,
+        time: f64,
         logger: &'a Logger,
     ) -> Self {
         Context {
             instance_name,
             resources,
+            time,
             logger,
             warned: Cell::new(false),
         }

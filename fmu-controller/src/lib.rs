@@ -127,7 +127,7 @@ impl Model for ControllerFmu {
         Ok(ControllerFmu::default())
     }
 
-    fn initialize(&mut self, io: &mut Values, _ctx: &Context) -> Result<(), String> {
+    fn initialize(&mut self, io: &mut Values, ctx: &Context) -> Result<(), String> {
         let settings = Settings::read(io);
         let controller = AltitudeController::new(config_from(&settings, io)?)?;
         let running = Running {
@@ -135,7 +135,8 @@ impl Model for ControllerFmu {
             controller,
         };
         let inputs = Inputs::read(io);
-        let r = running.reference_at(0.0, &inputs);
+        // At the experiment's start, the time the plant's initial altitude refers to.
+        let r = running.reference_at(ctx.time, &inputs);
         // Before the first step the wings hold the hover trim.
         let hover = running.controller.config().hover_amplitude_deg;
         let idle = Command {

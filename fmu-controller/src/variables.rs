@@ -81,7 +81,7 @@ group! {
         pub reference_value: f64 = 106 => |name, h| {
             Variable::output(name, h)
                 .unit("m")
-                .describe("The altitude reference at the end of the step (r(t + h)), the time the plant's altitude after the same step refers to; after initialization r(0). With reference = input: the altitude_ref input the step held")
+                .describe("The altitude reference at the end of the step (r(t + h)), the time the plant's altitude after the same step refers to; after initialization r(t_start), at fmi2SetupExperiment's startTime. With reference = input: the altitude_ref input the step held")
         },
     }
 }

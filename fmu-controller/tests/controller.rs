@@ -100,3 +100,21 @@ fn reference_value_is_the_reference_at_the_end_of_the_step_and_error_the_one_at_
     assert_eq!(read(&mut inst, "reference_value"), 2.5);
     assert_eq!(read(&mut inst, "error"), 2.5);
 }
+
+#[test]
+fn reference_value_starts_at_the_experiment_s_start_time() {
+    // The 1 m, 0.1 Hz square wave is -1 m from 5 s to 10 s: an experiment from 7 s starts
+    // there, where the plant's initial altitude is.
+    let square = mav_control::ReferenceChoice::Square.code();
+    let (mut inst, _) = instance();
+    assert_eq!(inst.reset(), Status::Ok);
+    assert_eq!(inst.setup_experiment(7.0, None), Status::Ok);
+    assert_eq!(inst.enter_initialization_mode(), Status::Ok);
+    let reference = testing::vr::<ControllerFmu>("reference");
+    assert_eq!(inst.set_integer(&[reference], &[square]), Status::Ok);
+    assert_eq!(inst.exit_initialization_mode(), Status::Ok);
+    assert_eq!(read(&mut inst, "reference_value"), -1.0, "r(7)");
+    assert_eq!(read(&mut inst, "error"), -1.0, "r(7) - z, z = 0");
+    assert_eq!(inst.do_step(7.0, 0.01), Status::Ok);
+    assert_eq!(read(&mut inst, "reference_value"), -1.0, "r(7.01)");
+}
