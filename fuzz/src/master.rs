@@ -4,12 +4,10 @@
 //! the targets call these functions and not `dlopen` the packaged binaries.
 
 use fmi2_export::abi::*;
-use fmi2_export::{Description, Model};
-use std::any::TypeId;
-use std::collections::HashMap;
+use fmi2_export::Model;
 use std::ffi::{c_char, c_int, c_void, CStr, CString};
 use std::path::PathBuf;
-use std::sync::{Mutex, OnceLock};
+use std::sync::Mutex;
 
 pub const OK: c_int = 0;
 pub const WARNING: c_int = 1;
@@ -17,16 +15,9 @@ pub const DISCARD: c_int = 2;
 pub const ERROR: c_int = 3;
 pub const FATAL: c_int = 4;
 
-/// The model's description, built as `export_fmi2!` builds it (so the GUID is the shipped one).
-pub fn describe<M: Model>() -> &'static Description {
-    static ALL: OnceLock<Mutex<HashMap<TypeId, &'static Description>>> = OnceLock::new();
-    let mut all = ALL.get_or_init(Default::default).lock().unwrap();
-    all.entry(TypeId::of::<M>()).or_insert_with(|| {
-        Box::leak(Box::new(
-            Description::new(M::info()).expect("the model's description is valid"),
-        ))
-    })
-}
+/// The model's description, built once per process as `export_fmi2!` builds it (so the GUID
+/// is the shipped one).
+pub use fmi2_export::testing::description as describe;
 
 /// `fmu-plant/resources`, as the `file:` URI a master passes (the plant needs its resources).
 pub fn resource_uri() -> CString {
