@@ -39,6 +39,7 @@ fn main() -> ExitCode {
         Command::Benchmark(args) => args.run(),
         Command::Describe(args) => args.run(),
     };
+    cli::log::report_repeats();
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(error) => {

@@ -138,6 +138,25 @@ fn a_boolean_parameter_is_swept_and_reaches_the_plant() {
     );
 }
 
+#[test]
+fn a_warning_every_run_gives_is_printed_once_and_counted() {
+    // Wind does not act on the identified model: each of the three instances says so.
+    let dir = sweep_dir(
+        "warnings",
+        "duration = 1.0\n[fixed]\n\"plant.model\" = 1\n\"disturbance.gust\" = 1.0\n\"disturbance.gust_time\" = 0.2\n[grid]\nlaw = [\"pid\", \"adaptive_fuzzy\", \"adrc\"]\n",
+    );
+    let (ok, said) = sweep(&dir, "out", &[]);
+    assert!(ok, "{said}");
+    let warning = "wind does not act on the identified model";
+    let lines: Vec<&str> = said.lines().filter(|l| l.contains(warning)).collect();
+    assert_eq!(lines.len(), 2, "{said}");
+    assert!(
+        lines[0].starts_with("fwmav: warn: FWMAVPlant_0: "),
+        "{said}"
+    );
+    assert!(lines[1].ends_with("[said 2 more times]"), "{said}");
+}
+
 fn fwmav(args: &[&str]) -> (bool, String) {
     let out = Command::new(env!("CARGO_BIN_EXE_fwmav"))
         .current_dir(fwmav::dist::workspace_root())
