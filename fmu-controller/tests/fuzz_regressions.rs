@@ -7,6 +7,10 @@
 //!    FMU hands out must deserialize.
 //! 2. `hover_amplitude` = 7.3e-304 deg was accepted: the lift law's acceleration range came
 //!    out infinite and the state could not be serialized. It is refused at initialization.
+//! 3. `adaptive_fuzzy.plain.output_scale` = 1.42e-309 (subnormal, above its minimum 0) was
+//!    accepted: its inverse is infinite, the adaptation turned the rule base into NaN after a
+//!    step whose signals were still finite, and the state that step left could not be
+//!    serialized. A step that leaves the rule base non-finite is refused like the others.
 
 use fmi2_export::testing::{self, Log};
 use fmi2_export::{FsmState, Instance, Status};
@@ -70,4 +74,39 @@ fn a_hover_amplitude_that_makes_the_lift_law_infinite_is_refused_at_initializati
     assert_eq!(inst.exit_initialization_mode(), Status::Error);
     let said = log.lock().unwrap().join("\n");
     assert!(said.contains("hover_amplitude"), "{said}");
+}
+
+#[test]
+fn a_step_that_leaves_the_rule_base_non_finite_is_refused() {
+    let (mut inst, log) = testing::instance::<ControllerFmu>(None);
+    let vr = testing::vr::<ControllerFmu>;
+    let plain = mav_control::Plumbing::Plain.code();
+    assert_eq!(inst.set_integer(&[vr("plumbing")], &[plain]), Status::Ok);
+    let scale = vr("adaptive_fuzzy.plain.output_scale");
+    assert_eq!(
+        inst.set_real(&[scale], &[1.423_243_960_155_24e-309]),
+        Status::Ok
+    );
+    assert_eq!(inst.set_real(&[vr("altitude")], &[-1.0]), Status::Ok);
+    assert_eq!(inst.exit_initialization_mode(), Status::Ok);
+    let mut t = 0.0;
+    for _ in 0..10 {
+        let st = inst.do_step(t, 0.01);
+        if st == Status::Error {
+            let said = log.lock().unwrap().join("\n");
+            assert!(said.contains("not finite"), "{said}");
+            return;
+        }
+        assert_eq!(st, Status::Ok);
+        t += 0.01;
+        // Every state the FMU hands out serializes.
+        let state = inst
+            .get_fmu_state()
+            .expect("a stepping instance gives its state");
+        assert!(
+            inst.serialize("fmi2SerializeFMUstate", &state).is_ok(),
+            "after the step to t = {t}: {:?}",
+            log.lock().unwrap()
+        );
+    }
 }

@@ -16,7 +16,7 @@
 
 use crate::bytes::Bytes;
 use crate::master::{check_logged, describe, Master, DISCARD, ERROR, OK, WARNING};
-use crate::state::{deserialize_unchecked, serialize};
+use crate::state::{deserialize_unchecked, try_serialize};
 use fmi2_export::abi::*;
 use fmi2_export::{Description, Model, Start, VarType, Variable};
 use std::ffi::{c_int, CString};
@@ -414,7 +414,25 @@ impl<M: Model> Run<'_, M> {
             15 => {
                 let (state, saved) = self.states[b.choose(SLOTS)];
                 if !state.is_null() {
-                    let blob = serialize::<M>(self.master, c, state);
+                    let blob = match try_serialize::<M>(self.master, c, state) {
+                        Ok(blob) => blob,
+                        Err(st) => {
+                            // Only a state taken after fmi2Discard may hold what no blob
+                            // carries (a diverged step's NaN).
+                            assert_eq!(
+                                saved.state, StepFailed,
+                                "a state taken in {:?} must serialize (status {st})",
+                                saved.state
+                            );
+                            // Refused with its reason logged (try_serialize checked it): the
+                            // instance works on, or is in the Error state.
+                            assert_eq!(st, ERROR);
+                            if self.in_error_state() {
+                                self.now.state = Error;
+                            }
+                            return;
+                        }
+                    };
                     if self.blobs.len() == SLOTS {
                         self.blobs.remove(0);
                     }

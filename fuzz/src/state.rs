@@ -4,7 +4,7 @@
 //! it is set, every variable read, stepped, and serialized again, and that blob must be
 //! accepted in turn.
 
-use crate::master::{check_logged, describe, Master, OK};
+use crate::master::{check_logged, describe, Master, DISCARD, OK};
 use fmi2_export::abi::*;
 use fmi2_export::{Description, Model, VarType};
 use std::ffi::c_char;
@@ -83,16 +83,29 @@ pub fn deserialize_unchecked<M: Model>(
 
 /// The blob of a state, through fmi2SerializedFMUstateSize and fmi2SerializeFMUstate.
 pub fn serialize<M: Model>(master: &Master, c: fmi2Component, state: fmi2FMUstate) -> Vec<u8> {
+    try_serialize::<M>(master, c, state)
+        .unwrap_or_else(|st| panic!("an accepted state must serialize (status {st})"))
+}
+
+/// The blob of a state, or the status that refused it (its reason logged): only a state a
+/// step left non-finite, after fmi2Discard, may be refused, since the format has no NaN.
+pub fn try_serialize<M: Model>(
+    master: &Master,
+    c: fmi2Component,
+    state: fmi2FMUstate,
+) -> Result<Vec<u8>, i32> {
     let desc = describe::<M>();
     let mut size = 0;
     let st = unsafe { serialized_fmu_state_size::<M>(desc, c, state, &mut size) };
     check_logged(&master.log, "fmi2SerializedFMUstateSize", st);
-    assert_eq!(st, OK, "an accepted state must have a size");
+    if st != OK {
+        return Err(st);
+    }
     let mut blob = vec![0u8; size];
     let st = unsafe { serialize_fmu_state::<M>(desc, c, state, blob.as_mut_ptr() as *mut _, size) };
     check_logged(&master.log, "fmi2SerializeFMUstate", st);
-    assert_eq!(st, OK, "an accepted state must serialize");
-    blob
+    assert_eq!(st, OK, "a state with a size must serialize");
+    Ok(blob)
 }
 
 /// Set the state, and check what a master does next works or is refused with a reason.
@@ -107,9 +120,11 @@ fn exercise<M: Model>(master: &Master, c: fmi2Component, state: fmi2FMUstate) {
     let st = unsafe { get_real_status::<M>(desc, c, FMI2_LAST_SUCCESSFUL_TIME, &mut t) };
     check_logged(&master.log, "fmi2GetRealStatus", st);
     let h = desc.info.default_step_size;
+    let mut discarded = false;
     for _ in 0..3 {
         let st = unsafe { do_step::<M>(desc, c, t, h, 0) };
         check_logged(&master.log, "fmi2DoStep", st);
+        discarded |= st == DISCARD;
         t += h;
     }
     read_all::<M>(master, c);
@@ -117,7 +132,17 @@ fn exercise<M: Model>(master: &Master, c: fmi2Component, state: fmi2FMUstate) {
     let st = unsafe { get_fmu_state::<M>(desc, c, &mut now) };
     check_logged(&master.log, "fmi2GetFMUstate", st);
     if st == OK {
-        round_trip::<M>(master, c, now);
+        if discarded {
+            // A diverged step may leave NaN, which no blob carries: refused, or it round-trips.
+            if let Ok(blob) = try_serialize::<M>(master, c, now) {
+                let mut again: fmi2FMUstate = null_mut();
+                assert_eq!(deserialize::<M>(master, c, &blob, &mut again), OK);
+                let st = unsafe { free_fmu_state::<M>(desc, c, &mut again) };
+                check_logged(&master.log, "fmi2FreeFMUstate", st);
+            }
+        } else {
+            round_trip::<M>(master, c, now);
+        }
         let st = unsafe { free_fmu_state::<M>(desc, c, &mut now) };
         check_logged(&master.log, "fmi2FreeFMUstate", st);
     }

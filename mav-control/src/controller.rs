@@ -461,7 +461,8 @@ impl AltitudeController {
             );
         }
         // Every state feeds one of these, so a state gone to NaN or infinity shows here
-        // (the actuator range would otherwise clamp it into a plausible command).
+        // (the actuator range would otherwise clamp it into a plausible command); the rule
+        // base the adaptation just moved feeds them only from the next step on.
         let signals = [
             e_law,
             de,
@@ -470,7 +471,8 @@ impl AltitudeController {
             self.applied,
             v,
         ];
-        if !signals.iter().all(|x| x.is_finite()) {
+        let rules_finite = self.law.rule_base().is_none_or(RuleBase::is_finite);
+        if !(rules_finite && signals.iter().all(|x| x.is_finite())) {
             self.diverged = true;
             return self.last;
         }
