@@ -135,10 +135,7 @@ fn exercise<M: Model>(master: &Master, c: fmi2Component, state: fmi2FMUstate) {
         if discarded {
             // A diverged step may leave NaN, which no blob carries: refused, or it round-trips.
             if let Ok(blob) = try_serialize::<M>(master, c, now) {
-                let mut again: fmi2FMUstate = null_mut();
-                assert_eq!(deserialize::<M>(master, c, &blob, &mut again), OK);
-                let st = unsafe { free_fmu_state::<M>(desc, c, &mut again) };
-                check_logged(&master.log, "fmi2FreeFMUstate", st);
+                read_back::<M>(master, c, &blob);
             }
         } else {
             round_trip::<M>(master, c, now);
@@ -150,10 +147,14 @@ fn exercise<M: Model>(master: &Master, c: fmi2Component, state: fmi2FMUstate) {
 
 /// A state the FMU holds serializes into a blob it accepts.
 pub fn round_trip<M: Model>(master: &Master, c: fmi2Component, state: fmi2FMUstate) {
-    let blob = serialize::<M>(master, c, state);
+    read_back::<M>(master, c, &serialize::<M>(master, c, state));
+}
+
+/// A blob the FMU serialized itself deserializes.
+fn read_back<M: Model>(master: &Master, c: fmi2Component, blob: &[u8]) {
     let mut again: fmi2FMUstate = null_mut();
     assert_eq!(
-        deserialize::<M>(master, c, &blob, &mut again),
+        deserialize::<M>(master, c, blob, &mut again),
         OK,
         "the FMU refused a blob it serialized itself"
     );
