@@ -492,19 +492,49 @@ pub unsafe fn do_step<M: Model>(
     call::<M>(desc, c, "fmi2DoStep", |s| s.instance.do_step(t, h))
 }
 
-unsafe fn snapshot<'a, M: Model>(
+/// An FMU state as fmi2GetFMUstate hands it out. A master asks for a state's size and then
+/// for its bytes: the blob the first call made waits here for the second, which would
+/// otherwise serialize the same snapshot again.
+struct Stored<M> {
+    snap: Snapshot<M>,
+    blob: Option<Vec<u8>>,
+}
+
+impl<M: Model> Stored<M> {
+    fn new(snap: Snapshot<M>) -> Self {
+        Stored { snap, blob: None }
+    }
+
+    /// The blob, made by this call or kept from the size call before it.
+    fn blob(&mut self, instance: &mut Instance<M>, function: &str) -> Result<&[u8], Status> {
+        let blob = match self.blob.take() {
+            Some(blob) => blob,
+            None => instance.serialize(function, &self.snap)?,
+        };
+        Ok(self.blob.insert(blob))
+    }
+}
+
+unsafe fn stored<'a, M: Model>(
     desc: &Description,
     state: fmi2FMUstate,
-) -> Option<&'a mut Snapshot<M>> {
-    let tagged = (state as *mut Tagged<Snapshot<M>>).as_mut()?;
+) -> Option<&'a mut Stored<M>> {
+    let tagged = (state as *mut Tagged<Stored<M>>).as_mut()?;
     (tagged.magic == magic_for(STATE_MAGIC, desc)).then_some(&mut tagged.value)
 }
 
-fn new_state<M: Model>(desc: &Description, snap: Snapshot<M>) -> fmi2FMUstate {
-    Box::into_raw(Box::new(Tagged {
-        magic: magic_for(STATE_MAGIC, desc),
-        value: snap,
-    })) as fmi2FMUstate
+/// Put `snap` into the state `*out` points at, overwriting it if it is one (the standard lets a
+/// master pass a state to overwrite in place), or a new one.
+unsafe fn store<M: Model>(desc: &Description, out: &mut fmi2FMUstate, snap: Snapshot<M>) {
+    match stored::<M>(desc, *out) {
+        Some(existing) => *existing = Stored::new(snap),
+        None => {
+            *out = Box::into_raw(Box::new(Tagged {
+                magic: magic_for(STATE_MAGIC, desc),
+                value: Stored::new(snap),
+            })) as fmi2FMUstate
+        }
+    }
 }
 
 pub unsafe fn get_fmu_state<M: Model>(
@@ -520,11 +550,7 @@ pub unsafe fn get_fmu_state<M: Model>(
         };
         match s.instance.get_fmu_state() {
             Ok(snap) => {
-                // The standard lets a master pass a state to overwrite in place.
-                match snapshot::<M>(desc, *out) {
-                    Some(existing) => *existing = snap,
-                    None => *out = new_state(desc, snap),
-                }
+                store(desc, out, snap);
                 Status::Ok
             }
             Err(status) => status,
@@ -538,8 +564,8 @@ pub unsafe fn set_fmu_state<M: Model>(
     state: fmi2FMUstate,
 ) -> fmi2Status {
     call::<M>(desc, c, "fmi2SetFMUstate", |s| {
-        match snapshot::<M>(desc, state) {
-            Some(snap) => s.instance.set_fmu_state(snap),
+        match stored::<M>(desc, state) {
+            Some(st) => s.instance.set_fmu_state(&st.snap),
             None => s.instance.report(
                 "fmi2SetFMUstate",
                 Err("FMUstate is NULL or not a state of this FMU".into()),
@@ -562,13 +588,13 @@ pub unsafe fn free_fmu_state<M: Model>(
         if slot.is_null() {
             return Status::Ok;
         }
-        if snapshot::<M>(desc, *slot).is_none() {
+        if stored::<M>(desc, *slot).is_none() {
             return s.instance.report(
                 "fmi2FreeFMUstate",
                 Err("FMUstate is not a state of this FMU".into()),
             );
         }
-        let mut tagged = Box::from_raw(*slot as *mut Tagged<Snapshot<M>>);
+        let mut tagged = Box::from_raw(*slot as *mut Tagged<Stored<M>>);
         tagged.magic = 0;
         drop(tagged);
         *slot = std::ptr::null_mut();
@@ -583,13 +609,13 @@ pub unsafe fn serialized_fmu_state_size<M: Model>(
     size: *mut usize,
 ) -> fmi2Status {
     call::<M>(desc, c, "fmi2SerializedFMUstateSize", |s| {
-        let (Some(snap), Some(size)) = (snapshot::<M>(desc, state), size.as_mut()) else {
+        let (Some(st), Some(size)) = (stored::<M>(desc, state), size.as_mut()) else {
             return s.instance.report(
                 "fmi2SerializedFMUstateSize",
                 Err("FMUstate is not a state of this FMU, or size is NULL".into()),
             );
         };
-        match s.instance.serialize("fmi2SerializedFMUstateSize", snap) {
+        match st.blob(&mut s.instance, "fmi2SerializedFMUstateSize") {
             Ok(blob) => {
                 *size = blob.len();
                 Status::Ok
@@ -607,7 +633,7 @@ pub unsafe fn serialize_fmu_state<M: Model>(
     size: usize,
 ) -> fmi2Status {
     call::<M>(desc, c, "fmi2SerializeFMUstate", |s| {
-        let Some(snap) = snapshot::<M>(desc, state) else {
+        let Some(st) = stored::<M>(desc, state) else {
             return s.instance.report(
                 "fmi2SerializeFMUstate",
                 Err("FMUstate is not a state of this FMU".into()),
@@ -619,7 +645,7 @@ pub unsafe fn serialize_fmu_state<M: Model>(
                 Err("serializedState is NULL".into()),
             );
         }
-        match s.instance.serialize("fmi2SerializeFMUstate", snap) {
+        let status = match st.blob(&mut s.instance, "fmi2SerializeFMUstate") {
             Ok(blob) if blob.len() <= size => {
                 std::ptr::copy_nonoverlapping(blob.as_ptr(), bytes as *mut u8, blob.len());
                 Status::Ok
@@ -633,7 +659,11 @@ pub unsafe fn serialize_fmu_state<M: Model>(
                 .into()),
             ),
             Err(status) => status,
-        }
+        };
+        // The master has the bytes now (or was told its buffer is short, and asks the size
+        // again): the state need not hold them twice.
+        st.blob = None;
+        status
     })
 }
 
@@ -659,10 +689,7 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
         }
         match s.instance.deserialize(slice(bytes as *const u8, size)) {
             Ok(snap) => {
-                match snapshot::<M>(desc, *out) {
-                    Some(existing) => *existing = snap,
-                    None => *out = new_state(desc, snap),
-                }
+                store(desc, out, snap);
                 Status::Ok
             }
             Err(status) => status,

@@ -53,6 +53,38 @@ pub struct Snapshot<M> {
     stale: bool,
 }
 
+impl<M: Model> Snapshot<M> {
+    /// Whether `payload`, this snapshot's JSON, reads back. JSON has no NaN or infinity
+    /// (serde_json writes them as null), so a snapshot holding one does not, and a model may
+    /// refuse other values as it reads them. The variable values, most of the blob, are checked
+    /// in memory instead of parsed again: only a Real that is not finite stops them reading back.
+    fn reads_back(&self, payload: &[u8], desc: &Description) -> Result<(), String> {
+        if let Some((vr, x)) = self.values.non_finite_real() {
+            return Err(match desc.variable(VarType::Real, vr) {
+                Some(v) => format!("{} is {x}", v.name),
+                None => format!("the Real of value reference {vr} is {x}"),
+            });
+        }
+        serde_json::from_slice::<ReadBack<M>>(payload)
+            .map(drop)
+            .map_err(|e| e.to_string())
+    }
+}
+
+/// What of a [`Snapshot`]'s JSON is read back to check it: every field but the variable
+/// values, which serde skips as a field this struct does not name.
+#[derive(Deserialize)]
+#[serde(bound = "M: Model")]
+#[expect(dead_code, reason = "read only to be checked")]
+struct ReadBack<M> {
+    model: M,
+    state: FsmState,
+    time: f64,
+    stop_time: Option<f64>,
+    last_successful_time: f64,
+    stale: bool,
+}
+
 /// A failed call: the status it returns and the message it logs.
 pub struct Failure {
     status: Status,
@@ -503,19 +535,15 @@ impl<M: Model> Instance<M> {
 
     /// The blob of `snapshot`; a refusal is logged under `function`, the call that asked.
     pub fn serialize(&mut self, function: &str, snapshot: &Snapshot<M>) -> Result<Vec<u8>, Status> {
-        // JSON has no NaN or infinity (serde_json writes them as null), so a state holding one
-        // would serialize into a blob that no instance reads back: refuse it now, by name.
         let r = serde_json::to_vec(snapshot)
             .map_err(|e| format!("cannot serialize the state: {e}"))
-            .and_then(
-                |payload| match serde_json::from_slice::<Snapshot<M>>(&payload) {
-                    Ok(_) => Ok(payload),
-                    Err(e) => Err(format!(
-                        "the state holds a value the serialized format cannot carry (a NaN or an \
+            .and_then(|payload| match snapshot.reads_back(&payload, self.desc) {
+                Ok(()) => Ok(payload),
+                Err(e) => Err(format!(
+                    "the state holds a value the serialized format cannot carry (a NaN or an \
                      infinity: {e}); it stays usable in memory with fmi2SetFMUstate"
-                    )),
-                },
-            )
+                )),
+            })
             .map_err(Failure::from);
         match r {
             Ok(payload) => Ok(state_blob::encode(
@@ -568,4 +596,42 @@ fn in_range(v: &Variable, x: f64) -> Result<(), String> {
         return Ok(());
     }
     v.admits(x)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::trivial::{Trivial, X};
+
+    /// The check reads back the model and the times, and looks at the Reals in memory: a
+    /// value JSON cannot carry is caught in either.
+    #[test]
+    fn a_snapshot_reads_back_unless_its_model_or_a_real_is_not_finite() {
+        let desc = Description::new(Trivial::info()).unwrap();
+        let snapshot = |model: &str, x: f64| {
+            let mut values = Values::from_starts(&desc);
+            values.set(X, x);
+            Snapshot::<Trivial> {
+                model: serde_json::from_str(model).unwrap(),
+                values,
+                state: FsmState::StepComplete,
+                time: 0.0,
+                stop_time: None,
+                last_successful_time: 0.0,
+                stale: false,
+            }
+        };
+        let check = |s: &Snapshot<Trivial>| s.reads_back(&serde_json::to_vec(s).unwrap(), &desc);
+        assert_eq!(check(&snapshot(r#"{"x": 1.5}"#, 1.5)), Ok(()));
+        assert_eq!(
+            check(&snapshot(r#"{"x": 1.5}"#, f64::NAN)),
+            Err("x is NaN".into())
+        );
+        // A model's infinity is written as null, as serde_json writes it.
+        let finite = snapshot(r#"{"x": 1.5}"#, 1.5);
+        let mut json = serde_json::to_value(&finite).unwrap();
+        json["model"]["x"] = serde_json::Value::Null;
+        let err = finite.reads_back(&serde_json::to_vec(&json).unwrap(), &desc);
+        assert!(err.unwrap_err().contains("null"));
+    }
 }

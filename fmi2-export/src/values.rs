@@ -44,6 +44,16 @@ impl Values {
             && self.strings.len() == d.table_len(VarType::String)
     }
 
+    /// The first Real that is NaN or infinite, with its value reference.
+    pub fn non_finite_real(&self) -> Option<(ValueRef, f64)> {
+        let (i, x) = self
+            .reals
+            .iter()
+            .enumerate()
+            .find(|(_, x)| !x.is_finite())?;
+        Some((i as ValueRef, *x))
+    }
+
     /// The value of a variable, from the table of its type.
     #[inline]
     pub fn get<T: Type>(&self, h: Vr<T>) -> Ref<'_, T> {

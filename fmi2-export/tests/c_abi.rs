@@ -267,6 +267,60 @@ fn a_state_holding_an_infinity_is_refused_at_serialization_not_at_reading() {
     assert_eq!(unsafe { free_fmu_state::<Trivial>(d, f.c, &mut s) }, OK);
 }
 
+/// The blob of `s`, asked for as a master does: its size, then its bytes.
+fn blob_of(f: &Fmu, s: fmi2FMUstate) -> Vec<c_char> {
+    let mut size = 0;
+    assert_eq!(
+        unsafe { serialized_fmu_state_size::<Trivial>(f.desc, f.c, s, &mut size) },
+        OK
+    );
+    let mut blob = vec![0 as c_char; size];
+    assert_eq!(
+        unsafe { serialize_fmu_state::<Trivial>(f.desc, f.c, s, blob.as_mut_ptr(), size) },
+        OK
+    );
+    blob
+}
+
+/// The size call keeps the blob it made for the bytes call: a state overwritten in place
+/// between the two must give its new bytes, and their size must be asked again.
+#[test]
+fn a_state_overwritten_after_its_size_was_asked_serializes_as_it_is_now() {
+    let f = Fmu::running();
+    let d = f.desc;
+    let mut s: fmi2FMUstate = null_mut();
+    assert_eq!(unsafe { get_fmu_state::<Trivial>(d, f.c, &mut s) }, OK);
+    let at_start = blob_of(&f, s);
+    let mut size = 0;
+    assert_eq!(
+        unsafe { serialized_fmu_state_size::<Trivial>(d, f.c, s, &mut size) },
+        OK
+    );
+    f.set(trivial::U.vr(), 1.0);
+    for i in 0..10 {
+        assert_eq!(f.step(i as f64 * 0.01, 0.01), OK);
+    }
+    assert_eq!(unsafe { get_fmu_state::<Trivial>(d, f.c, &mut s) }, OK);
+    let later = blob_of(&f, s);
+    assert_ne!(later, at_start);
+
+    let g = Fmu::running();
+    let mut s2: fmi2FMUstate = null_mut();
+    assert_eq!(
+        unsafe { deserialize_fmu_state::<Trivial>(d, g.c, later.as_ptr(), later.len(), &mut s2) },
+        OK
+    );
+    assert_eq!(unsafe { set_fmu_state::<Trivial>(d, g.c, s2) }, OK);
+    assert_eq!(
+        g.get(trivial::X.vr()).to_bits(),
+        f.get(trivial::X.vr()).to_bits()
+    );
+    // Asked again, the same state gives the same bytes.
+    assert_eq!(blob_of(&f, s), later);
+    assert_eq!(unsafe { free_fmu_state::<Trivial>(d, f.c, &mut s) }, OK);
+    assert_eq!(unsafe { free_fmu_state::<Trivial>(d, g.c, &mut s2) }, OK);
+}
+
 #[test]
 fn fmu_state_round_trips_in_memory_and_serialized() {
     let f = Fmu::running();
