@@ -282,3 +282,36 @@ fn left_at_its_start_values_the_plant_hovers_through_its_default_experiment() {
         }
     }
 }
+
+/// Found by scripts/fuzz (plant_calls): a step that diverges (here a rotational drag at its
+/// maximum, stiff at 0.01 s) leaves NaN in the plant's state, and fmi2Terminate does not clear
+/// it, so a state taken after fmi2Terminate cannot be serialized either. The FMU refuses it
+/// with its reason and works on; fmi2Reset gives a plant that flies again.
+#[test]
+fn a_state_taken_after_terminating_a_diverged_plant_is_refused_with_its_reason() {
+    let (mut inst, log) = instance();
+    assert_eq!(inst.set_real(&[vr("rot_drag_y")], &[1.0]), Status::Ok);
+    assert_eq!(inst.set_real(&[vr("amp_4")], &[90.0]), Status::Ok);
+    assert_eq!(inst.exit_initialization_mode(), Status::Ok);
+    assert_eq!(inst.do_step(0.0, 0.01), Status::Discard);
+    assert_eq!(inst.terminate(), Status::Ok);
+    let snap = inst
+        .get_fmu_state()
+        .expect("fmi2GetFMUstate works after fmi2Terminate");
+    assert_eq!(
+        inst.serialize("fmi2SerializeFMUstate", &snap),
+        Err(Status::Error)
+    );
+    assert!(last(&log).contains("cannot carry"), "{}", last(&log));
+    assert_eq!(
+        inst.set_fmu_state(&snap),
+        Status::Ok,
+        "it still restores in memory"
+    );
+    assert_eq!(inst.reset(), Status::Ok);
+    assert_eq!(inst.enter_initialization_mode(), Status::Ok);
+    assert_eq!(inst.exit_initialization_mode(), Status::Ok);
+    hold(&mut inst, 60.0, 10);
+    let snap = inst.get_fmu_state().unwrap();
+    assert!(inst.serialize("fmi2SerializeFMUstate", &snap).is_ok());
+}

@@ -52,7 +52,7 @@ impl<'a> Bytes<'a> {
 
     /// True about once in `n`.
     pub fn one_in(&mut self, n: u8) -> bool {
-        self.u8() % n == 0
+        self.u8().is_multiple_of(n)
     }
 
     /// Up to `max` bytes, length first.

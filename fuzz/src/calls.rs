@@ -52,12 +52,15 @@ const MAX_CALLS: usize = 64;
 /// FMU states and serialized blobs a sequence keeps at once.
 const SLOTS: usize = 3;
 
-/// What the master knows of the instance: the state machine's state and the time the next
-/// step starts at.
+/// What the master knows of the instance: the state machine's state, the time the next
+/// step starts at, and whether a step was discarded since it was last (re)instantiated: a
+/// diverged step's NaN stays in the state until fmi2Reset, through fmi2Terminate too, and no
+/// blob carries it.
 #[derive(Clone, Copy)]
 struct Shadow {
     state: S,
     time: f64,
+    discarded: bool,
 }
 
 struct Run<'a, M: Model> {
@@ -87,6 +90,15 @@ fn string_values() -> Vec<CString> {
     .collect()
 }
 
+/// A new instance, or one after fmi2Reset.
+fn fresh() -> Shadow {
+    Shadow {
+        state: Instantiated,
+        time: 0.0,
+        discarded: false,
+    }
+}
+
 pub fn run<M: Model>(data: &[u8]) {
     let master = Master::default();
     let mut b = Bytes::new(data);
@@ -94,10 +106,7 @@ pub fn run<M: Model>(data: &[u8]) {
     let c = master.instantiate::<M>(logging_on);
     assert!(!c.is_null(), "instantiation: {:?}", master.log.take());
     master.log.take();
-    let fresh = Shadow {
-        state: Instantiated,
-        time: 0.0,
-    };
+    let fresh = fresh();
     let mut r = Run::<M> {
         master: &master,
         desc: describe::<M>(),
@@ -139,6 +148,7 @@ impl<M: Model> Run<'_, M> {
             DISCARD => {
                 assert_eq!(function, "fmi2DoStep", "only fmi2DoStep may discard");
                 self.now.state = StepFailed;
+                self.now.discarded = true;
             }
             ERROR => {
                 if before != Error && self.in_error_state() {
@@ -264,6 +274,7 @@ impl<M: Model> Run<'_, M> {
                 let to = Some(Shadow {
                     state: Instantiated,
                     time: start,
+                    ..self.now
                 });
                 self.expect("fmi2SetupExperiment", &[Instantiated], st, to);
             }
@@ -304,6 +315,7 @@ impl<M: Model> Run<'_, M> {
                 let to = Some(Shadow {
                     state: StepComplete,
                     time: t + h,
+                    ..self.now
                 });
                 self.expect("fmi2DoStep", &[StepComplete], st, to);
             }
@@ -419,9 +431,9 @@ impl<M: Model> Run<'_, M> {
                         Err(st) => {
                             // Only a state taken after fmi2Discard may hold what no blob
                             // carries (a diverged step's NaN).
-                            assert_eq!(
-                                saved.state, StepFailed,
-                                "a state taken in {:?} must serialize (status {st})",
+                            assert!(
+                                saved.discarded,
+                                "a state taken in {:?}, with no step discarded before, must serialize (status {st})",
                                 saved.state
                             );
                             // Refused with its reason logged (try_serialize checked it): the
@@ -466,11 +478,7 @@ impl<M: Model> Run<'_, M> {
             }
             17 => {
                 let st = unsafe { reset::<M>(desc, c) };
-                let to = Some(Shadow {
-                    state: Instantiated,
-                    time: 0.0,
-                });
-                self.expect("fmi2Reset", ANY, st, to);
+                self.expect("fmi2Reset", ANY, st, Some(fresh()));
             }
             18 => {
                 let st = unsafe { terminate::<M>(desc, c) };
@@ -488,10 +496,7 @@ impl<M: Model> Run<'_, M> {
                     self.master.log.take()
                 );
                 check_logged(&self.master.log, "fmi2Instantiate", OK);
-                self.now = Shadow {
-                    state: Instantiated,
-                    time: 0.0,
-                };
+                self.now = fresh();
             }
             20 => {
                 // The debug categories and one that does not exist; the logStatus* categories
