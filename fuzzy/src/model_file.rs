@@ -103,6 +103,14 @@ struct NormalisationV1 {
     outputs: Normaliser,
 }
 
+/// What every version of the file has, read before the rest; serde skips the other fields
+/// without building them.
+#[derive(Deserialize)]
+struct Header {
+    format: Option<serde_json::Value>,
+    version: Option<serde_json::Value>,
+}
+
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct ModelFileV1 {
@@ -162,12 +170,18 @@ impl NarxModel {
     }
 
     pub fn from_json(text: &str) -> Result<Self> {
-        let value: serde_json::Value = serde_json::from_str(text)
-            .map_err(|e| Error::Format(format!("malformed JSON: {e}")))?;
-        let obj = value
-            .as_object()
-            .ok_or_else(|| Error::Format("top level is not a JSON object".into()))?;
-        match obj.get("format").and_then(|v| v.as_str()) {
+        // The format and version first, then the typed parse: straight from the text, not
+        // through a serde_json::Value tree, which took most of the reading (a plant FMU reads
+        // six models at initialization, and again from every state it deserializes).
+        let malformed = |e: serde_json::Error| Error::Format(format!("malformed JSON: {e}"));
+        let header: Header = match text.trim_start().as_bytes().first() {
+            Some(b'{') => serde_json::from_str(text).map_err(malformed)?,
+            _ => {
+                serde_json::from_str::<serde::de::IgnoredAny>(text).map_err(malformed)?;
+                return Err(Error::Format("top level is not a JSON object".into()));
+            }
+        };
+        match header.format.as_ref().and_then(|v| v.as_str()) {
             Some(FORMAT_NAME) => {}
             Some(other) => {
                 return Err(Error::Format(format!(
@@ -180,7 +194,7 @@ impl NarxModel {
                 )))
             }
         }
-        match obj.get("version").and_then(|v| v.as_u64()) {
+        match header.version.as_ref().and_then(|v| v.as_u64()) {
             Some(FORMAT_VERSION) => {}
             Some(v) => {
                 return Err(Error::Format(format!(
@@ -193,7 +207,7 @@ impl NarxModel {
                 ))
             }
         }
-        let file: ModelFileV1 = serde_json::from_value(value)
+        let file: ModelFileV1 = serde_json::from_str(text)
             .map_err(|e| Error::Format(format!("invalid version-1 model: {e}")))?;
         file.into_model()
     }
