@@ -176,6 +176,30 @@ fn with_the_same_structure_on_the_rates_w_by_follows_closer_in_closed_loop() {
 }
 
 #[test]
+fn the_plant_fmu_flies_the_product_inputs_as_identify_scored_them() {
+    let mut c = Config::default();
+    let terms = |t: &[&str]| t.iter().map(|s| s.to_string()).collect::<Vec<_>>();
+    let v_by = terms(&["cos_pitch*sin_roll", "w_bz*v_bx", "w_bx*v_bz"]);
+    let v_bz = terms(&["abs_1*v_bz", "abs_2*v_bz", "abs_3*v_bz", "abs_4*v_bz"]);
+    c.model.product_inputs = [("v_by".into(), v_by.clone()), ("v_bz".into(), v_bz.clone())].into();
+    let id = identify::identify(&c).unwrap();
+    // The gravity projection and the Coriolis terms: 92.3 % today (0.4 % without them).
+    let ts = validation_vaf(&id, "v_by", "ts", "closed-loop");
+    assert!(ts >= 85.0, "closed-loop VAF of v_by is {ts} %");
+    let text = fmu_plant::identified::bundle(&id.ts).unwrap();
+    let model = fmu_plant::identified::PlantModel::from_json(&text).unwrap();
+    assert_eq!(model.models[1].input_names[4..], v_by);
+    assert_eq!(model.models[2].input_names[4..], v_bz);
+    // Read back, the plant flies the closed loop identify scored, sample for sample: it
+    // evaluates the products from its own state as the training did from the recorded one.
+    let signal = identify::flight::Signal::RandomSteps(&c.excitation, c.seed);
+    let flown = identify::flight::fly_model(&model, signal, c.duration, c.step).unwrap();
+    assert_eq!(flown.y, id.ts_closed_loop.y);
+    let trim = model.hover_amplitude(0.0, 90.0).unwrap().unwrap();
+    assert!((trim - identify::flight::hover()).abs() < 2.2e-14, "{trim}");
+}
+
+#[test]
 fn the_named_configurations_load() {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/identify");
     let mut n = 0;
@@ -233,6 +257,13 @@ fn impossible_settings_are_refused_with_the_key() {
         .to_string()
         .contains("excitation.differential_binary"));
     let mut c = Config::default();
+    c.model.product_inputs = [("v_bx".to_string(), vec!["w_by*v_bz".into(); 2])].into();
+    let e = c.validate().unwrap_err().to_string();
+    assert!(
+        e.contains("model.product_inputs.v_bx") && e.contains("listed twice"),
+        "{e}"
+    );
+    let mut c = Config::default();
     c.model.actuator_time_constant = -0.05;
     assert!(c
         .validate()
@@ -260,6 +291,16 @@ fn the_command_exits_non_zero_on_bad_config_files() {
         ("unknown.toml", "[model]\nclustrs = 3\n", "unknown field"),
         ("bad_m.toml", "[model]\nm = 0.5\n", "model.m"),
         ("syntax.toml", "[model\n", "config"),
+        (
+            "bad_product.toml",
+            "[model.product_inputs]\nv_bx = [\"w_by*v_bz\", \"w_by*q\"]\n",
+            "model.product_inputs.v_bx: \"w_by*q\": \"q\" is not a signal",
+        ),
+        (
+            "product_key.toml",
+            "[model.product_inputs]\nv_bq = [\"w_by*v_bz\"]\n",
+            "model.product_inputs: \"v_bq\" is not an output",
+        ),
     ];
     for (name, text, want) in cases {
         let path = dir.join(name);

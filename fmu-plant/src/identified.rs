@@ -13,6 +13,9 @@
 //! A model may take its own output times the mean |amplitude| last (`damping`). The file may
 //! give `actuator_time_constant` (s, absent = 0): every model then sees the amplitudes through
 //! that first-order lag ([`Actuator`]), the wing actuators' state rather than the commands.
+//! After all of these a model may take products of two signals at k ([`Product`], named
+//! `"a*b"`, e.g. `"w_by*v_bz"`), evaluated from the plant's own state; a name outside their
+//! vocabulary is refused when the file is read.
 
 use fuzzy::{NarxModel, NarxSimulator};
 use mav_physics::Pose;
@@ -52,8 +55,129 @@ pub fn damping_gain(amp_deg: [f64; 4]) -> f64 {
     mean_abs / mav_physics::AMPLITUDE_LIMIT_DEG
 }
 
+/// The signals a product input multiplies, besides the six outputs: the attitude raw and
+/// through the sines and cosines of the gravity projection, rad.
+pub const ANGLES: [&str; 6] = [
+    "roll",
+    "pitch",
+    "sin_roll",
+    "cos_roll",
+    "sin_pitch",
+    "cos_pitch",
+];
+
+/// |a_i| / 90 deg of each amplitude as the models see it: the flapping wing's damping force
+/// goes as |a| times the air's velocity at the wing.
+pub const ABS: [&str; 4] = ["abs_1", "abs_2", "abs_3", "abs_4"];
+
+/// What a model's inputs are evaluated from at sample k: the outputs at k (the recorded ones
+/// in training, the model's own in the plant), the attitude at k, rad, and the amplitudes the
+/// models see over the sample (through the actuator lag where the file declares one), deg.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sample {
+    pub outputs: [f64; 6],
+    pub roll: f64,
+    pub pitch: f64,
+    pub amplitudes: [f64; 4],
+}
+
+impl Sample {
+    /// At rest, level, with every amplitude at `amp_deg`.
+    pub fn at_rest(amp_deg: f64) -> Sample {
+        Sample {
+            outputs: [0.0; 6],
+            roll: 0.0,
+            pitch: 0.0,
+            amplitudes: [amp_deg; 4],
+        }
+    }
+}
+
+/// One signal of a product input ([`Product`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Factor {
+    Output(usize),
+    Angle(usize),
+    Abs(usize),
+    Lift(usize),
+}
+
+impl Factor {
+    fn parse(name: &str) -> Option<Factor> {
+        let at = |list: &[&str]| list.iter().position(|n| *n == name);
+        at(&OUTPUTS)
+            .map(Factor::Output)
+            .or_else(|| at(&ANGLES).map(Factor::Angle))
+            .or_else(|| at(&ABS).map(Factor::Abs))
+            .or_else(|| at(&LIFT).map(Factor::Lift))
+    }
+
+    fn value(self, s: &Sample) -> f64 {
+        match self {
+            Factor::Output(o) => s.outputs[o],
+            Factor::Angle(i) => [
+                s.roll,
+                s.pitch,
+                s.roll.sin(),
+                s.roll.cos(),
+                s.pitch.sin(),
+                s.pitch.cos(),
+            ][i],
+            Factor::Abs(i) => s.amplitudes[i].abs() / mav_physics::AMPLITUDE_LIMIT_DEG,
+            Factor::Lift(i) => lift_shaped(s.amplitudes[i]),
+        }
+    }
+}
+
+/// A product input, `"a*b"`: two signals at sample k multiplied, each an output
+/// ([`OUTPUTS`]), an angle ([`ANGLES`]), an |amplitude| ([`ABS`]) or a lift-shaped amplitude
+/// ([`LIFT`]). The physics' regressors are such products: the Coriolis terms of the velocities
+/// (w_by*v_bz in v_bx's), the gravity projection (cos_pitch*sin_roll in v_by's), each wing's
+/// damping force, |a_i| times the air's velocity at it (abs_1*v_by), and the gyroscopic terms
+/// of the rates (w_bx*w_bz).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Product([Factor; 2]);
+
+impl Product {
+    /// The product named `name`, or why it is not one.
+    pub fn parse(name: &str) -> Result<Product, String> {
+        let (a, b) = name
+            .split_once('*')
+            .ok_or_else(|| format!("{name:?} is not a product of two signals \"a*b\""))?;
+        let factor = |f: &str| {
+            Factor::parse(f).ok_or_else(|| {
+                format!(
+                    "{name:?}: {f:?} is not a signal a product may take ({})",
+                    vocabulary().join(", ")
+                )
+            })
+        };
+        Ok(Product([factor(a)?, factor(b)?]))
+    }
+
+    pub fn value(&self, s: &Sample) -> f64 {
+        self.0[0].value(s) * self.0[1].value(s)
+    }
+
+    /// Whether it takes output `o`: in a free run of that output's model, the simulated one.
+    pub fn takes_output(&self, o: usize) -> bool {
+        self.0.contains(&Factor::Output(o))
+    }
+}
+
+/// Every signal a product may take.
+fn vocabulary() -> Vec<&'static str> {
+    OUTPUTS
+        .iter()
+        .chain(&ANGLES)
+        .chain(&ABS)
+        .chain(&LIFT)
+        .copied()
+        .collect()
+}
+
 /// The inputs a model may have, in order: the amplitudes (raw or lift-shaped), maybe the
-/// attitude, maybe the damping.
+/// attitude, maybe the damping (the products follow them, [`check_inputs`]).
 fn allowed_inputs(names: &[String]) -> bool {
     let amplitudes = if takes_lift(names) { &LIFT } else { &INPUTS };
     let damped = names.last().is_some_and(|n| n == DAMPING);
@@ -61,6 +185,57 @@ fn allowed_inputs(names: &[String]) -> bool {
     let all = amplitudes.iter().chain(&ATTITUDE);
     (rest.len() == INPUTS.len() || rest.len() == INPUTS.len() + ATTITUDE.len())
         && rest.iter().zip(all).all(|(n, w)| n == w)
+}
+
+/// Whether `names` are inputs a model may have: the layout of [`allowed_inputs`], then any
+/// number of products, or which is not.
+fn check_inputs(names: &[String]) -> Result<(), String> {
+    let products = names
+        .iter()
+        .position(|n| n.contains('*'))
+        .unwrap_or(names.len());
+    if !allowed_inputs(&names[..products]) {
+        return Err(format!(
+            "inputs {names:?} are not a layout a model may take"
+        ));
+    }
+    names[products..].iter().try_for_each(|n| {
+        Product::parse(n)
+            .map(drop)
+            .map_err(|e| format!("input {e}"))
+    })
+}
+
+/// The inputs at sample `s` of a model with input names `names` whose output is
+/// `OUTPUTS[own]`, into `u`. Training (`fwmav identify`) and the plant both evaluate them
+/// here, so that the plant flies the model that was scored.
+pub fn evaluate_inputs(
+    names: &[String],
+    own: usize,
+    s: &Sample,
+    u: &mut Vec<f64>,
+) -> Result<(), String> {
+    u.clear();
+    if takes_lift(names) {
+        u.extend(s.amplitudes.map(lift_shaped));
+    } else {
+        u.extend(s.amplitudes);
+    }
+    if names.get(u.len()).is_some_and(|a| a == ATTITUDE[0]) {
+        u.extend([s.roll, s.pitch]);
+    }
+    if names.get(u.len()).is_some_and(|d| d == DAMPING) {
+        u.push(s.outputs[own] * damping_gain(s.amplitudes));
+    }
+    for name in names.get(u.len()..).unwrap_or_default() {
+        u.push(Product::parse(name)?.value(s));
+    }
+    if u.len() != names.len() {
+        return Err(format!(
+            "inputs {names:?} are not a layout a model may take"
+        ));
+    }
+    Ok(())
 }
 
 /// The six models of a plant file, checked.
@@ -181,12 +356,10 @@ impl PlantModel {
         for (value, name) in list.iter().zip(OUTPUTS) {
             let m = NarxModel::from_json(&value.to_string())
                 .map_err(|e| format!("model of {name}: {e}"))?;
-            if !allowed_inputs(&m.input_names) || m.output_names != [name] {
-                return Err(format!(
-                    "model of {name} has inputs {:?} and outputs {:?}",
-                    m.input_names, m.output_names
-                ));
+            if m.output_names != [name] {
+                return Err(format!("model of {name} has outputs {:?}", m.output_names));
             }
+            check_inputs(&m.input_names).map_err(|e| format!("model of {name}: {e}"))?;
             models.push(m);
         }
         Ok(PlantModel {
@@ -238,19 +411,30 @@ pub struct IdentifiedPlant {
     pose: Pose,
     v_b: [f64; 3],
     w_b: [f64; 3],
+    /// Scratch for one model's inputs, so that a step does not allocate.
+    #[serde(skip)]
+    inputs: Vec<f64>,
 }
 
 impl IdentifiedPlant {
     /// At rest at the given pose, with the input history at `amp0` on all wings.
     pub fn new(model: PlantModel, pose: Pose, amp0: f64) -> Result<Self, String> {
+        let (roll, pitch, _) = pose.euler();
+        let at_rest = Sample {
+            roll,
+            pitch,
+            ..Sample::at_rest(amp0)
+        };
+        let mut inputs = Vec::new();
         let sims = model
             .models
             .into_iter()
-            .map(|m| {
-                let (u0, n) = inputs([amp0; 4], &pose, &m, 0.0);
-                NarxSimulator::new(m, &[0.0], &u0[..n]).map_err(|e| e.to_string())
+            .enumerate()
+            .map(|(o, m)| {
+                evaluate_inputs(&m.input_names, o, &at_rest, &mut inputs)?;
+                NarxSimulator::new(m, &[0.0], &inputs).map_err(|e| e.to_string())
             })
-            .collect::<Result<_, _>>()?;
+            .collect::<Result<_, String>>()?;
         Ok(IdentifiedPlant {
             sample_time: model.sample_time,
             sims,
@@ -258,6 +442,7 @@ impl IdentifiedPlant {
             pose,
             v_b: [0.0; 3],
             w_b: [0.0; 3],
+            inputs,
         })
     }
 
@@ -268,11 +453,19 @@ impl IdentifiedPlant {
     /// Advance by `h`, a whole number of sample times, with the amplitudes held.
     pub fn step(&mut self, amp_deg: [f64; 4], h: f64) -> Result<(), String> {
         for _ in 0..samples(h, self.sample_time)? {
-            let amp_deg = self.actuator.step(amp_deg);
+            let (roll, pitch, _) = self.pose.euler();
+            let [v_bx, v_by, v_bz] = self.v_b;
+            let [w_bx, w_by, w_bz] = self.w_b;
+            let sample = Sample {
+                outputs: [v_bx, v_by, v_bz, w_bx, w_by, w_bz],
+                roll,
+                pitch,
+                amplitudes: self.actuator.step(amp_deg),
+            };
             let mut y = [0.0; 6];
             for (o, sim) in self.sims.iter_mut().enumerate() {
-                let (u, n) = inputs(amp_deg, &self.pose, sim.model(), sim.output()[0]);
-                y[o] = sim.step(&u[..n])[0];
+                evaluate_inputs(&sim.model().input_names, o, &sample, &mut self.inputs)?;
+                y[o] = sim.step(&self.inputs)[0];
             }
             self.v_b = [y[0], y[1], y[2]];
             self.w_b = [y[3], y[4], y[5]];
@@ -292,29 +485,6 @@ impl IdentifiedPlant {
     pub fn pose(&self) -> &Pose {
         &self.pose
     }
-}
-
-/// The inputs of `model`, whose output is `output` at k, and how many: the amplitudes in the
-/// form it takes them, then the attitude of `pose` and the damping if it takes them.
-fn inputs(amp_deg: [f64; 4], pose: &Pose, model: &NarxModel, output: f64) -> ([f64; 7], usize) {
-    let names = &model.input_names;
-    let mut u = [0.0; 7];
-    if takes_lift(names) {
-        u[..4].copy_from_slice(&amp_deg.map(lift_shaped));
-    } else {
-        u[..4].copy_from_slice(&amp_deg);
-    }
-    let mut n = INPUTS.len();
-    if names.get(n).is_some_and(|a| a == ATTITUDE[0]) {
-        let (roll, pitch, _) = pose.euler();
-        u[n..n + 2].copy_from_slice(&[roll, pitch]);
-        n += ATTITUDE.len();
-    }
-    if names.get(n).is_some_and(|d| d == DAMPING) {
-        u[n] = output * damping_gain(amp_deg);
-        n += 1;
-    }
-    (u, n)
 }
 
 /// The number of samples of `ts` in a step of `h`: a whole number, at least one and no more
@@ -476,6 +646,124 @@ mod tests {
         assert_eq!(lift_shaped(-90.0), -90.0);
         assert_eq!(lift_shaped(45.0), 22.5);
         assert_eq!(damping_gain([90.0, -90.0, 45.0, 45.0]), 0.75);
+    }
+
+    #[test]
+    fn a_product_multiplies_its_two_signals_at_the_sample() {
+        let s = Sample {
+            outputs: [0.5, -1.0, 2.0, 0.25, -0.75, 3.0],
+            roll: 0.3,
+            pitch: -0.2,
+            amplitudes: [90.0, -45.0, 30.0, 60.0],
+        };
+        let value = |name: &str| Product::parse(name).expect(name).value(&s);
+        assert_eq!(value("w_by*v_bz"), -1.5);
+        assert_eq!(value("v_bx*v_bx"), 0.25);
+        assert_eq!(value("cos_pitch*sin_roll"), 0.2f64.cos() * 0.3f64.sin());
+        assert_eq!(value("roll*pitch"), 0.3 * -0.2);
+        assert_eq!(value("cos_roll*sin_pitch"), 0.3f64.cos() * -(0.2f64.sin()));
+        // |-45| / 90 times v_by.
+        assert_eq!(value("abs_2*v_by"), -0.5);
+        assert_eq!(value("lift_2*w_bz"), -22.5 * 3.0);
+        assert!(Product::parse("w_bz*v_by").unwrap().takes_output(1));
+        assert!(!Product::parse("w_bz*v_by").unwrap().takes_output(0));
+        // Anything but two signals of the vocabulary is refused, naming the bad one.
+        for (bad, named) in [
+            ("w_by", "a*b"),
+            ("w_by*q", "\"q\""),
+            ("w_by*v_bz*v_bx", "\"v_bz*v_bx\""),
+            ("amp_1*v_bx", "\"amp_1\""),
+            ("w_by *v_bz", "\"w_by \""),
+            ("damping*v_bx", "\"damping\""),
+        ] {
+            let e = Product::parse(bad).unwrap_err();
+            assert!(e.contains(named) && e.contains(bad), "{bad}: {e}");
+        }
+    }
+
+    #[test]
+    fn products_come_after_the_other_inputs_and_are_evaluated_there() {
+        let names = |v: &[&str]| v.iter().map(|s| s.to_string()).collect::<Vec<_>>();
+        let mut good = names(&LIFT);
+        good.push(DAMPING.into());
+        good.extend(names(&["w_by*v_bz", "abs_1*v_by"]));
+        assert_eq!(check_inputs(&good), Ok(()));
+        let s = Sample {
+            outputs: [0.0, 2.0, -1.0, 0.0, 0.5, 0.0],
+            roll: 0.0,
+            pitch: 0.0,
+            amplitudes: [45.0; 4],
+        };
+        let mut u = Vec::new();
+        evaluate_inputs(&good, 2, &s, &mut u).unwrap();
+        assert_eq!(u, [22.5, 22.5, 22.5, 22.5, -0.5, -0.5, 1.0]);
+        // Before the damping, or in place of the amplitudes, a product is refused.
+        let mut early = names(&INPUTS);
+        early.push("w_by*v_bz".into());
+        early.push(DAMPING.into());
+        assert!(check_inputs(&early).is_err());
+        assert!(check_inputs(&names(&["w_by*v_bz"])).is_err());
+        let mut unknown = names(&INPUTS);
+        unknown.push("w_by*v_bq".into());
+        let e = check_inputs(&unknown).unwrap_err();
+        assert!(e.contains("w_by*v_bq") && e.contains("\"v_bq\""), "{e}");
+        assert!(evaluate_inputs(&unknown, 0, &s, &mut u).is_err());
+    }
+
+    /// A plant file of zero models (ARX, lag 1) whose v_bx also takes the inputs `extra`.
+    fn zero_plant(extra: &[&str]) -> String {
+        let model = |output: &str, inputs: Vec<&str>| {
+            let mut regressors = vec![format!("{output}(t-1)")];
+            regressors.extend(inputs.iter().map(|i| format!("{i}(t-1)")));
+            let n = inputs.len();
+            serde_json::json!({
+                "format": "fwmav-fuzzy-model",
+                "version": 1,
+                "kind": "arx",
+                "input_names": inputs,
+                "output_names": [output],
+                "structure": {"output_lags": [1], "input_lags": vec![1; n], "input_delay": 1},
+                "regressor_names": regressors,
+                "normalisation": {
+                    "inputs": {"kind": "z_score", "offset": vec![0.0; n], "scale": vec![1.0; n]},
+                    "outputs": {"kind": "z_score", "offset": [0.0], "scale": [1.0]}
+                },
+                "rules": [],
+                "consequents": [[vec![0.0; n + 2]]],
+                "training": null,
+                "metrics": {}
+            })
+        };
+        let models: Vec<_> = OUTPUTS
+            .iter()
+            .map(|&o| {
+                let mut inputs = INPUTS.to_vec();
+                if o == OUTPUTS[0] {
+                    inputs.extend(extra);
+                }
+                model(o, inputs)
+            })
+            .collect();
+        serde_json::json!({
+            "format": FORMAT,
+            "version": VERSION,
+            "sample_time": 0.01,
+            "inputs": INPUTS,
+            "outputs": OUTPUTS,
+            "models": models,
+        })
+        .to_string()
+    }
+
+    #[test]
+    fn a_file_with_an_unknown_product_is_refused_naming_it() {
+        let read = PlantModel::from_json(&zero_plant(&["w_by*v_bz", "abs_4*w_bx"]));
+        assert_eq!(read.expect("a valid file").models[0].input_names.len(), 6);
+        let e = PlantModel::from_json(&zero_plant(&["w_by*v_bz", "w_by*wind"])).unwrap_err();
+        assert!(
+            e.contains("model of v_bx") && e.contains("w_by*wind") && e.contains("\"wind\""),
+            "{e}"
+        );
     }
 
     #[test]

@@ -3,6 +3,7 @@
 use anyhow::anyhow;
 use fuzzy::{ClusterSpace, LsMethod};
 use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
 use std::path::Path;
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -86,6 +87,12 @@ pub struct ModelSettings {
     /// 0.05 s lag); the plant file declares it, and the plant FMU runs the same lag. 0 = the
     /// commands (the paper's setting).
     pub actuator_time_constant: f64,
+    /// Per output, products of two signals at k its model also takes, last, e.g.
+    /// `v_bx = ["w_by*v_bz", "w_bz*v_by"]` (the Coriolis terms): each signal an output, an
+    /// angle (roll, pitch, sin_roll, cos_roll, sin_pitch, cos_pitch), an |amplitude| / 90 deg
+    /// (abs_1..abs_4) or a lift-shaped amplitude (lift_1..lift_4), the amplitudes as the
+    /// models see them (`fmu_plant::identified::Product`). None in the paper's setting.
+    pub product_inputs: BTreeMap<String, Vec<String>>,
 }
 
 impl Default for Config {
@@ -135,6 +142,7 @@ impl Default for ModelSettings {
             lift_inputs: Vec::new(),
             damping_inputs: Vec::new(),
             actuator_time_constant: 0.0,
+            product_inputs: BTreeMap::new(),
         }
     }
 }
@@ -193,6 +201,23 @@ impl Config {
                     "model.{key}: {bad:?} is not an output ({:?})",
                     super::flight::OUTPUTS
                 ));
+            }
+        }
+        for (output, terms) in &m.product_inputs {
+            if !super::flight::OUTPUTS.contains(&output.as_str()) {
+                return Err(anyhow!(
+                    "model.product_inputs: {output:?} is not an output ({:?})",
+                    super::flight::OUTPUTS
+                ));
+            }
+            for (i, term) in terms.iter().enumerate() {
+                fmu_plant::identified::Product::parse(term)
+                    .map_err(|e| anyhow!("model.product_inputs.{output}: {e}"))?;
+                if terms[..i].contains(term) {
+                    return Err(anyhow!(
+                        "model.product_inputs.{output}: {term:?} is listed twice"
+                    ));
+                }
             }
         }
         if !(m.actuator_time_constant.is_finite() && m.actuator_time_constant >= 0.0) {

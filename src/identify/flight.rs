@@ -19,19 +19,21 @@ use mav_physics::{
 };
 use nalgebra::DMatrix;
 
-use fmu_plant::identified::{damping_gain, lift_shaped, Actuator, DAMPING, LIFT};
+use fmu_plant::identified::{evaluate_inputs, Actuator, Product, Sample, DAMPING, LIFT};
 pub use fmu_plant::identified::{ATTITUDE, INPUTS, OUTPUTS};
 
-/// What a model takes besides its own past (`model.lift_inputs`, `attitude_inputs` and
-/// `damping_inputs`), in the plant file's order.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// What a model takes besides its own past (`model.lift_inputs`, `attitude_inputs`,
+/// `damping_inputs` and `product_inputs`), in the plant file's order.
+#[derive(Clone, Debug, PartialEq)]
 pub struct ModelInputs {
     /// The amplitudes lift-shaped, in their place.
     pub lift: bool,
     /// Roll and pitch after the amplitudes.
     pub attitude: bool,
-    /// Last, the model's own output times the mean |amplitude| / 90 deg.
+    /// Then the model's own output times the mean |amplitude| / 90 deg.
     pub damping: bool,
+    /// Last, the product inputs, by name ([`Product`]).
+    pub products: Vec<String>,
     /// s, the actuator lag every model sees the amplitudes through (0 = the commands), and
     /// the sample time it is sampled at.
     pub actuator_time_constant: f64,
@@ -39,62 +41,64 @@ pub struct ModelInputs {
 }
 
 impl ModelInputs {
-    pub fn names(&self) -> Vec<&'static str> {
+    pub fn names(&self) -> Vec<String> {
         let amplitudes = if self.lift { &LIFT } else { &INPUTS };
-        let mut names = amplitudes.to_vec();
+        let mut names: Vec<String> = amplitudes.iter().map(|n| n.to_string()).collect();
         if self.attitude {
-            names.extend(ATTITUDE);
+            names.extend(ATTITUDE.map(String::from));
         }
         if self.damping {
-            names.push(DAMPING);
+            names.push(DAMPING.into());
         }
+        names.extend(self.products.iter().cloned());
         names
     }
 
     /// The inputs at rest with every amplitude at `trim`: level, every output 0.
-    pub fn at_rest(&self, trim: f64) -> Vec<f64> {
-        let a = if self.lift { lift_shaped(trim) } else { trim };
-        let mut u = vec![a; INPUTS.len()];
-        u.resize(self.names().len(), 0.0);
-        u
+    pub fn at_rest(&self, trim: f64) -> anyhow::Result<Vec<f64>> {
+        let mut u = Vec::new();
+        evaluate_inputs(&self.names(), 0, &Sample::at_rest(trim), &mut u)
+            .map_err(anyhow::Error::msg)?;
+        Ok(u)
+    }
+
+    /// Whether the model of output `o` takes its own output at k among its inputs (the
+    /// damping, or a product of it), which a free run must then feed back.
+    pub fn feeds_back(&self, o: usize) -> anyhow::Result<bool> {
+        let mut products = self.products.iter().map(|n| Product::parse(n));
+        let takes = products.try_fold(false, |any, p| p.map(|p| any || p.takes_output(o)));
+        Ok(self.damping || takes.map_err(anyhow::Error::msg)?)
     }
 }
 
 impl Flight {
-    /// The amplitudes the models see at each sample: the commands through the actuator lag.
-    fn actuated(&self, m: &ModelInputs) -> Vec<[f64; 4]> {
+    /// What the models' inputs are evaluated from at each sample: the recorded outputs and
+    /// attitude, and the commands through the actuator lag.
+    pub fn samples(&self, m: &ModelInputs) -> Vec<Sample> {
         // The physics plant's actuators start at the trim, as the flight does.
         let mut actuator = Actuator::new(m.actuator_time_constant, m.sample_time, self.hover);
         (0..self.u.nrows())
-            .map(|k| actuator.step([0, 1, 2, 3].map(|j| self.u[(k, j)])))
+            .map(|k| Sample {
+                outputs: [0, 1, 2, 3, 4, 5].map(|j| self.y[(k, j)]),
+                roll: self.attitude[(k, 0)],
+                pitch: self.attitude[(k, 1)],
+                amplitudes: actuator.step([0, 1, 2, 3].map(|j| self.u[(k, j)])),
+            })
             .collect()
     }
 
-    /// The gain the damping input puts on the output at each sample.
-    pub fn damping_gains(&self, m: &ModelInputs) -> Vec<f64> {
-        self.actuated(m).into_iter().map(damping_gain).collect()
-    }
-
-    /// The recorded inputs of the model of output `o` (the damping from the recorded output).
-    pub fn inputs(&self, o: usize, m: &ModelInputs) -> DMatrix<f64> {
-        let mut u = DMatrix::zeros(self.u.nrows(), m.names().len());
-        for (k, amps) in self.actuated(m).into_iter().enumerate() {
-            let mut j = 0;
-            for a in amps {
-                u[(k, j)] = if m.lift { lift_shaped(a) } else { a };
-                j += 1;
-            }
-            if m.attitude {
-                for i in 0..ATTITUDE.len() {
-                    u[(k, j)] = self.attitude[(k, i)];
-                    j += 1;
-                }
-            }
-            if m.damping {
-                u[(k, j)] = self.y[(k, o)] * damping_gain(amps);
+    /// The recorded inputs of the model of output `o` (its own output among them recorded).
+    pub fn inputs(&self, o: usize, m: &ModelInputs) -> anyhow::Result<DMatrix<f64>> {
+        let names = m.names();
+        let mut u = DMatrix::zeros(self.u.nrows(), names.len());
+        let mut row = Vec::new();
+        for (k, sample) in self.samples(m).iter().enumerate() {
+            evaluate_inputs(&names, o, sample, &mut row).map_err(anyhow::Error::msg)?;
+            for (j, x) in row.iter().enumerate() {
+                u[(k, j)] = *x;
             }
         }
-        u
+        Ok(u)
     }
 }
 

@@ -11,7 +11,7 @@ use crate::plot::{self, Series, COLORS};
 use anyhow::anyhow;
 use config::Config;
 use flight::{fly, fly_model, Flight, ModelInputs, Signal, INPUTS, OUTPUTS};
-use fmu_plant::identified::PlantModel;
+use fmu_plant::identified::{evaluate_inputs, PlantModel};
 use fuzzy::{
     Collapse, FcmOptions, LsOptions, Metrics, NarxModel, NarxStructure, NormKind, SignalNames,
     TsFitOptions,
@@ -163,19 +163,20 @@ pub fn identify(config: &Config) -> anyhow::Result<Identified> {
             lift: listed(&s.lift_inputs),
             attitude: listed(&s.attitude_inputs),
             damping: listed(&s.damping_inputs),
+            products: s.product_inputs.get(*name).cloned().unwrap_or_default(),
             actuator_time_constant: s.actuator_time_constant,
             sample_time: config.step,
         };
         let inputs = takes.names();
         let structure = NarxStructure::uniform(1, s.output_lags, inputs.len(), s.input_lags);
-        let names = || SignalNames::new(inputs.iter().copied(), [*name]);
+        let names = || SignalNames::new(inputs.iter().cloned(), [name.to_string()]);
         let at_rest = fuzzy::SteadyState {
-            u: takes.at_rest(train.hover),
+            u: takes.at_rest(train.hover)?,
             y: vec![0.0],
         };
         let steady = s.rest_at_trim.then_some(&at_rest);
         let y = column(&train.y, o);
-        let train_u = train.inputs(o, &takes);
+        let train_u = train.inputs(o, &takes)?;
         let (mut ts, f) = NarxModel::fit_ts(
             &train_u,
             &y,
@@ -209,11 +210,11 @@ pub fn identify(config: &Config) -> anyhow::Result<Identified> {
                 // The attitude, where a model takes it, is the recorded one here: only the
                 // closed loop below feeds back the model's own.
                 let measured = column(&flight.y, o);
-                let mut ev = model.evaluate(&flight.inputs(o, &takes), &measured)?;
-                if takes.damping {
-                    // Its own output in the damping too, or the free run would be partly a
+                let mut ev = model.evaluate(&flight.inputs(o, &takes)?, &measured)?;
+                if takes.feeds_back(o)? {
+                    // Its own output in those inputs too, or the free run would be partly a
                     // one-step prediction.
-                    let y = damped_free_run(model, flight, o, &takes)?;
+                    let y = fed_back_free_run(model, flight, o, &takes)?;
                     ev.free_run = Metrics::compute(&measured, &y, 1)?;
                     ev.free_run_prediction.y = y;
                 }
@@ -295,25 +296,27 @@ pub fn identify(config: &Config) -> anyhow::Result<Identified> {
     })
 }
 
-/// The free run of the model of output `o` that takes the damping input, from the measured
-/// output at 0 with its own output fed back into the damping (as the plant FMU runs it).
-fn damped_free_run(
+/// The free run of the model of output `o` that takes its own output at k among its inputs,
+/// from the measured output at 0 with its own output fed back into them (as the plant FMU
+/// runs it); the other outputs and the attitude in them are the recorded ones.
+fn fed_back_free_run(
     model: &NarxModel,
     flight: &Flight,
     o: usize,
     takes: &ModelInputs,
 ) -> anyhow::Result<nalgebra::DMatrix<f64>> {
-    let mut u = flight.inputs(o, takes);
-    let gains = flight.damping_gains(takes);
-    let last = u.ncols() - 1;
-    let row =
-        |u: &nalgebra::DMatrix<f64>, k: usize| -> Vec<f64> { u.row(k).iter().copied().collect() };
-    let mut y = nalgebra::DMatrix::zeros(u.nrows(), 1);
+    let names = takes.names();
+    let samples = flight.samples(takes);
+    let mut u = Vec::new();
+    let mut y = nalgebra::DMatrix::zeros(samples.len(), 1);
     y[0] = flight.y[(0, o)];
-    let mut sim = fuzzy::NarxSimulator::new(model.clone(), &[y[0]], &row(&u, 0))?;
-    for k in 0..u.nrows() - 1 {
-        u[(k, last)] = y[k] * gains[k];
-        y[k + 1] = sim.step(&row(&u, k))[0];
+    evaluate_inputs(&names, o, &samples[0], &mut u).map_err(anyhow::Error::msg)?;
+    let mut sim = fuzzy::NarxSimulator::new(model.clone(), &[y[0]], &u)?;
+    for k in 0..samples.len() - 1 {
+        let mut own = samples[k];
+        own.outputs[o] = y[k];
+        evaluate_inputs(&names, o, &own, &mut u).map_err(anyhow::Error::msg)?;
+        y[k + 1] = sim.step(&u)[0];
     }
     Ok(y)
 }
