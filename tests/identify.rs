@@ -200,6 +200,36 @@ fn the_plant_fmu_flies_the_product_inputs_as_identify_scored_them() {
 }
 
 #[test]
+fn on_the_physics_regressors_every_output_follows_in_closed_loop() {
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/identify/products.toml");
+    let c = Config::load(&path).unwrap();
+    let id = identify::identify(&c).unwrap();
+    // Closed loop, TS / ARX today: v_bx 98.9 / 98.9, v_by 99.9 / 100.0, v_bz 100.0 / 100.0,
+    // w_bx 99.7 / 99.7, w_by 99.0 / 99.1 % (structured.toml: -0.1, 90.3, 99.5, 32.3, 69.5 %
+    // for TS), and w_bz, not followed at all before, 95.4 / 95.2 %.
+    for model in ["ts", "arx"] {
+        for output in ["v_bx", "v_by", "v_bz", "w_bx", "w_by"] {
+            let cl = validation_vaf(&id, output, model, "closed-loop");
+            assert!(cl >= 97.0, "{model} {output}: closed-loop VAF {cl} %");
+        }
+        let w_bz = validation_vaf(&id, "w_bz", model, "closed-loop");
+        assert!(w_bz >= 90.0, "{model} w_bz: closed-loop VAF {w_bz} %");
+        // 99.98 % today, its own output fed back into its products.
+        let free = validation_vaf(&id, "v_bz", model, "free-run");
+        assert!(free >= 99.5, "{model} v_bz: free-run VAF {free} %");
+    }
+    // -1.0 % and -0.2 % (TS), -0.8 % and -0.1 % (ARX) today.
+    let climbs = identify::climbs(&id).unwrap();
+    let physics = climbs[0].1;
+    for (model, climb) in &climbs[1..] {
+        let top = climb.top_rate / physics.top_rate - 1.0;
+        let two = climb.altitude_2s / physics.altitude_2s - 1.0;
+        assert!(top.abs() < 0.05 && two.abs() < 0.05, "{model}: {top} {two}");
+    }
+}
+
+#[test]
 fn the_named_configurations_load() {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/identify");
     let mut n = 0;
