@@ -59,16 +59,22 @@ impl<M: Model> Snapshot<M> {
     /// refuse other values as it reads them. The variable values, most of the blob, are checked
     /// in memory instead of parsed again: only a Real that is not finite stops them reading back.
     fn reads_back(&self, payload: &[u8], desc: &Description) -> Result<(), String> {
-        if let Some((vr, x)) = self.values.non_finite_real() {
-            return Err(match desc.variable(VarType::Real, vr) {
-                Some(v) => format!("{} is {x}", v.name),
-                None => format!("the Real of value reference {vr} is {x}"),
-            });
+        if let Some(what) = non_finite(&self.values, desc) {
+            return Err(what);
         }
         serde_json::from_slice::<ReadBack<M>>(payload)
             .map(drop)
             .map_err(|e| e.to_string())
     }
+}
+
+/// The first Real that is NaN or infinite, as "name is value".
+fn non_finite(values: &Values, desc: &Description) -> Option<String> {
+    let (vr, x) = values.non_finite_real()?;
+    Some(match desc.variable(VarType::Real, vr) {
+        Some(v) => format!("{} is {x}", v.name),
+        None => format!("the Real of value reference {vr} is {x}"),
+    })
 }
 
 /// What of a [`Snapshot`]'s JSON is read back to check it: every field but the variable
@@ -256,6 +262,11 @@ impl<M: Model> Instance<M> {
         }
         let (r, warned) = self.with_ctx(|now, ctx| now.model.initialize(&mut now.values, ctx));
         r?;
+        // Inputs and parameters are refused unless finite, so a NaN here is the model's: an
+        // output that no master can use and no serialized state can carry.
+        if let Some(what) = non_finite(&self.now.values, self.desc) {
+            return Err(format!("initialization left {what}").into());
+        }
         self.now.stale = false;
         Ok(if warned { Status::Warning } else { Status::Ok })
     }
@@ -498,6 +509,10 @@ impl<M: Model> Instance<M> {
         let (r, warned) = self.with_ctx(|now, ctx| now.model.do_step(t, h, &mut now.values, ctx));
         match r {
             Ok(()) => {
+                if let Some(what) = non_finite(&self.now.values, self.desc) {
+                    self.now.state = FsmState::Error;
+                    return Err(format!("the step from {t} by {h} left {what}").into());
+                }
                 self.now.time = t + h;
                 self.now.last_successful_time = self.now.time;
                 Ok(if warned { Status::Warning } else { Status::Ok })

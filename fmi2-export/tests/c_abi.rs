@@ -245,25 +245,23 @@ fn start_values_read_back_during_initialization() {
 }
 
 /// Found by scripts/fuzz on the controller: a state that went infinite serialized as JSON
-/// `null` and the FMU then refused its own blob. Such a state is refused at serialization.
+/// `null` and the FMU then refused its own blob. A step (or an initialization) that leaves a
+/// Real infinite or NaN is refused, naming it, and the state saved before it restores; a state
+/// whose model holds one (the plant's after fmi2Discard) is refused at serialization
+/// (fmu-plant/tests/adapter.rs, and the layer's unit test of the read-back).
 #[test]
-fn a_state_holding_an_infinity_is_refused_at_serialization_not_at_reading() {
+fn a_step_that_leaves_a_real_infinite_is_refused_and_the_state_before_it_restores() {
     let f = Fmu::running();
     let d = f.desc;
-    f.set(trivial::U.vr(), 1e308);
-    assert_eq!(f.step(0.0, 1e10), OK);
-    assert_eq!(f.get(trivial::X.vr()), f64::INFINITY);
     let mut s: fmi2FMUstate = null_mut();
     assert_eq!(unsafe { get_fmu_state::<Trivial>(d, f.c, &mut s) }, OK);
-    let mut size = 0;
-    assert_eq!(
-        unsafe { serialized_fmu_state_size::<Trivial>(d, f.c, s, &mut size) },
-        ERROR
-    );
-    assert!(f.logged("cannot carry"), "{}", f.last_log());
-    // In memory the state still restores, and the instance works on.
+    f.set(trivial::U.vr(), 1e308);
+    assert_eq!(f.step(0.0, 1e10), ERROR);
+    assert!(f.logged("left x is inf"), "{}", f.last_log());
     assert_eq!(unsafe { set_fmu_state::<Trivial>(d, f.c, s) }, OK);
-    assert_eq!(f.step(1e10, 0.01), OK);
+    assert_eq!(f.get(trivial::X.vr()), 0.0);
+    assert!(!blob_of(&f, s).is_empty());
+    assert_eq!(f.step(0.0, 0.01), OK);
     assert_eq!(unsafe { free_fmu_state::<Trivial>(d, f.c, &mut s) }, OK);
 }
 

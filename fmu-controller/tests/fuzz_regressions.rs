@@ -11,6 +11,9 @@
 //!    accepted: its inverse is infinite, the adaptation turned the rule base into NaN after a
 //!    step whose signals were still finite, and the state that step left could not be
 //!    serialized. A step that leaves the rule base non-finite is refused like the others.
+//! 4. An experiment from -1.8e308 s on the sine reference: sin(2 pi f t) of that t is NaN, so
+//!    the reference and the error were NaN after an fmi2OK initialization, and no state could
+//!    be serialized. Initialization (or a step) that leaves a Real NaN is refused, naming it.
 
 use fmi2_export::testing::{self, Log};
 use fmi2_export::{FsmState, Instance, Status};
@@ -109,4 +112,37 @@ fn a_step_that_leaves_the_rule_base_non_finite_is_refused() {
             log.lock().unwrap()
         );
     }
+}
+
+/// The fuzzer's start time: a finite time near -f64::MAX.
+const FAR_PAST: f64 = -1.797_476_268_249_721_7e308;
+
+#[test]
+fn an_experiment_whose_reference_is_not_finite_at_its_start_is_refused_at_initialization() {
+    let log = Arc::new(Log::default());
+    let lines = log.clone();
+    let sink: fmi2_export::Sink = Box::new(move |_, _, m| lines.lock().unwrap().push(m.to_owned()));
+    let mut inst = Instance::<ControllerFmu>::new(
+        testing::description::<ControllerFmu>(),
+        "inst",
+        None,
+        fmi2_export::Logger::new(Some(sink), false),
+    )
+    .unwrap();
+    let reference = testing::vr::<ControllerFmu>("reference");
+    assert_eq!(inst.set_integer(&[reference], &[2]), Status::Ok, "the sine");
+    assert_eq!(inst.setup_experiment(FAR_PAST, None), Status::Ok);
+    assert_eq!(inst.enter_initialization_mode(), Status::Ok);
+    assert_eq!(inst.exit_initialization_mode(), Status::Error);
+    let said = log.lock().unwrap().join("\n");
+    assert!(
+        said.contains("initialization left") && said.contains("is NaN"),
+        "the refusal must name the value: {said}"
+    );
+    // Still in initialization mode, to be corrected: the square wave is finite there.
+    assert_eq!(inst.state(), FsmState::InitializationMode);
+    assert_eq!(inst.set_integer(&[reference], &[3]), Status::Ok);
+    assert_eq!(inst.exit_initialization_mode(), Status::Ok);
+    let saved = inst.get_fmu_state().expect("a state after initialization");
+    assert!(inst.serialize("fmi2SerializeFMUstate", &saved).is_ok());
 }
