@@ -90,6 +90,13 @@ fn string_values() -> Vec<CString> {
     .collect()
 }
 
+/// With FWMAV_FUZZ_TRACE set, each call and its arguments on stderr, to read a find by.
+fn trace(line: impl FnOnce() -> String) {
+    if std::env::var_os("FWMAV_FUZZ_TRACE").is_some() {
+        eprintln!("{}", line());
+    }
+}
+
 /// A new instance, or one after fmi2Reset.
 fn fresh() -> Shadow {
     Shadow {
@@ -130,9 +137,7 @@ impl<M: Model> Run<'_, M> {
     /// Check a call's status against the state machine and move the shadow state on.
     /// `to` is where a successful call leads.
     fn expect(&mut self, function: &str, allowed: &[S], st: c_int, to: Option<Shadow>) {
-        if std::env::var_os("FWMAV_FUZZ_TRACE").is_some() {
-            eprintln!("{function} in {:?} -> {st}", self.now.state);
-        }
+        trace(|| format!("{function} in {:?} -> {st}", self.now.state));
         check_logged(&self.master.log, function, st);
         let before = self.now.state;
         if !allowed.contains(&before) {
@@ -260,6 +265,7 @@ impl<M: Model> Run<'_, M> {
                     1 => Some(start + h0 * f64::from(b.u8())),
                     _ => Some(b.f64()),
                 };
+                trace(|| format!("setup_experiment start = {start:e}, stop = {stop:?}"));
                 let st = unsafe {
                     setup_experiment::<M>(
                         desc,
@@ -308,9 +314,7 @@ impl<M: Model> Run<'_, M> {
                     1 => h0 * 2.0,
                     _ => h0,
                 };
-                if std::env::var_os("FWMAV_FUZZ_TRACE").is_some() {
-                    eprintln!("do_step t = {t:e}, h = {h:e}");
-                }
+                trace(|| format!("do_step t = {t:e}, h = {h:e}"));
                 let st = unsafe { do_step::<M>(desc, c, t, h, 0) };
                 let to = Some(Shadow {
                     state: StepComplete,
@@ -323,15 +327,14 @@ impl<M: Model> Run<'_, M> {
                 let vrs = self.vrs(b, VarType::Real);
                 let xs: Vec<f64> = vrs.iter().map(|&vr| self.real(b, vr)).collect();
                 let (pv, px) = (Self::ptr(b, &vrs), Self::ptr(b, &xs));
-                if std::env::var_os("FWMAV_FUZZ_TRACE").is_some() {
-                    eprintln!("set_real {vrs:?} = {xs:?}");
-                }
+                trace(|| format!("set_real {vrs:?} = {xs:?}"));
                 let st = unsafe { set_real::<M>(desc, c, pv, vrs.len(), px) };
                 self.expect("fmi2SetReal", SET, st, None);
             }
             5 => {
                 let vrs = self.vrs(b, VarType::Integer);
                 let xs: Vec<i32> = vrs.iter().map(|&vr| self.integer(b, vr)).collect();
+                trace(|| format!("set_integer {vrs:?} = {xs:?}"));
                 let (pv, px) = (Self::ptr(b, &vrs), Self::ptr(b, &xs));
                 let st = unsafe { set_integer::<M>(desc, c, pv, vrs.len(), px) };
                 self.expect("fmi2SetInteger", SET, st, None);
@@ -339,6 +342,7 @@ impl<M: Model> Run<'_, M> {
             6 => {
                 let vrs = self.vrs(b, VarType::Boolean);
                 let xs: Vec<c_int> = vrs.iter().map(|_| c_int::from(b.u8() % 3)).collect();
+                trace(|| format!("set_boolean {vrs:?} = {xs:?}"));
                 let (pv, px) = (Self::ptr(b, &vrs), Self::ptr(b, &xs));
                 let st = unsafe { set_boolean::<M>(desc, c, pv, vrs.len(), px) };
                 self.expect("fmi2SetBoolean", SET, st, None);
