@@ -113,6 +113,17 @@ fn the_model_shipped_in_the_plant_fmu_is_what_identify_produces() {
     fmu_plant::identified::PlantModel::from_json(&shipped).unwrap();
 }
 
+/// The TS model as the plant FMU reads it from its file, checked to hover at the vehicle's
+/// trim (the rest constraint survives the file).
+fn read_as_the_plant_does(id: &identify::Identified) -> fmu_plant::identified::PlantModel {
+    let text = fmu_plant::identified::bundle(&id.ts).unwrap();
+    let model = fmu_plant::identified::PlantModel::from_json(&text).unwrap();
+    let trim = model.hover_amplitude(0.0, 90.0).unwrap().unwrap();
+    // measured 7.1e-15 at 640f6fa
+    assert!((trim - identify::flight::hover()).abs() < 2.2e-14, "{trim}");
+    model
+}
+
 #[test]
 fn with_the_attitude_as_input_the_lateral_velocities_follow_in_closed_loop() {
     let mut c = Config::default();
@@ -122,12 +133,8 @@ fn with_the_attitude_as_input_the_lateral_velocities_follow_in_closed_loop() {
     let ts = validation_vaf(&id, "v_by", "ts", "closed-loop");
     assert!(ts >= 85.0, "closed-loop VAF of v_by is {ts} %");
     // The plant FMU reads such a model, and flies it.
-    let text = fmu_plant::identified::bundle(&id.ts).unwrap();
-    let model = fmu_plant::identified::PlantModel::from_json(&text).unwrap();
+    let model = read_as_the_plant_does(&id);
     assert_eq!(model.models[1].input_names.len(), 6);
-    let trim = model.hover_amplitude(0.0, 90.0).unwrap().unwrap();
-    // measured 7.1e-15 at 640f6fa
-    assert!((trim - identify::flight::hover()).abs() < 2.2e-14, "{trim}");
 }
 
 #[test]
@@ -186,8 +193,7 @@ fn the_plant_fmu_flies_the_product_inputs_as_identify_scored_them() {
     // The gravity projection and the Coriolis terms: 92.3 % today (0.4 % without them).
     let ts = validation_vaf(&id, "v_by", "ts", "closed-loop");
     assert!(ts >= 85.0, "closed-loop VAF of v_by is {ts} %");
-    let text = fmu_plant::identified::bundle(&id.ts).unwrap();
-    let model = fmu_plant::identified::PlantModel::from_json(&text).unwrap();
+    let model = read_as_the_plant_does(&id);
     assert_eq!(model.models[1].input_names[4..], v_by);
     assert_eq!(model.models[2].input_names[4..], v_bz);
     // Read back, the plant flies the closed loop identify scored, sample for sample: it
@@ -195,8 +201,6 @@ fn the_plant_fmu_flies_the_product_inputs_as_identify_scored_them() {
     let signal = identify::flight::Signal::RandomSteps(&c.excitation, c.seed);
     let flown = identify::flight::fly_model(&model, signal, c.duration, c.step).unwrap();
     assert_eq!(flown.y, id.ts_closed_loop.y);
-    let trim = model.hover_amplitude(0.0, 90.0).unwrap().unwrap();
-    assert!((trim - identify::flight::hover()).abs() < 2.2e-14, "{trim}");
 }
 
 #[test]
