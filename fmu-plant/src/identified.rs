@@ -206,35 +206,67 @@ fn check_inputs(names: &[String]) -> Result<(), String> {
     })
 }
 
-/// The inputs at sample `s` of a model with input names `names` whose output is
-/// `OUTPUTS[own]`, into `u`. Training (`fwmav identify`) and the plant both evaluate them
-/// here, so that the plant flies the model that was scored.
+/// A model's inputs as its input names lay them out, read once: what [`Layout::evaluate`]
+/// computes at every sample. Training (`fwmav identify`) and the plant both evaluate them
+/// through it, so that the plant flies the model that was scored.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Layout {
+    lift: bool,
+    attitude: bool,
+    damping: bool,
+    products: Vec<Product>,
+}
+
+impl Layout {
+    pub fn of(names: &[String]) -> Result<Layout, String> {
+        let lift = takes_lift(names);
+        let attitude = names.get(INPUTS.len()).is_some_and(|a| a == ATTITUDE[0]);
+        let mut n = INPUTS.len() + if attitude { ATTITUDE.len() } else { 0 };
+        let damping = names.get(n).is_some_and(|d| d == DAMPING);
+        n += usize::from(damping);
+        let Some(rest) = names.get(n..) else {
+            return Err(format!(
+                "inputs {names:?} are not a layout a model may take"
+            ));
+        };
+        let products = rest
+            .iter()
+            .map(|p| Product::parse(p))
+            .collect::<Result<_, _>>()?;
+        Ok(Layout {
+            lift,
+            attitude,
+            damping,
+            products,
+        })
+    }
+
+    /// The inputs at sample `s` of the model whose output is `OUTPUTS[own]`, into `u`.
+    pub fn evaluate(&self, own: usize, s: &Sample, u: &mut Vec<f64>) {
+        u.clear();
+        if self.lift {
+            u.extend(s.amplitudes.map(lift_shaped));
+        } else {
+            u.extend(s.amplitudes);
+        }
+        if self.attitude {
+            u.extend([s.roll, s.pitch]);
+        }
+        if self.damping {
+            u.push(s.outputs[own] * damping_gain(s.amplitudes));
+        }
+        u.extend(self.products.iter().map(|p| p.value(s)));
+    }
+}
+
+/// [`Layout::evaluate`] once, for a model with input names `names`.
 pub fn evaluate_inputs(
     names: &[String],
     own: usize,
     s: &Sample,
     u: &mut Vec<f64>,
 ) -> Result<(), String> {
-    u.clear();
-    if takes_lift(names) {
-        u.extend(s.amplitudes.map(lift_shaped));
-    } else {
-        u.extend(s.amplitudes);
-    }
-    if names.get(u.len()).is_some_and(|a| a == ATTITUDE[0]) {
-        u.extend([s.roll, s.pitch]);
-    }
-    if names.get(u.len()).is_some_and(|d| d == DAMPING) {
-        u.push(s.outputs[own] * damping_gain(s.amplitudes));
-    }
-    for name in names.get(u.len()..).unwrap_or_default() {
-        u.push(Product::parse(name)?.value(s));
-    }
-    if u.len() != names.len() {
-        return Err(format!(
-            "inputs {names:?} are not a layout a model may take"
-        ));
-    }
+    Layout::of(names)?.evaluate(own, s, u);
     Ok(())
 }
 
@@ -414,6 +446,10 @@ pub struct IdentifiedPlant {
     /// Scratch for one model's inputs, so that a step does not allocate.
     #[serde(skip)]
     inputs: Vec<f64>,
+    /// Each model's input layout, read from its names at the first step after the plant was
+    /// made or deserialized, not at every sample.
+    #[serde(skip)]
+    layouts: Vec<Layout>,
 }
 
 impl IdentifiedPlant {
@@ -443,6 +479,7 @@ impl IdentifiedPlant {
             v_b: [0.0; 3],
             w_b: [0.0; 3],
             inputs,
+            layouts: Vec::new(),
         })
     }
 
@@ -452,6 +489,13 @@ impl IdentifiedPlant {
 
     /// Advance by `h`, a whole number of sample times, with the amplitudes held.
     pub fn step(&mut self, amp_deg: [f64; 4], h: f64) -> Result<(), String> {
+        if self.layouts.len() != self.sims.len() {
+            self.layouts = self
+                .sims
+                .iter()
+                .map(|sim| Layout::of(&sim.model().input_names))
+                .collect::<Result<_, _>>()?;
+        }
         for _ in 0..samples(h, self.sample_time)? {
             let (roll, pitch, _) = self.pose.euler();
             let [v_bx, v_by, v_bz] = self.v_b;
@@ -463,8 +507,8 @@ impl IdentifiedPlant {
                 amplitudes: self.actuator.step(amp_deg),
             };
             let mut y = [0.0; 6];
-            for (o, sim) in self.sims.iter_mut().enumerate() {
-                evaluate_inputs(&sim.model().input_names, o, &sample, &mut self.inputs)?;
+            for (o, (sim, layout)) in self.sims.iter_mut().zip(&self.layouts).enumerate() {
+                layout.evaluate(o, &sample, &mut self.inputs);
                 y[o] = sim.step(&self.inputs)[0];
             }
             self.v_b = [y[0], y[1], y[2]];

@@ -19,7 +19,7 @@ use mav_physics::{
 };
 use nalgebra::DMatrix;
 
-use fmu_plant::identified::{evaluate_inputs, Actuator, Product, Sample, DAMPING, LIFT};
+use fmu_plant::identified::{evaluate_inputs, Actuator, Layout, Product, Sample, DAMPING, LIFT};
 pub use fmu_plant::identified::{ATTITUDE, INPUTS, OUTPUTS};
 
 /// What a model takes besides its own past (`model.lift_inputs`, `attitude_inputs`,
@@ -90,10 +90,11 @@ impl Flight {
     /// The recorded inputs of the model of output `o` (its own output among them recorded).
     pub fn inputs(&self, o: usize, m: &ModelInputs) -> anyhow::Result<DMatrix<f64>> {
         let names = m.names();
+        let layout = Layout::of(&names).map_err(anyhow::Error::msg)?;
         let mut u = DMatrix::zeros(self.u.nrows(), names.len());
         let mut row = Vec::new();
         for (k, sample) in self.samples(m).iter().enumerate() {
-            evaluate_inputs(&names, o, sample, &mut row).map_err(anyhow::Error::msg)?;
+            layout.evaluate(o, sample, &mut row);
             for (j, x) in row.iter().enumerate() {
                 u[(k, j)] = *x;
             }

@@ -11,7 +11,7 @@ use crate::plot::{self, Series, COLORS};
 use anyhow::anyhow;
 use config::Config;
 use flight::{fly, fly_model, Flight, ModelInputs, Signal, INPUTS, OUTPUTS};
-use fmu_plant::identified::{evaluate_inputs, PlantModel};
+use fmu_plant::identified::{Layout, PlantModel};
 use fuzzy::{
     Collapse, FcmOptions, LsOptions, Metrics, NarxModel, NarxStructure, NormKind, SignalNames,
     TsFitOptions,
@@ -305,17 +305,17 @@ fn fed_back_free_run(
     o: usize,
     takes: &ModelInputs,
 ) -> anyhow::Result<nalgebra::DMatrix<f64>> {
-    let names = takes.names();
+    let layout = Layout::of(&takes.names()).map_err(anyhow::Error::msg)?;
     let samples = flight.samples(takes);
     let mut u = Vec::new();
     let mut y = nalgebra::DMatrix::zeros(samples.len(), 1);
     y[0] = flight.y[(0, o)];
-    evaluate_inputs(&names, o, &samples[0], &mut u).map_err(anyhow::Error::msg)?;
+    layout.evaluate(o, &samples[0], &mut u);
     let mut sim = fuzzy::NarxSimulator::new(model.clone(), &[y[0]], &u)?;
     for k in 0..samples.len() - 1 {
         let mut own = samples[k];
         own.outputs[o] = y[k];
-        evaluate_inputs(&names, o, &own, &mut u).map_err(anyhow::Error::msg)?;
+        layout.evaluate(o, &own, &mut u);
         y[k + 1] = sim.step(&u)[0];
     }
     Ok(y)

@@ -118,7 +118,7 @@ impl ControlledPlant for IdentifiedPlant {
 #[derive(Clone, Debug)]
 pub enum EitherPlant {
     Physics(Box<PhysicsPlant>),
-    Identified(IdentifiedPlant),
+    Identified(Box<IdentifiedPlant>),
 }
 
 impl ControlledPlant for EitherPlant {
@@ -188,7 +188,7 @@ pub fn training_cases(hover: f64) -> Vec<TrainingCase<OneStepDelay<EitherPlant>>
         as_in_experiment(EitherPlant::Physics(Box::new(p)), hover)
     });
     let identified = training_set(|payload| {
-        (!payload).then(|| EitherPlant::Identified(IdentifiedPlant::shipped(hover)))
+        (!payload).then(|| EitherPlant::Identified(Box::new(IdentifiedPlant::shipped(hover))))
     });
     for case in identified {
         if let Some(plant) = case.plant {
@@ -215,7 +215,7 @@ pub fn paper_rmse(config: &ControllerConfig) -> Vec<(&'static str, [f64; 6])> {
         ),
         (
             "identified",
-            EitherPlant::Identified(IdentifiedPlant::shipped(hover)),
+            EitherPlant::Identified(Box::new(IdentifiedPlant::shipped(hover))),
         ),
     ];
     plants
