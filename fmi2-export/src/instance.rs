@@ -260,12 +260,19 @@ impl<M: Model> Instance<M> {
         if !self.now.stale {
             return Ok(Status::Ok);
         }
+        // A refused initialization leaves the instance as it was, to be corrected: what the
+        // model wrote before it refused (a NaN, say, that no state could carry) is undone.
+        let before = (self.now.model.clone(), self.now.values.clone());
         let (r, warned) = self.with_ctx(|now, ctx| now.model.initialize(&mut now.values, ctx));
-        r?;
         // Inputs and parameters are refused unless finite, so a NaN here is the model's: an
         // output that no master can use and no serialized state can carry.
-        if let Some(what) = non_finite(&self.now.values, self.desc) {
-            return Err(format!("initialization left {what}").into());
+        let r = r.and_then(|()| match non_finite(&self.now.values, self.desc) {
+            Some(what) => Err(format!("initialization left {what}")),
+            None => Ok(()),
+        });
+        if let Err(message) = r {
+            (self.now.model, self.now.values) = before;
+            return Err(message.into());
         }
         self.now.stale = false;
         Ok(if warned { Status::Warning } else { Status::Ok })

@@ -139,8 +139,13 @@ fn an_experiment_whose_reference_is_not_finite_at_its_start_is_refused_at_initia
         said.contains("initialization left") && said.contains("is NaN"),
         "the refusal must name the value: {said}"
     );
-    // Still in initialization mode, to be corrected: the square wave is finite there.
+    // Still in initialization mode, as it was before: a state taken now serializes, and the
+    // square wave, finite there, initializes.
     assert_eq!(inst.state(), FsmState::InitializationMode);
+    let before = inst
+        .get_fmu_state()
+        .expect("a state in initialization mode");
+    assert!(inst.serialize("fmi2SerializeFMUstate", &before).is_ok());
     assert_eq!(inst.set_integer(&[reference], &[3]), Status::Ok);
     assert_eq!(inst.exit_initialization_mode(), Status::Ok);
     let saved = inst.get_fmu_state().expect("a state after initialization");
