@@ -177,7 +177,7 @@ fn vocabulary() -> Vec<&'static str> {
 }
 
 /// The inputs a model may have, in order: the amplitudes (raw or lift-shaped), maybe the
-/// attitude, maybe the damping (the products follow them, [`check_inputs`]).
+/// attitude, maybe the damping (the products follow them, [`Layout::of`]).
 fn allowed_inputs(names: &[String]) -> bool {
     let amplitudes = if takes_lift(names) { &LIFT } else { &INPUTS };
     let damped = names.last().is_some_and(|n| n == DAMPING);
@@ -185,25 +185,6 @@ fn allowed_inputs(names: &[String]) -> bool {
     let all = amplitudes.iter().chain(&ATTITUDE);
     (rest.len() == INPUTS.len() || rest.len() == INPUTS.len() + ATTITUDE.len())
         && rest.iter().zip(all).all(|(n, w)| n == w)
-}
-
-/// Whether `names` are inputs a model may have: the layout of [`allowed_inputs`], then any
-/// number of products, or which is not.
-fn check_inputs(names: &[String]) -> Result<(), String> {
-    let products = names
-        .iter()
-        .position(|n| n.contains('*'))
-        .unwrap_or(names.len());
-    if !allowed_inputs(&names[..products]) {
-        return Err(format!(
-            "inputs {names:?} are not a layout a model may take"
-        ));
-    }
-    names[products..].iter().try_for_each(|n| {
-        Product::parse(n)
-            .map(drop)
-            .map_err(|e| format!("input {e}"))
-    })
 }
 
 /// A model's inputs as its input names lay them out, read once: what [`Layout::evaluate`]
@@ -218,25 +199,27 @@ pub struct Layout {
 }
 
 impl Layout {
+    /// The layout of `names`: that of [`allowed_inputs`], then any number of products; or
+    /// which name is not.
     pub fn of(names: &[String]) -> Result<Layout, String> {
-        let lift = takes_lift(names);
-        let attitude = names.get(INPUTS.len()).is_some_and(|a| a == ATTITUDE[0]);
-        let mut n = INPUTS.len() + if attitude { ATTITUDE.len() } else { 0 };
-        let damping = names.get(n).is_some_and(|d| d == DAMPING);
-        n += usize::from(damping);
-        let Some(rest) = names.get(n..) else {
+        let start = names
+            .iter()
+            .position(|n| n.contains('*'))
+            .unwrap_or(names.len());
+        let (plain, products) = names.split_at(start);
+        if !allowed_inputs(plain) {
             return Err(format!(
                 "inputs {names:?} are not a layout a model may take"
             ));
-        };
-        let products = rest
+        }
+        let products = products
             .iter()
-            .map(|p| Product::parse(p))
+            .map(|n| Product::parse(n).map_err(|e| format!("input {e}")))
             .collect::<Result<_, _>>()?;
         Ok(Layout {
-            lift,
-            attitude,
-            damping,
+            lift: takes_lift(plain),
+            attitude: plain.get(INPUTS.len()).is_some_and(|a| a == ATTITUDE[0]),
+            damping: plain.last().is_some_and(|d| d == DAMPING),
             products,
         })
     }
@@ -391,7 +374,7 @@ impl PlantModel {
             if m.output_names != [name] {
                 return Err(format!("model of {name} has outputs {:?}", m.output_names));
             }
-            check_inputs(&m.input_names).map_err(|e| format!("model of {name}: {e}"))?;
+            Layout::of(&m.input_names).map_err(|e| format!("model of {name}: {e}"))?;
             models.push(m);
         }
         Ok(PlantModel {
@@ -731,7 +714,7 @@ mod tests {
         let mut good = names(&LIFT);
         good.push(DAMPING.into());
         good.extend(names(&["w_by*v_bz", "abs_1*v_by"]));
-        assert_eq!(check_inputs(&good), Ok(()));
+        assert_eq!(Layout::of(&good).map(drop), Ok(()));
         let s = Sample {
             outputs: [0.0, 2.0, -1.0, 0.0, 0.5, 0.0],
             roll: 0.0,
@@ -745,11 +728,11 @@ mod tests {
         let mut early = names(&INPUTS);
         early.push("w_by*v_bz".into());
         early.push(DAMPING.into());
-        assert!(check_inputs(&early).is_err());
-        assert!(check_inputs(&names(&["w_by*v_bz"])).is_err());
+        assert!(Layout::of(&early).is_err());
+        assert!(Layout::of(&names(&["w_by*v_bz"])).is_err());
         let mut unknown = names(&INPUTS);
         unknown.push("w_by*v_bq".into());
-        let e = check_inputs(&unknown).unwrap_err();
+        let e = Layout::of(&unknown).unwrap_err();
         assert!(e.contains("w_by*v_bq") && e.contains("\"v_bq\""), "{e}");
         assert!(evaluate_inputs(&unknown, 0, &s, &mut u).is_err());
     }
