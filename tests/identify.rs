@@ -113,6 +113,24 @@ fn the_model_shipped_in_the_plant_fmu_is_what_identify_produces() {
     fmu_plant::identified::PlantModel::from_json(&shipped).unwrap();
 }
 
+/// The identification of the named configuration in examples/identify/.
+fn identify_example(name: &str) -> identify::Identified {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/identify");
+    identify::identify(&Config::load(&path.join(name)).unwrap()).unwrap()
+}
+
+/// Both models' full-amplitude climb, top rate and altitude after 2 s, within 5 % of the
+/// physics plant's.
+fn climbs_within_5_percent(id: &identify::Identified) {
+    let climbs = identify::climbs(id).unwrap();
+    let physics = climbs[0].1;
+    for (model, climb) in &climbs[1..] {
+        let top = climb.top_rate / physics.top_rate - 1.0;
+        let two = climb.altitude_2s / physics.altitude_2s - 1.0;
+        assert!(top.abs() < 0.05 && two.abs() < 0.05, "{model}: {top} {two}");
+    }
+}
+
 /// The TS model as the plant FMU reads it from its file, checked to hover at the vehicle's
 /// trim (the rest constraint survives the file).
 fn read_as_the_plant_does(id: &identify::Identified) -> fmu_plant::identified::PlantModel {
@@ -139,18 +157,9 @@ fn with_the_attitude_as_input_the_lateral_velocities_follow_in_closed_loop() {
 
 #[test]
 fn through_the_actuator_with_lift_and_damping_v_bz_climbs_like_the_vehicle() {
-    let path =
-        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/identify/climb.toml");
-    let c = Config::load(&path).unwrap();
-    let id = identify::identify(&c).unwrap();
+    let id = identify_example("climb.toml");
     // -1.0 % and -0.5 % today (the default: +39 % and +9.7 %).
-    let climbs = identify::climbs(&id).unwrap();
-    let physics = climbs[0].1;
-    for (model, climb) in &climbs[1..] {
-        let top = climb.top_rate / physics.top_rate - 1.0;
-        let two = climb.altitude_2s / physics.altitude_2s - 1.0;
-        assert!(top.abs() < 0.05 && two.abs() < 0.05, "{model}: {top} {two}");
-    }
+    climbs_within_5_percent(&id);
     // 99.5 % free run, its own output in the damping (93.7 % in the default); 99.1 % closed loop.
     for mode in ["free-run", "closed-loop"] {
         let ts = validation_vaf(&id, "v_bz", "ts", mode);
@@ -170,9 +179,7 @@ fn through_the_actuator_with_lift_and_damping_v_bz_climbs_like_the_vehicle() {
 
 #[test]
 fn with_the_same_structure_on_the_rates_w_by_follows_closer_in_closed_loop() {
-    let path =
-        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/identify/structured.toml");
-    let id = identify::identify(&Config::load(&path).unwrap()).unwrap();
+    let id = identify_example("structured.toml");
     // 69.5 % today (58.4 % in the default, 55.7 % with the lag alone), 90.3 % for v_by
     // (79.1 % ARX) and 99.5 % for v_bz.
     let cl = |output, model| validation_vaf(&id, output, model, "closed-loop");
@@ -205,10 +212,7 @@ fn the_plant_fmu_flies_the_product_inputs_as_identify_scored_them() {
 
 #[test]
 fn on_the_physics_regressors_every_output_follows_in_closed_loop() {
-    let path =
-        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/identify/products.toml");
-    let c = Config::load(&path).unwrap();
-    let id = identify::identify(&c).unwrap();
+    let id = identify_example("products.toml");
     // Closed loop, TS / ARX today: v_bx 98.9 / 98.9, v_by 99.9 / 100.0, v_bz 100.0 / 100.0,
     // w_bx 99.7 / 99.7, w_by 99.0 / 99.1 % (structured.toml: -0.1, 90.3, 99.5, 32.3, 69.5 %
     // for TS), and w_bz, not followed at all before, 95.4 / 95.2 %.
@@ -224,13 +228,7 @@ fn on_the_physics_regressors_every_output_follows_in_closed_loop() {
         assert!(free >= 99.5, "{model} v_bz: free-run VAF {free} %");
     }
     // -1.0 % and -0.2 % (TS), -0.8 % and -0.1 % (ARX) today.
-    let climbs = identify::climbs(&id).unwrap();
-    let physics = climbs[0].1;
-    for (model, climb) in &climbs[1..] {
-        let top = climb.top_rate / physics.top_rate - 1.0;
-        let two = climb.altitude_2s / physics.altitude_2s - 1.0;
-        assert!(top.abs() < 0.05 && two.abs() < 0.05, "{model}: {top} {two}");
-    }
+    climbs_within_5_percent(&id);
 }
 
 #[test]
