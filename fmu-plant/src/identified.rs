@@ -199,8 +199,8 @@ pub struct Layout {
 }
 
 impl Layout {
-    /// The layout of `names`: that of [`allowed_inputs`], then any number of products; or
-    /// which name is not.
+    /// The layout of `names`: the amplitudes, maybe the attitude and the damping, then any
+    /// number of products; or which name is not.
     pub fn of(names: &[String]) -> Result<Layout, String> {
         let start = names
             .iter()
