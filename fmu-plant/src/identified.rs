@@ -580,13 +580,22 @@ pub struct IdentifiedVehicle {
 }
 
 impl IdentifiedVehicle {
-    /// `amp0` is where the actuators start (the input history of the model).
-    pub fn new(plant: IdentifiedPlant, change: VehicleChange, amp0: f64) -> Self {
-        IdentifiedVehicle {
-            plant,
+    /// At rest at `pose` with the commands at `amp0` and `payload0` kg on board. The model's
+    /// input history and actuator start where the changed vehicle puts them, at the scaled
+    /// amplitude, so a vehicle at rest at its own trim starts at the model's.
+    pub fn new(
+        model: PlantModel,
+        pose: Pose,
+        change: VehicleChange,
+        amp0: f64,
+        payload0: f64,
+    ) -> Result<Self, String> {
+        let scaled = amp0 * change.amplitude_factor(payload0);
+        Ok(IdentifiedVehicle {
+            plant: IdentifiedPlant::new(model, pose, scaled)?,
             change,
-            lagged: [amp0 * change.amplitude_factor(0.0); 4],
-        }
+            lagged: [scaled; 4],
+        })
     }
 
     /// Advance by `h` (a whole number of sample times) with the amplitudes and payload held.
@@ -809,8 +818,8 @@ mod tests {
 
     fn flown(change: VehicleChange, amp: f64, payload: f64) -> IdentifiedVehicle {
         let pose = Pose::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
-        let plant = IdentifiedPlant::new(shipped(), pose, amp).expect("a valid start");
-        let mut v = IdentifiedVehicle::new(plant, change, amp);
+        let mut v =
+            IdentifiedVehicle::new(shipped(), pose, change, amp, payload).expect("a valid start");
         for _ in 0..100 {
             v.step([amp; 4], payload, 0.01).expect("a step");
         }
@@ -853,13 +862,7 @@ mod tests {
         });
         assert!((slow.extra_lag - 0.05).abs() < 1e-12);
         let pose = Pose::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
-        let start = |c| {
-            IdentifiedVehicle::new(
-                IdentifiedPlant::new(shipped(), pose, hover).unwrap(),
-                c,
-                hover,
-            )
-        };
+        let start = |c| IdentifiedVehicle::new(shipped(), pose, c, hover, 0.0).unwrap();
         let (mut quick, mut lagged) = (start(nominal), start(slow));
         for _ in 0..20 {
             quick.step([90.0; 4], 0.0, 0.01).unwrap();

@@ -8,7 +8,7 @@ pub mod identified;
 mod variables;
 
 use fmi2_export::{Context, Group, Model, ModelInfo, StepError, Values};
-use identified::{IdentifiedPlant, IdentifiedVehicle, PlantModel, VehicleChange};
+use identified::{IdentifiedVehicle, PlantModel, VehicleChange};
 use mav_physics::{AeroMode, Plant, PlantInputs, PlantParams, Pose, PARAMS};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -180,12 +180,13 @@ impl Model for PlantFmu {
                     0.0,
                     params.yaw_0.to_radians(),
                 );
-                let plant = IdentifiedPlant::new(load_model(&file)?, pose, params.amplitude_0)?;
                 Running::Identified(IdentifiedVehicle::new(
-                    plant,
+                    load_model(&file)?,
+                    pose,
                     VehicleChange::from_params(&params),
                     params.amplitude_0,
-                ))
+                    Inputs::read(io).payload.max(0.0),
+                )?)
             }
         };
         write_outputs(&running, io).map_err(|_| "the initial state is not finite".to_string())?;
