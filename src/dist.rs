@@ -195,8 +195,9 @@ pub fn package(spec: &FmuSpec, out: &Path, binaries: &Binaries) -> anyhow::Resul
     for (name, source) in &spec.resources {
         let bytes = std::fs::read(source).map_err(|e| {
             anyhow!(
-                "cannot read the resource {}: {e} (run `cargo run --release -- identify --install` to produce it)",
-                source.display()
+                "cannot read the resource {}: {e} (run `cargo run --release -- identify --config {} --install` to produce it)",
+                source.display(),
+                crate::identify::SHIPPED_CONFIG
             )
         })?;
         entries.push((format!("resources/{name}"), bytes));

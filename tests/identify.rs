@@ -100,7 +100,8 @@ fn numbers_close(a: &serde_json::Value, b: &serde_json::Value, path: &str) -> Re
 
 #[test]
 fn the_model_shipped_in_the_plant_fmu_is_what_identify_produces() {
-    let id = identify::identify(&Config::default()).unwrap();
+    let config = fwmav::dist::workspace_root().join(identify::SHIPPED_CONFIG);
+    let id = identify::identify(&Config::load(&config).unwrap()).unwrap();
     let fresh = fmu_plant::identified::bundle(&id.ts).unwrap();
     let shipped = std::fs::read_to_string(identify::installed_model_path()).unwrap();
     let (a, b): (serde_json::Value, serde_json::Value) = (
@@ -108,7 +109,10 @@ fn the_model_shipped_in_the_plant_fmu_is_what_identify_produces() {
         serde_json::from_str(&shipped).unwrap(),
     );
     numbers_close(&a, &b, "model").unwrap_or_else(|e| {
-        panic!("the shipped model differs ({e}): run `cargo run --release -- identify --install`")
+        panic!(
+            "the shipped model differs ({e}): run `cargo run --release -- identify --config {} --install`",
+            identify::SHIPPED_CONFIG
+        )
     });
     fmu_plant::identified::PlantModel::from_json(&shipped).unwrap();
 }

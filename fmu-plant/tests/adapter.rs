@@ -37,8 +37,9 @@ fn hold(inst: &mut Instance<PlantFmu>, amp: f64, steps: usize) {
 #[test]
 fn the_identified_model_flies_like_the_physics_on_average() {
     // Altitude after 2 s from rest at 60 deg, below and above the hover trim (59.94 deg). The
-    // identified model is a data fit, not the physics: measured (commit 1fef7a3) it is 1.4 %
-    // to 10.6 % off, worst at 80 deg (4.04 m physics, 4.47 m identified); allowed 20 %.
+    // identified model is a data fit, not the physics: the shipped one (products.toml) is
+    // measured 0.22 % to 0.34 % off, worst at 75 deg (3.072 m physics, 3.061 m identified);
+    // allowed 1 %. (The paper's setting, shipped before, was 1.4 % to 10.6 % off.)
     for amp in [50.0, 55.0, 65.0, 75.0, 80.0, 90.0] {
         let mut altitude = Vec::new();
         for model in [0, 1] {
@@ -49,9 +50,9 @@ fn the_identified_model_flies_like_the_physics_on_average() {
             hold(&mut inst, amp, 200);
             altitude.push(get(&mut inst, "altitude"));
             // Symmetric inputs: the physics stays exactly level (measured 0); the identified
-            // model's fitted rate models leak a little (measured at most 2.08e-4 rad, at 90 deg).
+            // model's fitted rate models leak a little (measured at most 1.85e-3 rad, at 90 deg).
             let roll = get(&mut inst, "roll").abs();
-            let limit = if model == 0 { 0.0 } else { 3.0 * 2.08e-4 };
+            let limit = if model == 0 { 0.0 } else { 3.0 * 1.85e-3 };
             assert!(
                 roll <= limit,
                 "model {model} at {amp} deg: roll {roll:e} under symmetric inputs"
@@ -59,7 +60,7 @@ fn the_identified_model_flies_like_the_physics_on_average() {
         }
         let off = (altitude[1] - altitude[0]).abs() / altitude[0].abs();
         assert!(
-            altitude[0].signum() == altitude[1].signum() && off <= 0.2,
+            altitude[0].signum() == altitude[1].signum() && off <= 0.01,
             "{amp} deg: {altitude:?} m"
         );
     }

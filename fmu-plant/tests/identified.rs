@@ -31,14 +31,14 @@ fn arx(output: &str, a: f64, b: [f64; 4], c: f64) -> serde_json::Value {
     })
 }
 
-/// A plant file in which only the vertical body velocity moves: v_bz = 6 - 0.025 (sum of the
-/// four amplitudes), so it hovers at 60 deg and climbs at exactly 1 m/s at 70 deg (v_bz is
+/// A plant file in which only the vertical body velocity moves: v_bz = 12 - 0.05 (sum of the
+/// four amplitudes), so it hovers at 60 deg and climbs at exactly 2 m/s at 70 deg (v_bz is
 /// positive down).
 fn climbing_model(dir: &Path) -> PathBuf {
     let models: Vec<serde_json::Value> = OUTPUTS
         .iter()
         .map(|&o| match o {
-            "v_bz" => arx(o, 0.0, [-0.025; 4], 6.0),
+            "v_bz" => arx(o, 0.0, [-0.05; 4], 12.0),
             _ => arx(o, 0.0, [0.0; 4], 0.0),
         })
         .collect();
@@ -93,14 +93,14 @@ fn a_custom_model_file_is_the_model_flown() {
     std::fs::create_dir_all(&dir).unwrap();
     let custom = climbing_model(&dir);
     let custom = custom.to_str().unwrap();
-    // At its trim it holds still; at 70 deg it climbs 1 m/s from the first step: 2 m in 2 s,
+    // At its trim it holds still; at 70 deg it climbs 2 m/s from the first step: 4 m in 2 s,
     // to rounding, with every other output at exactly 0.
     let [z, rest @ ..] = fly(custom, 60.0, 200);
     assert_eq!((z, rest), (0.0, [0.0; 5]));
     let [z, rest @ ..] = fly(custom, 70.0, 200);
-    assert!((z - 2.0).abs() < 1e-12, "climbed {z} m");
+    assert!((z - 4.0).abs() < 1e-12, "climbed {z} m");
     assert_eq!(rest, [0.0; 5]);
-    // The shipped model, fitted to the physics, climbs otherwise (measured 2.27 m).
+    // The shipped model, fitted to the physics, climbs otherwise (measured 2.07 m).
     let [shipped, ..] = fly("", 70.0, 200);
     assert!(
         (shipped - z).abs() > 0.1,

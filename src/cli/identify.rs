@@ -16,7 +16,8 @@ pub struct Args {
     /// Directory for the metrics, the models and the plots.
     #[arg(long, default_value = "results/identification")]
     out: PathBuf,
-    /// Also write the TS model as the plant FMU's default (fmu-plant/resources/).
+    /// Also write the TS model as the plant FMU's default (fmu-plant/resources/). The shipped
+    /// one is `--config examples/identify/products.toml --install`.
     #[arg(long)]
     install: bool,
     /// Skip the PNG plots.

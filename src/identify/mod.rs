@@ -23,6 +23,11 @@ pub fn installed_model_path() -> PathBuf {
     crate::dist::workspace_root().join("fmu-plant/resources/identified_model.json")
 }
 
+/// The configuration, relative to the workspace, whose TS model the plant FMU ships: the
+/// physics' regressors, the one that climbs and turns like the vehicle (docs/identification.md).
+/// The default configuration is the paper's setting, which does not.
+pub const SHIPPED_CONFIG: &str = "examples/identify/products.toml";
+
 /// The identified plant: one MISO NARX model per output, each on its own past and the four
 /// amplitudes. Cross-output regressors made the coupled MIMO free run unstable (the lateral
 /// velocities integrate the attitude, which no output measures), so each output stands alone.

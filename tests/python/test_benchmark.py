@@ -39,17 +39,17 @@ PLANTS = {"1": "identified", "0": "physics"}
 # docs/results.md, "The pairs that decide the targets" (200 scenarios per plant, seed 2026):
 # (plant, plumbing, law_a, law_b) -> (wins_a, wins_b, ties).
 DOCUMENTED_PAIRS = {
-    ("identified", "shared", "adaptive_fuzzy", "pid"): (1, 11, 188),
-    ("identified", "shared", "adaptive_fuzzy", "fixed_fuzzy"): (0, 6, 194),
-    ("identified", "shared", "adaptive_fuzzy", "adrc"): (13, 11, 176),
-    ("identified", "shared", "adaptive_fuzzy", "paper_fuzzy"): (123, 0, 77),
+    ("identified", "shared", "adaptive_fuzzy", "pid"): (0, 2, 198),
+    ("identified", "shared", "adaptive_fuzzy", "fixed_fuzzy"): (4, 0, 196),
+    ("identified", "shared", "adaptive_fuzzy", "adrc"): (17, 0, 183),
+    ("identified", "shared", "adaptive_fuzzy", "paper_fuzzy"): (117, 0, 83),
     ("physics", "shared", "adaptive_fuzzy", "pid"): (0, 9, 191),
     ("physics", "shared", "adaptive_fuzzy", "fixed_fuzzy"): (0, 2, 198),
     ("physics", "shared", "adaptive_fuzzy", "adrc"): (21, 7, 172),
     ("physics", "shared", "adaptive_fuzzy", "paper_fuzzy"): (112, 0, 88),
-    ("identified", "plain", "paper_fuzzy", "pid"): (21, 6, 173),
+    ("identified", "plain", "paper_fuzzy", "pid"): (21, 0, 179),
     ("physics", "plain", "paper_fuzzy", "pid"): (24, 3, 173),
-    ("identified", "plain", "adaptive_fuzzy", "pid"): (14, 4, 182),
+    ("identified", "plain", "adaptive_fuzzy", "pid"): (12, 12, 176),
     ("physics", "plain", "adaptive_fuzzy", "pid"): (13, 15, 172),
 }
 DOCUMENTED_SCENARIOS = 200

@@ -3,9 +3,11 @@
 The FMPy loop of scripts/paper_masters.py (the Rust master's protocol) runs the plant and the
 controller for 30 s from rest at 0 m in hover trim, controller reference 1 (constant) with
 ref_level = 3 m. Each law may be up to 3x as far from 3 m over the last 10 s as it was when
-measured (MEASURED, commit 1fef7a3), and no less than 1 um where its hold is exact to rounding.
-The physics plant stays exactly level (equal amplitudes on a symmetric vehicle); the identified
-model's roll and pitch may be up to 3x what they were (at most 4.62e-5 and 1.26e-4 rad).
+measured (MEASURED: physics at commit 1fef7a3, identified on the model of
+examples/identify/products.toml, shipped since 2026-12-24), and no less than 1 um where its hold
+is exact to rounding. The physics plant stays exactly level (equal amplitudes on a symmetric
+vehicle); the identified model's roll and pitch may be up to 3x what they were (at most 4.12e-4
+and 6.36e-4 rad: its attitude is modelled, and its fitted rate models leak a little).
 
 The identified model is fitted at rest at the physics hover trim (`fwmav identify`,
 model.rest_at_trim), so every law holds it as it holds the physics plant.
@@ -38,20 +40,20 @@ MEASURED = {
     ("physics", "adrc", "shared"): 8.28e-6,
     ("physics", "paper_fuzzy", "plain"): 1.53e-2,  # it hunts (docs/results.md)
     ("physics", "paper_fuzzy", "shared"): 3.15e-3,
-    ("identified", "adaptive_fuzzy", "plain"): 3.93e-3,
-    ("identified", "adaptive_fuzzy", "shared"): 2.56e-4,
-    ("identified", "pid", "plain"): 6.41e-4,
-    ("identified", "pid", "shared"): 2.98e-7,
-    ("identified", "fixed_fuzzy", "plain"): 2.95e-10,
-    ("identified", "fixed_fuzzy", "shared"): 3.74e-5,
-    ("identified", "adrc", "plain"): 9.16e-7,
-    ("identified", "adrc", "shared"): 1.88e-5,
-    ("identified", "paper_fuzzy", "plain"): 1.46e-2,
-    ("identified", "paper_fuzzy", "shared"): 2.84e-3,
+    ("identified", "adaptive_fuzzy", "plain"): 8.64e-4,
+    ("identified", "adaptive_fuzzy", "shared"): 9.88e-5,
+    ("identified", "pid", "plain"): 1.31e-3,
+    ("identified", "pid", "shared"): 2.27e-7,
+    ("identified", "fixed_fuzzy", "plain"): 4.0e-14,
+    ("identified", "fixed_fuzzy", "shared"): 6.56e-5,
+    ("identified", "adrc", "plain"): 2.37e-11,
+    ("identified", "adrc", "shared"): 7.69e-6,
+    ("identified", "paper_fuzzy", "plain"): 1.53e-2,
+    ("identified", "paper_fuzzy", "shared"): 3.04e-3,
 }
 GROWTH, FLOOR = 3.0, 1e-6  # the tolerance: GROWTH x MEASURED, at least FLOOR m
 # max |roll|, |pitch| over the whole run on the identified model, rad: 3x the worst law's
-ATTITUDE_TOL = {"physics": (0.0, 0.0), "identified": (3 * 4.62e-5, 3 * 1.26e-4)}
+ATTITUDE_TOL = {"physics": (0.0, 0.0), "identified": (3 * 4.12e-4, 3 * 6.36e-4)}
 
 
 @pytest.mark.parametrize("plumbing", pm.PLUMBINGS)

@@ -69,17 +69,17 @@ CLIMB_DECIDED = {
 
 # (plumbing, law, against, plant): (references where `law` is below `against` by more than the
 # seed spread, references where it is above); tied on the rest. README "Quick start" and
-# docs/results.md: shared, adaptive fuzzy below PID on 0/6 (identified) and 1/6 (physics, the
-# sine), below fixed fuzzy on 0/6, below ADRC on 1/6 on both (the sine), above none of them;
-# plain, the paper's law below plain PID on 0/6, above on 1 (identified) and 2 (physics).
+# docs/results.md, the same on both plants: shared, adaptive fuzzy below PID on 1/6 (the sine),
+# below fixed fuzzy on 0/6, below ADRC on 1/6 (the sine), above none of them; plain, the
+# paper's law below plain PID on 0/6, above on 2 (the sine and the last step).
 CLAIMS = {
-    ("shared", "adaptive_fuzzy", "pid", "identified"): (set(), set()),
+    ("shared", "adaptive_fuzzy", "pid", "identified"): ({SINE}, set()),
     ("shared", "adaptive_fuzzy", "pid", "physics"): ({SINE}, set()),
     ("shared", "adaptive_fuzzy", "fixed_fuzzy", "identified"): (set(), set()),
     ("shared", "adaptive_fuzzy", "fixed_fuzzy", "physics"): (set(), set()),
     ("shared", "adaptive_fuzzy", "adrc", "identified"): ({SINE}, set()),
     ("shared", "adaptive_fuzzy", "adrc", "physics"): ({SINE}, set()),
-    ("plain", "paper_fuzzy", "pid", "identified"): (set(), {STEP6}),
+    ("plain", "paper_fuzzy", "pid", "identified"): (set(), {SINE, STEP6}),
     ("plain", "paper_fuzzy", "pid", "physics"): (set(), {SINE, STEP6}),
 }
 SUMMARY = re.compile(r"^(\w+) plumbing, (\w+) plant: (.+) below (.+) on (\d+)/(\d+) by more than "
