@@ -6,6 +6,7 @@ use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
 use fmi::traits::FmiImport;
 use fwmav::master::output_vrs;
+use mav_control::{Law, Plumbing};
 use std::time::Instant;
 
 fn load(id: &str) -> Option<Fmi2Import> {
@@ -109,20 +110,24 @@ fn main() {
         println!("  FWMAVPlant model=1 identified  {ns:10.0} ns/step");
     }
     if let Some(import) = load("FWMAVController") {
-        for (algorithm, label) in [
-            (0, "adaptive fuzzy"),
-            (1, "PID           "),
-            (2, "fixed fuzzy   "),
-        ] {
-            let mut inst = ready(&import, &[("algorithm", algorithm), ("reference", 2)], &[]);
-            let ns = round_trip(
-                &mut inst,
-                vr(&import, "altitude"),
-                0.3,
-                &output_vrs(&import),
-                100_000,
-            );
-            println!("  FWMAVController {label} {ns:10.0} ns/step");
+        for &plumbing in Plumbing::ALL {
+            for &law in Law::ALL {
+                let settings = [
+                    ("law", law.code()),
+                    ("plumbing", plumbing.code()),
+                    ("reference", 2),
+                ];
+                let mut inst = ready(&import, &settings, &[]);
+                let ns = round_trip(
+                    &mut inst,
+                    vr(&import, "altitude"),
+                    0.3,
+                    &output_vrs(&import),
+                    100_000,
+                );
+                let label = format!("{}/{}", law.slug(), plumbing.slug());
+                println!("  FWMAVController {label:21} {ns:10.0} ns/step");
+            }
         }
     }
 }
