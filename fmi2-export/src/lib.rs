@@ -20,8 +20,6 @@ mod instance;
 mod logger;
 mod model;
 mod state_blob;
-#[cfg(feature = "testing")]
-pub mod testing;
 pub mod trivial;
 mod units;
 pub mod uri;

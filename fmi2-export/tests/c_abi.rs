@@ -1,8 +1,8 @@
 //! The layer through its C ABI, as a master calls it, on the test-only `Trivial` model.
 
 use fmi2_export::abi::*;
-use fmi2_export::testing::*;
 use fmi2_export::trivial::{self, Trivial};
+use fmi2_testing::*;
 use std::ffi::{c_char, CStr};
 use std::ptr::{null, null_mut};
 use std::sync::Arc;

@@ -1,8 +1,8 @@
 //! Alone in its process, so that other tests' allocations do not move the resident size.
 
 use fmi2_export::abi::*;
-use fmi2_export::testing::*;
 use fmi2_export::trivial::{self, Trivial};
+use fmi2_testing::*;
 use std::ptr::null_mut;
 
 fn resident_kib() -> u64 {

@@ -1,8 +1,8 @@
 //! The controller adapter on the layer's API: its default experiment, its warnings and what it
-//! refuses (the C ABI around it is the layer's, exercised here through `fmi2_export::testing`).
+//! refuses (the C ABI around it is the layer's, exercised here through `fmi2_testing`).
 
-use fmi2_export::testing::{self, last, Log};
 use fmi2_export::{Instance, Status};
+use fmi2_testing::{self as testing, last, Log};
 use fmu_controller::ControllerFmu;
 use std::sync::Arc;
 

@@ -15,8 +15,8 @@
 //!    the reference and the error were NaN after an fmi2OK initialization, and no state could
 //!    be serialized. Initialization (or a step) that leaves a Real NaN is refused, naming it.
 
-use fmi2_export::testing::{self, Log};
 use fmi2_export::{FsmState, Instance, Status};
+use fmi2_testing::{self as testing, Log};
 use fmu_controller::ControllerFmu;
 use std::sync::Arc;
 

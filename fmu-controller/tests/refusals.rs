@@ -4,7 +4,7 @@
 //! whenever there is an instance to log it, and changes nothing.
 
 use fmi2_export::abi::*;
-use fmi2_export::testing::{self, cstr, Fmu, ERROR, OK};
+use fmi2_testing::{self as testing, cstr, Fmu, ERROR, OK};
 use fmu_controller::ControllerFmu;
 use std::ptr::{null, null_mut};
 

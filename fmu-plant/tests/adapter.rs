@@ -1,8 +1,8 @@
 //! The plant adapter on the layer's safe Rust API (the C ABI around it is tested in fmi2-export
 //! and on the packaged FMU).
 
-use fmi2_export::testing::{self, last, Log};
 use fmi2_export::{Instance, Logger, Status};
+use fmi2_testing::{self as testing, last, Log};
 use fmu_plant::PlantFmu;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;

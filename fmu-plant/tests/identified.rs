@@ -1,8 +1,8 @@
 //! The identified plant (`model = 1`) reads the model file it is given in `model_file`, and
 //! flies that model, not the one shipped in resources/.
 
-use fmi2_export::testing;
 use fmi2_export::Status;
+use fmi2_testing as testing;
 use fmu_plant::identified::{INPUTS, OUTPUTS};
 use fmu_plant::PlantFmu;
 use std::path::{Path, PathBuf};

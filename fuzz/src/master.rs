@@ -17,7 +17,7 @@ pub const FATAL: c_int = 4;
 
 /// The model's description, built once per process as `export_fmi2!` builds it (so the GUID
 /// is the shipped one).
-pub use fmi2_export::testing::description as describe;
+pub use fmi2_testing::description as describe;
 
 /// `fmu-plant/resources`, as the `file:` URI a master passes (the plant needs its resources).
 pub fn resource_uri() -> CString {

@@ -1,10 +1,15 @@
-//! Test helpers for models on the layer, shared by the layer's tests and the FMU crates' (feature
-//! `testing`): a minimal C-style master over the ABI functions ([`Fmu`]), and instances on the
-//! safe API with a captured log ([`instance`]).
+//! Test helpers for models on [`fmi2_export`], shared by the layer's tests, the FMU crates' and
+//! the fuzz targets: a minimal C-style master over the ABI functions ([`Fmu`]), and instances on
+//! the safe API with a captured log ([`instance`]).
+//!
+//! A crate of its own, not a feature of the layer, so that building the tests does not build the
+//! layer (and every FMU above it) a second time with other features.
 
-use crate::abi::*;
-use crate::trivial::Trivial;
-use crate::{Context, Description, Instance, Logger, Model, ModelInfo, Sink, StepError, Values};
+use fmi2_export::abi::*;
+use fmi2_export::trivial::Trivial;
+use fmi2_export::{
+    Context, Description, Instance, Logger, Model, ModelInfo, Sink, StepError, Values,
+};
 use serde::{Deserialize, Serialize};
 use std::any::TypeId;
 use std::ffi::{c_char, c_int, c_void, CStr, CString};
@@ -305,8 +310,8 @@ pub fn instance<M: Model>(resources: Option<PathBuf>) -> (Instance<M>, Arc<Log>)
         Logger::new(Some(sink), false),
     )
     .unwrap_or_else(|e| panic!("{e}"));
-    assert_eq!(inst.setup_experiment(0.0, None), crate::Status::Ok);
-    assert_eq!(inst.enter_initialization_mode(), crate::Status::Ok);
+    assert_eq!(inst.setup_experiment(0.0, None), fmi2_export::Status::Ok);
+    assert_eq!(inst.enter_initialization_mode(), fmi2_export::Status::Ok);
     (inst, log)
 }
 
