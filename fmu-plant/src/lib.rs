@@ -124,6 +124,14 @@ impl Running {
     }
 }
 
+impl Inputs {
+    /// The payload the identified vehicle flies: a negative one counts as none, as the
+    /// physics plant (`mav_physics::Plant::step`) counts it.
+    fn payload_flown(&self) -> f64 {
+        self.payload.max(0.0)
+    }
+}
+
 fn write_outputs(running: &Running, io: &mut Values) -> Result<(), StepError> {
     let outputs = running.outputs();
     outputs.write(io);
@@ -185,7 +193,7 @@ impl Model for PlantFmu {
                     pose,
                     VehicleChange::from_params(&params),
                     params.amplitude_0,
-                    Inputs::read(io).payload.max(0.0),
+                    Inputs::read(io).payload_flown(),
                 )?)
             }
         };
@@ -207,11 +215,11 @@ impl Model for PlantFmu {
             .running
             .as_mut()
             .ok_or_else(|| StepError::Error("the plant was not initialized".into()))?;
-        let Inputs { amp, wind, payload } = Inputs::read(io);
+        let read = Inputs::read(io);
         let inputs = PlantInputs {
-            amp_deg: amp,
-            wind,
-            payload,
+            amp_deg: read.amp,
+            wind: read.wind,
+            payload: read.payload,
         };
         let clamped = match running {
             Running::Physics(plant) => {
@@ -230,7 +238,7 @@ impl Model for PlantFmu {
                          this warning is given once per instance",
                     );
                 }
-                let payload = inputs.payload.max(0.0);
+                let payload = read.payload_flown();
                 vehicle.step(amps, payload, h).map_err(StepError::Error)?;
                 amps != inputs.amp_deg || payload != inputs.payload
             }
