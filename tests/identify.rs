@@ -98,10 +98,9 @@ fn numbers_close(a: &serde_json::Value, b: &serde_json::Value, path: &str) -> Re
     }
 }
 
-#[test]
-fn the_model_shipped_in_the_plant_fmu_is_what_identify_produces() {
-    let config = fwmav::dist::workspace_root().join(identify::SHIPPED_CONFIG);
-    let id = identify::identify(&Config::load(&config).unwrap()).unwrap();
+/// Checks that the model shipped in the plant FMU is `id`'s TS model, as `identify --install`
+/// writes it, and that the plant reads it.
+fn is_the_shipped_model(id: &identify::Identified) {
     let fresh = fmu_plant::identified::bundle(&id.ts).unwrap();
     let shipped = std::fs::read_to_string(identify::installed_model_path()).unwrap();
     let (a, b): (serde_json::Value, serde_json::Value) = (
@@ -214,9 +213,13 @@ fn the_plant_fmu_flies_the_product_inputs_as_identify_scored_them() {
     assert_eq!(flown.y, id.ts_closed_loop.y);
 }
 
+/// The shipped configuration, `products.toml`, identified once for both checks: what it
+/// reaches, and that it is what the plant FMU carries.
 #[test]
-fn on_the_physics_regressors_every_output_follows_in_closed_loop() {
-    let id = identify_example("products.toml");
+fn the_shipped_model_follows_every_output_in_closed_loop_on_the_physics_regressors() {
+    let config = fwmav::dist::workspace_root().join(identify::SHIPPED_CONFIG);
+    let id = identify::identify(&Config::load(&config).unwrap()).unwrap();
+    is_the_shipped_model(&id);
     // Closed loop, TS / ARX today: v_bx 98.9 / 98.9, v_by 99.9 / 100.0, v_bz 100.0 / 100.0,
     // w_bx 99.7 / 99.7, w_by 99.0 / 99.1 % (structured.toml: -0.1, 90.3, 99.5, 32.3, 69.5 %
     // for TS), and w_bz, not followed at all before, 95.4 / 95.2 %.
