@@ -8,9 +8,11 @@
 //! map works on normalised regressors and predicts normalised outputs.
 
 use std::collections::BTreeMap;
+use std::sync::{Arc, Mutex, OnceLock, Weak};
 
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
+use serde_json::value::RawValue;
 
 use crate::error::{check_finite, Error, Result};
 use crate::fcm::FcmResult;
@@ -515,10 +517,11 @@ impl NarxModel {
 }
 
 /// Sample-by-sample simulation for closed loops (e.g. the identified model as a plant).
-/// Owns a copy of the model; `step` does not allocate.
+/// `step` does not allocate. Clones share the model, which does not change as it runs, so
+/// saving a running simulation (an FMU state) copies only its histories.
 #[derive(Debug, Clone)]
 pub struct NarxSimulator {
-    model: NarxModel,
+    shared: Arc<SharedModel>,
     /// Normalised outputs, newest first.
     y_hist: Vec<Vec<f64>>,
     /// Normalised inputs, newest first.
@@ -533,6 +536,11 @@ impl NarxSimulator {
     /// Starts from rest at constant outputs `y0` and inputs `u0` (physical units) for all the
     /// history the lags need.
     pub fn new(model: NarxModel, y0: &[f64], u0: &[f64]) -> Result<Self> {
+        Self::of_shared(Arc::new(SharedModel::new(model)), y0, u0)
+    }
+
+    fn of_shared(shared: Arc<SharedModel>, y0: &[f64], u0: &[f64]) -> Result<Self> {
+        let model = &shared.model;
         let s = &model.structure;
         if y0.len() != s.n_outputs() || u0.len() != s.n_inputs() {
             return Err(Error::Dimension(format!(
@@ -556,16 +564,17 @@ impl NarxSimulator {
             scratch: vec![0.0; model.map.scratch_len()],
             out_n: vec![0.0; s.n_outputs()],
             out: y0.to_vec(),
-            model,
+            shared,
         })
     }
 
     /// Pushes the newest input u(k) and returns y(k + input_delay) (physical units).
     pub fn step(&mut self, u: &[f64]) -> &[f64] {
-        debug_assert_eq!(u.len(), self.model.structure.n_inputs());
+        let model = &self.shared.model;
+        debug_assert_eq!(u.len(), model.structure.n_inputs());
         self.u_hist.rotate_right(1);
-        self.model.input_norm.apply_row(u, &mut self.u_hist[0]);
-        let s = &self.model.structure;
+        model.input_norm.apply_row(u, &mut self.u_hist[0]);
+        let s = &model.structure;
         let mut q = 0;
         for (o, &ny) in s.output_lags.iter().enumerate() {
             for l in 0..ny {
@@ -579,14 +588,12 @@ impl NarxSimulator {
                 q += 1;
             }
         }
-        self.model
+        model
             .map
             .eval_into(&self.reg, &mut self.scratch, &mut self.out_n);
         self.y_hist.rotate_right(1);
         self.y_hist[0].copy_from_slice(&self.out_n);
-        self.model
-            .output_norm
-            .invert_row(&self.out_n, &mut self.out);
+        model.output_norm.invert_row(&self.out_n, &mut self.out);
         &self.out
     }
 
@@ -596,15 +603,89 @@ impl NarxSimulator {
     }
 
     pub fn model(&self) -> &NarxModel {
-        &self.model
+        &self.shared.model
+    }
+
+    /// Whether `self` and `other` run the same model object (not a copy of it).
+    pub fn shares_model_with(&self, other: &NarxSimulator) -> bool {
+        Arc::ptr_eq(&self.shared, &other.shared)
+    }
+}
+
+/// The model of one or more simulators, with its text in the JSON format once it was needed.
+#[derive(Debug)]
+struct SharedModel {
+    model: NarxModel,
+    json: OnceLock<Box<RawValue>>,
+}
+
+/// The shared models whose text is known, in this process: a simulator deserialized from a
+/// text one of them has takes that model instead of parsing it again. Restoring an FMU state,
+/// and the layer's check that each serialized state reads back, then cost the histories, not
+/// the model (which was most of the work of a plant state's serialization).
+static KNOWN: Mutex<Vec<Weak<SharedModel>>> = Mutex::new(Vec::new());
+
+impl SharedModel {
+    fn new(model: NarxModel) -> Self {
+        SharedModel {
+            model,
+            json: OnceLock::new(),
+        }
+    }
+
+    fn remember(shared: &Arc<SharedModel>) {
+        let mut known = KNOWN.lock().unwrap_or_else(|e| e.into_inner());
+        known.retain(|w| w.strong_count() > 0);
+        known.push(Arc::downgrade(shared));
+    }
+
+    /// The model's text, written at the first call.
+    fn json(self: &Arc<Self>) -> Result<&RawValue> {
+        if self.json.get().is_none() {
+            let text = RawValue::from_string(self.model.to_json()?)
+                .map_err(|e| Error::Format(format!("the model's JSON: {e}")))?;
+            if self.json.set(text).is_ok() {
+                Self::remember(self);
+            }
+        }
+        Ok(self.json.get().expect("set above"))
+    }
+
+    /// The shared model of `text`: a known one, or `text` parsed (and then known).
+    fn of_json(text: Box<RawValue>) -> Result<Arc<SharedModel>> {
+        let found = KNOWN
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .iter()
+            .filter_map(Weak::upgrade)
+            .find(|m| m.json.get().is_some_and(|j| j.get() == text.get()));
+        if let Some(found) = found {
+            return Ok(found);
+        }
+        let shared = Arc::new(SharedModel {
+            model: NarxModel::from_json(text.get())?,
+            json: OnceLock::from(text),
+        });
+        Self::remember(&shared);
+        Ok(shared)
     }
 }
 
 /// A simulator as data, for saving a running simulation (e.g. an FMU state): the model in the
-/// versioned JSON format and the normalised histories.
-#[derive(Serialize, Deserialize)]
-struct SimulatorData {
-    model: String,
+/// versioned JSON format, as a JSON value of its own (not a string of it, which would escape
+/// every quote), and the normalised histories.
+#[derive(Serialize)]
+struct SimulatorData<'a> {
+    model: &'a RawValue,
+    y_hist: &'a [Vec<f64>],
+    u_hist: &'a [Vec<f64>],
+    out: &'a [f64],
+}
+
+/// [`SimulatorData`] as read back.
+#[derive(Deserialize)]
+struct SimulatorDataOwned {
+    model: Box<RawValue>,
     y_hist: Vec<Vec<f64>>,
     u_hist: Vec<Vec<f64>>,
     out: Vec<f64>,
@@ -612,12 +693,11 @@ struct SimulatorData {
 
 impl Serialize for NarxSimulator {
     fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
-        let model = self.model.to_json().map_err(serde::ser::Error::custom)?;
         SimulatorData {
-            model,
-            y_hist: self.y_hist.clone(),
-            u_hist: self.u_hist.clone(),
-            out: self.out.clone(),
+            model: self.shared.json().map_err(serde::ser::Error::custom)?,
+            y_hist: &self.y_hist,
+            u_hist: &self.u_hist,
+            out: &self.out,
         }
         .serialize(s)
     }
@@ -626,10 +706,10 @@ impl Serialize for NarxSimulator {
 impl<'de> Deserialize<'de> for NarxSimulator {
     fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
         use serde::de::Error as _;
-        let data = SimulatorData::deserialize(d)?;
-        let model = NarxModel::from_json(&data.model).map_err(D::Error::custom)?;
-        let u0 = vec![0.0; model.structure.n_inputs()];
-        let mut sim = NarxSimulator::new(model, &data.out, &u0).map_err(D::Error::custom)?;
+        let data = SimulatorDataOwned::deserialize(d)?;
+        let shared = SharedModel::of_json(data.model).map_err(D::Error::custom)?;
+        let u0 = vec![0.0; shared.model.structure.n_inputs()];
+        let mut sim = NarxSimulator::of_shared(shared, &data.out, &u0).map_err(D::Error::custom)?;
         let fits = |h: &[Vec<f64>], want: &[Vec<f64>]| {
             h.len() == want.len() && h.iter().zip(want).all(|(a, b)| a.len() == b.len())
         };
@@ -648,8 +728,7 @@ impl<'de> Deserialize<'de> for NarxSimulator {
 mod simulator_state_tests {
     use super::*;
 
-    #[test]
-    fn a_saved_simulator_resumes_bit_identically() {
+    fn fitted() -> (NarxModel, DMatrix<f64>) {
         let n = 400;
         let u = DMatrix::from_fn(n, 1, |k, _| (k as f64 * 0.05).sin());
         let mut y = DMatrix::zeros(n, 1);
@@ -666,6 +745,12 @@ mod simulator_state_tests {
             None,
         )
         .unwrap();
+        (model, u)
+    }
+
+    #[test]
+    fn a_saved_simulator_resumes_bit_identically() {
+        let (model, u) = fitted();
         let mut a = NarxSimulator::new(model, &[0.0], &[0.0]).unwrap();
         for k in 0..50 {
             a.step(&[u[(k, 0)]]);
@@ -678,5 +763,24 @@ mod simulator_state_tests {
                 b.step(&[u[(k, 0)]])[0].to_bits()
             );
         }
+    }
+
+    #[test]
+    fn a_simulator_read_back_takes_the_living_model_and_parses_an_unknown_one() {
+        let (model, _) = fitted();
+        let a = NarxSimulator::new(model.clone(), &[0.0], &[0.0]).unwrap();
+        let text = serde_json::to_string(&a).unwrap();
+        // The model is a JSON object inside the state, in the model file's format.
+        let state: serde_json::Value = serde_json::from_str(&text).unwrap();
+        assert_eq!(state["model"]["format"], "fwmav-fuzzy-model");
+        let b: NarxSimulator = serde_json::from_str(&text).unwrap();
+        assert!(b.shares_model_with(&a));
+        // Once no simulator holds it, the text is parsed again, to the same model.
+        drop((a, b));
+        let c: NarxSimulator = serde_json::from_str(&text).unwrap();
+        assert_eq!(c.model().to_json().unwrap(), model.to_json().unwrap());
+        // A damaged model is refused as it was before, and not taken for a known one.
+        let damaged = text.replacen("\"format\"", "\"formaat\"", 1);
+        assert!(serde_json::from_str::<NarxSimulator>(&damaged).is_err());
     }
 }
