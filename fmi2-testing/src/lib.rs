@@ -13,7 +13,7 @@ use fmi2_export::{
 use serde::{Deserialize, Serialize};
 use std::any::TypeId;
 use std::ffi::{c_char, c_int, c_void, CStr, CString};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::ptr::null;
 use std::sync::{Arc, Mutex};
 
@@ -318,4 +318,33 @@ pub fn instance<M: Model>(resources: Option<PathBuf>) -> (Instance<M>, Arc<Log>)
 /// The last line of a captured log.
 pub fn last(log: &Log) -> String {
     log.lock().unwrap().last().cloned().unwrap_or_default()
+}
+
+/// Reads every `*.blob` in `dir`, the fuzz seeds of a `*_state` target (a mode byte 0, then a
+/// whole serialized state), as fmi2DeSerializeFMUstate does, and returns how many there were;
+/// panics naming the first one `M` refuses (stale after a change of its variables or of its
+/// state's format), with the log line and the command that writes them again.
+pub fn read_state_seeds<M: Model>(dir: &Path, resources: Option<PathBuf>) -> usize {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
+        .unwrap_or_else(|e| panic!("cannot list {}: {e}", dir.display()))
+        .map(|entry| entry.expect("a directory entry").path())
+        .filter(|p| p.extension().is_some_and(|x| x == "blob"))
+        .collect();
+    files.sort();
+    for file in &files {
+        let bytes = std::fs::read(file).unwrap_or_else(|e| panic!("{}: {e}", file.display()));
+        let Some((0, blob)) = bytes.split_first() else {
+            panic!("{} is not a whole-state seed (mode byte 0)", file.display());
+        };
+        let (mut inst, log) = instance::<M>(resources.clone());
+        if inst.deserialize(blob).is_err() {
+            panic!(
+                "{} no longer reads back ({}); run \
+                 `cargo run --manifest-path fuzz/Cargo.toml --example seeds`",
+                file.display(),
+                last(&log)
+            );
+        }
+    }
+    files.len()
 }

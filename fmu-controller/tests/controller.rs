@@ -118,3 +118,11 @@ fn reference_value_starts_at_the_experiment_s_start_time() {
     assert_eq!(inst.do_step(7.0, 0.01), Status::Ok);
     assert_eq!(read(&mut inst, "reference_value"), -1.0, "r(7.01)");
 }
+
+#[test]
+fn the_committed_state_seeds_are_states_this_controller_reads() {
+    let seeds =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../fuzz/seeds/controller_state");
+    let n = testing::read_state_seeds::<ControllerFmu>(&seeds, None);
+    assert!(n >= 2, "{n} blobs");
+}

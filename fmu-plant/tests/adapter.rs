@@ -316,3 +316,11 @@ fn a_state_taken_after_terminating_a_diverged_plant_is_refused_with_its_reason()
     let snap = inst.get_fmu_state().unwrap();
     assert!(inst.serialize("fmi2SerializeFMUstate", &snap).is_ok());
 }
+
+#[test]
+fn the_committed_state_seeds_are_states_this_plant_reads() {
+    let seeds = Path::new(env!("CARGO_MANIFEST_DIR")).join("../fuzz/seeds/plant_state");
+    let n = testing::read_state_seeds::<PlantFmu>(&seeds, Some(resources()));
+    // physics, identified and initializing (cycle_averaged has a payload only).
+    assert_eq!(n, 3);
+}
