@@ -75,11 +75,26 @@ pub fn describe_needs_resources() -> &'static Description {
     description::<NeedsResources>()
 }
 
+/// Where a master's logger puts what an FMU logs: the tests keep lines of text, the fuzz
+/// targets (status, category, message) to check each refusal against its status.
+pub trait LogSink: Sync {
+    fn record(&self, status: c_int, category: &str, message: &str);
+}
+
+/// The tests' log: one `"{status} {category}: {message}"` line per message.
 pub type Log = Mutex<Vec<String>>;
+
+impl LogSink for Log {
+    fn record(&self, status: c_int, category: &str, message: &str) {
+        self.lock()
+            .unwrap()
+            .push(format!("{status} {category}: {message}"));
+    }
+}
 
 // A master's logger is C-variadic; Rust cannot define one, but with one pointer argument after
 // the format this signature is call-compatible on the 64-bit System V and AAPCS ABIs.
-extern "C" fn record(
+extern "C" fn record<L: LogSink>(
     env: *mut c_void,
     _name: *const c_char,
     status: c_int,
@@ -87,21 +102,14 @@ extern "C" fn record(
     format: *const c_char,
     message: *const c_char,
 ) {
-    let log = unsafe { &*(env as *const Log) };
-    let (format, category, message) = unsafe {
-        (
-            CStr::from_ptr(format).to_str().unwrap(),
-            CStr::from_ptr(category).to_string_lossy(),
-            CStr::from_ptr(message).to_string_lossy(),
-        )
-    };
-    assert_eq!(format, "%s", "the message must never be the format");
-    log.lock()
-        .unwrap()
-        .push(format!("{status} {category}: {message}"));
+    let sink = unsafe { &*(env as *const L) };
+    let text = |p: *const c_char| unsafe { CStr::from_ptr(p) }.to_string_lossy();
+    assert_eq!(text(format), "%s", "the message must never be the format");
+    sink.record(status, &text(category), &text(message));
 }
 
-pub fn callbacks(log: &Arc<Log>) -> fmi2CallbackFunctions {
+/// Callbacks whose logger records into `sink`, which must outlive every instance given them.
+pub fn logging_callbacks<L: LogSink>(sink: *const L) -> fmi2CallbackFunctions {
     type Variadic =
         unsafe extern "C" fn(*mut c_void, fmi2String, c_int, fmi2String, fmi2String, ...);
     type Fixed = extern "C" fn(
@@ -112,14 +120,19 @@ pub fn callbacks(log: &Arc<Log>) -> fmi2CallbackFunctions {
         *const c_char,
         *const c_char,
     );
-    let f: Fixed = record;
+    let f: Fixed = record::<L>;
     fmi2CallbackFunctions {
         logger: Some(unsafe { std::mem::transmute::<Fixed, Variadic>(f) }),
         allocate_memory: None,
         free_memory: None,
         step_finished: None,
-        component_environment: Arc::as_ptr(log) as *mut c_void,
+        component_environment: sink as *mut c_void,
     }
+}
+
+/// Callbacks that log into `log`.
+pub fn callbacks(log: &Arc<Log>) -> fmi2CallbackFunctions {
+    logging_callbacks(Arc::as_ptr(log))
 }
 
 pub struct Fmu<M: Model = Trivial> {

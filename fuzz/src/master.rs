@@ -5,7 +5,8 @@
 
 use fmi2_export::abi::*;
 use fmi2_export::Model;
-use std::ffi::{c_char, c_int, c_void, CStr, CString};
+use fmi2_testing::{logging_callbacks, LogSink};
+use std::ffi::{c_int, CString};
 use std::path::PathBuf;
 use std::sync::Mutex;
 
@@ -45,23 +46,11 @@ impl Log {
     }
 }
 
-// A master's logger is C-variadic; Rust cannot define one on stable, but with one pointer
-// argument after the format this signature is call-compatible on the 64-bit System V ABI.
-extern "C" fn record(
-    env: *mut c_void,
-    _name: *const c_char,
-    status: c_int,
-    category: *const c_char,
-    format: *const c_char,
-    message: *const c_char,
-) {
-    let log = unsafe { &*(env as *const Log) };
-    let text = |p: *const c_char| unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned();
-    assert_eq!(text(format), "%s", "a message must never be the format");
-    log.0
-        .lock()
-        .unwrap()
-        .push((status, text(category), text(message)));
+impl LogSink for Log {
+    fn record(&self, status: c_int, category: &str, message: &str) {
+        let line = (status, category.to_owned(), message.to_owned());
+        self.0.lock().unwrap().push(line);
+    }
 }
 
 /// The master: the logger and callbacks its instances share, at a fixed address.
@@ -72,25 +61,8 @@ pub struct Master {
 
 impl Default for Master {
     fn default() -> Self {
-        type Variadic =
-            unsafe extern "C" fn(*mut c_void, fmi2String, c_int, fmi2String, fmi2String, ...);
-        type Fixed = extern "C" fn(
-            *mut c_void,
-            *const c_char,
-            c_int,
-            *const c_char,
-            *const c_char,
-            *const c_char,
-        );
         let log = Box::<Log>::default();
-        let fixed: Fixed = record;
-        let functions = Box::new(fmi2CallbackFunctions {
-            logger: Some(unsafe { std::mem::transmute::<Fixed, Variadic>(fixed) }),
-            allocate_memory: None,
-            free_memory: None,
-            step_finished: None,
-            component_environment: &*log as *const Log as *mut c_void,
-        });
+        let functions = Box::new(logging_callbacks(&*log));
         Master { log, functions }
     }
 }
