@@ -589,6 +589,12 @@ impl<M: Model> Instance<M> {
                 } else {
                     Err("serialized state does not fit this FMU's variables".into())
                 }
+            })
+            .and_then(|s| match s.model.check_restored() {
+                Ok(()) => Ok(s),
+                Err(e) => Err(format!(
+                    "serialized state is not one this FMU can be in: {e}"
+                )),
             });
         r.map_err(|m| self.report("fmi2DeSerializeFMUstate", Err(m.into())))
     }

@@ -19,7 +19,7 @@ mod header;
 mod instance;
 mod logger;
 mod model;
-mod state_blob;
+pub mod state_blob;
 pub mod trivial;
 mod units;
 pub mod uri;

@@ -80,4 +80,11 @@ pub trait Model: Clone + Serialize + DeserializeOwned + Send + 'static {
 
     /// Advance from `t` by `h` > 0 with the inputs in `io`, and write the outputs to `io`.
     fn do_step(&mut self, t: f64, h: f64, io: &mut Values, ctx: &Context) -> Result<(), StepError>;
+
+    /// A model read back by fmi2DeSerializeFMUstate parses, but may still be one this model
+    /// cannot be in (the blob came from elsewhere, or was edited): an error refuses it. Every
+    /// model that parses is accepted unless the model says otherwise.
+    fn check_restored(&self) -> Result<(), String> {
+        Ok(())
+    }
 }

@@ -7,6 +7,7 @@
 const MAGIC: &[u8; 8] = b"FMI2STAT";
 const FORMAT_VERSION: u32 = 1;
 
+/// The blob of `payload` (the JSON of a [`crate::Snapshot`]) for this FMU and GUID.
 pub fn encode(model_identifier: &str, guid: &str, payload: &[u8]) -> Vec<u8> {
     let mut out = Vec::with_capacity(64 + payload.len());
     out.extend_from_slice(MAGIC);

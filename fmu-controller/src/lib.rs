@@ -151,6 +151,13 @@ impl Model for ControllerFmu {
         Ok(())
     }
 
+    fn check_restored(&self) -> Result<(), String> {
+        self.running
+            .as_ref()
+            .map_or(Ok(()), |r| r.controller.check_restored())
+            .map_err(|e| e.to_string())
+    }
+
     fn do_step(&mut self, t: f64, h: f64, io: &mut Values, ctx: &Context) -> Result<(), StepError> {
         let running = self
             .running

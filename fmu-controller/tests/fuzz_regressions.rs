@@ -151,3 +151,47 @@ fn an_experiment_whose_reference_is_not_finite_at_its_start_is_refused_at_initia
     let saved = inst.get_fmu_state().expect("a state after initialization");
     assert!(inst.serialize("fmi2SerializeFMUstate", &saved).is_ok());
 }
+
+/// controller_state: a blob whose fuzzy law carried `width_max` = 0 below its `width_min`
+/// = 0.05, while the controller's own configuration kept the valid 1.0. It was read back, and
+/// the next step's adaptation panicked in `f64::clamp` (the layer's barrier made that
+/// fmi2Error, but a state the FMU cannot be in must be refused when it is read).
+#[test]
+fn a_state_whose_law_disagrees_with_its_configuration_is_refused_when_read() {
+    let (mut inst, log) = instance();
+    assert_eq!(inst.do_step(0.0, 0.01), Status::Ok);
+    let state = inst
+        .get_fmu_state()
+        .expect("a stepping instance gives its state");
+    let blob = inst.serialize("fmi2SerializeFMUstate", &state).unwrap();
+    let desc = testing::description::<ControllerFmu>();
+    let (id, guid) = (desc.model_identifier(), desc.guid.as_str());
+    let payload = fmi2_export::state_blob::decode(&blob, id, guid).unwrap();
+    let mut json: serde_json::Value = serde_json::from_slice(payload).unwrap();
+    let law = &mut json["model"]["running"]["controller"]["law"]["Fuzzy"]["config"];
+    assert_eq!(law["width_max"], 1.0, "the saved law's own settings: {law}");
+    let edited = |value: f64| {
+        let mut json = json.clone();
+        json["model"]["running"]["controller"]["law"]["Fuzzy"]["config"]["width_max"] =
+            value.into();
+        fmi2_export::state_blob::encode(id, guid, json.to_string().as_bytes())
+    };
+
+    // Unchanged, it reads back.
+    assert!(
+        inst.deserialize(&edited(1.0)).is_ok(),
+        "{:?}",
+        log.lock().unwrap()
+    );
+    log.lock().unwrap().clear();
+    let st = inst.deserialize(&edited(0.0)).map(|_| ()).unwrap_err();
+    assert_eq!(st, Status::Error);
+    let said = log.lock().unwrap().join("\n");
+    assert!(
+        said.contains("fmi2DeSerializeFMUstate") && said.contains("law"),
+        "the refusal must say why: {said}"
+    );
+    // The instance is untouched and steps on.
+    assert_eq!(inst.state(), FsmState::StepComplete);
+    assert_eq!(inst.do_step(0.01, 0.01), Status::Ok);
+}

@@ -316,6 +316,37 @@ pub struct AltitudeController {
 }
 
 impl AltitudeController {
+    /// Checks a controller read back from a saved state, which carries each stage's copy of
+    /// the configuration its steps take their bounds from: the configuration must validate,
+    /// and the plumbing's stages and the law (with its own configuration) must be the ones it
+    /// names.
+    pub fn check_restored(&self) -> Result<(), ConfigError> {
+        let c = &self.config;
+        c.validate()?;
+        if self.stages != Stages::of(c.plumbing) {
+            return Err(ConfigError::Inconsistent(format!(
+                "the saved stages are not those of plumbing {:?}",
+                c.plumbing.slug()
+            )));
+        }
+        let law_matches = match (&self.law, c.law) {
+            (LawCore::Pid(l), Law::Pid) => l.config == c.pid,
+            (LawCore::Fuzzy(l), Law::AdaptiveFuzzy | Law::FixedFuzzy) => {
+                l.config == c.fuzzy && l.learning == (c.law == Law::AdaptiveFuzzy)
+            }
+            (LawCore::Adrc(l), Law::Adrc) => l.config == c.adrc,
+            (LawCore::Paper(l), Law::PaperFuzzy) => l.config == c.paper,
+            _ => false,
+        };
+        if !law_matches {
+            return Err(ConfigError::Inconsistent(format!(
+                "the saved law or its settings are not law {:?} of the saved configuration",
+                c.law.slug()
+            )));
+        }
+        Ok(())
+    }
+
     /// Validates the configuration and builds the law on its plumbing (placing the fuzzy
     /// sets by FCM, deterministically).
     pub fn new(config: ControllerConfig) -> Result<Self, ConfigError> {

@@ -995,3 +995,37 @@ fn reset_returns_to_the_constructed_state() {
         assert_eq!(c, fresh, "{law}/{plumbing}");
     }
 }
+
+/// A controller read back from its saved state passes the check of a restored state, with
+/// every law on every plumbing and after steps; one whose law holds other settings than its
+/// configuration, or another law, does not.
+#[test]
+fn a_saved_controller_passes_the_restore_check_and_a_tampered_one_does_not() {
+    let meas = alt(0.5);
+    for (law, plumbing) in combinations() {
+        let mut c = controller(law, plumbing);
+        for _ in 0..5 {
+            c.step(&meas, 1.0, 0.01);
+        }
+        let saved = serde_json::to_value(&c).unwrap();
+        let back: AltitudeController = serde_json::from_value(saved.clone()).unwrap();
+        if let Err(e) = back.check_restored() {
+            panic!("{law}/{plumbing}: {e}");
+        }
+
+        let mut other_law = saved.clone();
+        let code = (law.code() + 1) % Law::ALL.len() as i32;
+        other_law["config"]["law"] = serde_json::to_value(Law::from_code(code).unwrap()).unwrap();
+        let back: AltitudeController = serde_json::from_value(other_law).unwrap();
+        assert!(
+            back.check_restored().is_err(),
+            "{law}/{plumbing} as another law"
+        );
+    }
+    let c = controller(Law::AdaptiveFuzzy, Plumbing::Shared);
+    let mut saved = serde_json::to_value(&c).unwrap();
+    saved["law"]["Fuzzy"]["config"]["width_max"] = 0.0.into();
+    let back: AltitudeController = serde_json::from_value(saved).unwrap();
+    let e = back.check_restored().unwrap_err().to_string();
+    assert!(e.contains("law"), "{e}");
+}
