@@ -6,25 +6,9 @@
 
 use crate::master::{check_logged, describe, Master, DISCARD, OK};
 use fmi2_export::abi::*;
-use fmi2_export::{Description, Model, VarType};
+use fmi2_export::{state_blob, Model, VarType};
 use std::ffi::c_char;
 use std::ptr::null_mut;
-
-/// The layer's serialized-state layout (fmi2-export/src/state_blob.rs, written out again
-/// here from its documentation): magic, format version, identifier, GUID, payload length,
-/// CRC-32, payload; little endian.
-pub fn wrap(desc: &Description, payload: &[u8]) -> Vec<u8> {
-    let mut out = b"FMI2STAT".to_vec();
-    out.extend_from_slice(&1u32.to_le_bytes());
-    for field in [desc.model_identifier(), desc.guid.as_str()] {
-        out.extend_from_slice(&(field.len() as u16).to_le_bytes());
-        out.extend_from_slice(field.as_bytes());
-    }
-    out.extend_from_slice(&(payload.len() as u64).to_le_bytes());
-    out.extend_from_slice(&crc32fast::hash(payload).to_le_bytes());
-    out.extend_from_slice(payload);
-    out
-}
 
 /// The input's first byte picks the mode: even, the rest is the blob as given; odd, the rest
 /// is the payload of a well-formed blob.
@@ -34,7 +18,7 @@ pub fn run<M: Model>(data: &[u8]) {
     let blob = if mode % 2 == 0 {
         rest.to_vec()
     } else {
-        wrap(desc, rest)
+        state_blob::encode(desc.model_identifier(), &desc.guid, rest)
     };
     let master = Master::default();
     let c = master.instantiate::<M>(false);
